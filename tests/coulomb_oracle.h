@@ -23,6 +23,7 @@ typedef struct coulomb_input {
 	double Q;		 /* Coulomb group */
 	long window;		 /* index half-width, -1: all pairs */
 	int soften;
+	int downstream_mass; /* pair (i < j) divided by m_i (version 1.21) */
 } coulomb_input;
 
 static inline void coulomb_oracle(const coulomb_input *in, size_t lo, size_t hi,
@@ -44,6 +45,8 @@ static inline void coulomb_oracle(const coulomb_input *in, size_t lo, size_t hi,
 				continue;
 			double a = in->soften ? in->rad[j > i ? j : i] : 0.0;
 			double g = in->qc[j] / ((r + a) * (r + a));
+			if (in->downstream_mass)
+				g *= in->m[i] / in->m[j < i ? j : i];
 			sx += g * dx / r;
 			sy += g * dy / r;
 			sz += g * dz / r;
@@ -78,7 +81,10 @@ static inline void coulomb_oracle_scale(const coulomb_input *in, size_t lo,
 			if (r == 0.0)
 				continue;
 			double a = in->soften ? in->rad[j > i ? j : i] : 0.0;
-			sum += fabs(in->qc[j]) / ((r + a) * (r + a));
+			double g = fabs(in->qc[j]) / ((r + a) * (r + a));
+			if (in->downstream_mass)
+				g *= in->m[i] / in->m[j < i ? j : i];
+			sum += g;
 		}
 		s[i] = fabs(in->Q * in->q[i] / in->m[i]) * sum;
 	}

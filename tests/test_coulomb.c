@@ -200,6 +200,76 @@ static void test_direct_oracle(void)
 	       worst_rms, worst_max, plain_max_seen);
 }
 
+/* pair_mass = downstream (version 1.21): against the oracle on random
+ * chains with unequal masses, and bitwise the default when all masses are
+ * equal */
+static void test_direct_downstream_mass(void)
+{
+	static const size_t sizes[] = {2, 3, 17, 100, 1000};
+	double worst = 0.0;
+	for (int dim = 1; dim <= 3; dim += 2)
+		for (size_t si = 0; si < sizeof sizes / sizeof *sizes; si++)
+			for (int soft = 0; soft < 2; soft++) {
+				size_t n = sizes[si];
+				ch_jet j;
+				if (ch_jet_init(&j, dim, n) != 0)
+					continue;
+				ch_jet_random(&j, units.Lstep,
+					      (unsigned long long)(5 * n + soft +
+								   dim));
+				ch_jet_eval(&j, &units, -1, soft);
+				j.in.downstream_mass = 1;
+				ch_force f;
+				if (ch_load(&f, bindir, "coulomb_direct", units,
+					    dim) != 0) {
+					ch_jet_free(&j);
+					continue;
+				}
+				if (soft)
+					ch_set(&f, "softening", "radius");
+				ch_set(&f, "pair_mass", "downstream");
+				int rc = ch_create(&f);
+				rc = rc == JS_OK ? ch_accel(&f, &j, 0, n) : rc;
+				accs b = oracle(&j);
+				double rms, mx;
+				error_scaled(&j, &b, &rms, &mx);
+				CHECK(rc == JS_OK && rms <= 1e-13 && mx <= 1e-13,
+				      "downstream mass %dD n %zu soft %d: rms "
+				      "%.3g max %.3g",
+				      dim, n, soft, rms, mx);
+				worst = mx > worst ? mx : worst;
+				/* equal masses: bitwise the default */
+				size_t nc = dim == 1 ? 3 : 7;
+				double *keep = malloc(nc * n * sizeof *keep);
+				if (keep) {
+					memcpy(keep, j.f, nc * n * sizeof *keep);
+					for (size_t i = 0; i < n; i++)
+						j.m[i] = 1.0;
+					ch_accel(&f, &j, 0, n);
+					memcpy(keep, j.f, nc * n * sizeof *keep);
+					ch_force g;
+					if (make_direct(&g, dim, -1, soft) == 0) {
+						ch_accel(&g, &j, 0, n);
+						CHECK(memcmp(keep, j.f,
+							     nc * n *
+								 sizeof *keep) ==
+							  0,
+						      "downstream mass, equal "
+						      "masses %dD n %zu soft %d: "
+						      "not bitwise the default",
+						      dim, n, soft);
+						ch_free(&g);
+					}
+					free(keep);
+				}
+				accs_free(&b);
+				ch_free(&f);
+				ch_jet_free(&j);
+			}
+	printf("direct, pair_mass = downstream vs oracle: worst max %.3g\n",
+	       worst);
+}
+
 /* jets of the kind the tree is tested on, against the oracle */
 static void test_direct_jets(void)
 {
@@ -646,6 +716,7 @@ int main(int argc, char **argv)
 	units = ch_case3_units();
 	test_two_beads();
 	test_direct_oracle();
+	test_direct_downstream_mass();
 	test_direct_jets();
 	test_newton();
 	test_direct_rows();

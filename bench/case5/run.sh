@@ -13,9 +13,11 @@
 #   -b  build directory holding jetspin (default: build)
 #   -t  final time, s (default 2e-3)
 #   -p  v121 (default): as the version that wrote the log - Coulomb
-#       softening by the radius, no dragging velocity, and new elements
-#       spaced at the threshold (0.4 cm); v120: the file as it is (manual
-#       spacing l_step: ten times the beads, far slower)
+#       softening by the radius, both Coulomb forces of a pair divided by
+#       the collector-side bead's mass, no dragging velocity, new elements
+#       spaced at the threshold (0.4 cm), one bead's volume lost per remesh;
+#       v120: the file as it is (the manual's model; spacing l_step: ten
+#       times the beads, far slower)
 #   -s  [remesh] spacing in cm (overrides the profile's)
 #   -o  output directory (default: out/case5)
 set -euo pipefail
@@ -32,7 +34,7 @@ while getopts "b:t:p:s:o:" opt; do
 	p) profile=$OPTARG ;;
 	s) spacing=$OPTARG ;;
 	o) out=$OPTARG ;;
-	*) sed -n '2,21p' "$0"; exit 2 ;;
+	*) sed -n '2,23p' "$0"; exit 2 ;;
 	esac
 done
 shift $((OPTIND - 1))
@@ -41,6 +43,8 @@ args=(--config "$here/configs/case5.ini" --set "run.final_time=$t_end"
       --set "run.output_dir=$out")
 case $profile in
 v121) args+=(--set force.coulomb.softening=radius
+             --set force.coulomb.pair_mass=downstream
+             --set remesh.volume_loss=original
              --set nozzle.drag_velocity=no)
       [ -n "$spacing" ] || spacing=0.4 ;;
 v120) ;;

@@ -8,7 +8,11 @@
  * softening = radius is version 1.21's 1/(R + a)^2, with a the radius of
  * the nozzle-side (higher-index) bead of the pair. In 1-D the direction is
  * sign(x_i - x_j), and coincident beads (R = 0) pull on nothing in 1-D and
- * 3-D alike.
+ * 3-D alike. pair_mass = downstream is version 1.21's division of both
+ * forces of a pair (i < j) by m_i, the collector-side bead's mass (spec
+ * §5.1, "mass bug"): the same as the manual's own masses while all beads
+ * are equal, and the cause of most of the difference between the manual's
+ * model and the case-5 log once dynamic refinement makes them unequal.
  *
  * How the sum is organised, and why:
  *
@@ -71,10 +75,11 @@ typedef struct coulomb {
 	double Q;
 	long window; /* index half-width, or -1 for all pairs */
 	int soften;
+	int downstream_mass; /* pair_mass = downstream (version 1.21) */
 	/* workspace, W-aligned and padded: positions, charges, radii; lane
 	 * buffers LX[l * cap + j] of the terms handed to row j */
 	size_t cap;
-	double *x, *y, *z, *qc, *rad;
+	double *x, *y, *z, *qc, *rad, *mass;
 	double *lx, *ly, *lz;
 } coulomb;
 
@@ -87,6 +92,11 @@ static const js_param_decl params[] = {
     {"softening", JS_PT_CHOICE, "none", JS_DIM_NONE, 0, 0, 0, "none|radius",
      "none: 1/R^2 (manual, version 1.20); radius: 1/(R+a)^2 with the "
      "nozzle-side bead's radius (version 1.21)"},
+    {"pair_mass", JS_PT_CHOICE, "own", JS_DIM_NONE, 0, 0, 0, "own|downstream",
+     "own: each bead's Coulomb force divided by its own mass (the manual); "
+     "downstream: version 1.21 divides both forces of a pair by the mass of "
+     "its collector-side bead, which is the same while all masses are "
+     "equal and not after dynamic refinement (reproduces the case-5 log)"},
 };
 
 static int create(const js_host *host, js_ctx *ctx, const js_params *p,
@@ -102,14 +112,15 @@ static int create(const js_host *host, js_ctx *ctx, const js_params *p,
 	double w = cut->set ? ceil(cut->d / u->lstep) : -1.0;
 	c->window = w >= 0.0 && w < 1e15 ? (long)w : -1;
 	c->soften = host->param(p, "softening")->str[0] == 'r';
+	c->downstream_mass = host->param(p, "pair_mass")->str[0] == 'd';
 	*self = c;
 	return JS_OK;
 }
 
 static void free_ws(coulomb *c)
 {
-	double **b[] = {&c->x,	 &c->y,	 &c->z,	 &c->qc,
-			&c->rad, &c->lx, &c->ly, &c->lz};
+	double **b[] = {&c->x,	 &c->y,	 &c->z,	 &c->qc,  &c->rad,
+			&c->mass, &c->lx, &c->ly, &c->lz};
 	for (size_t k = 0; k < sizeof b / sizeof b[0]; k++) {
 		free(*b[k]);
 		*b[k] = NULL;
@@ -138,11 +149,12 @@ static int reserve(coulomb *c, size_t n)
 	c->z = alloc_aligned(cap);
 	c->qc = alloc_aligned(cap);
 	c->rad = alloc_aligned(cap);
+	c->mass = alloc_aligned(cap);
 	c->lx = alloc_aligned(W * cap);
 	c->ly = alloc_aligned(W * cap);
 	c->lz = alloc_aligned(W * cap);
-	if (!c->x || !c->y || !c->z || !c->qc || !c->rad || !c->lx || !c->ly ||
-	    !c->lz) {
+	if (!c->x || !c->y || !c->z || !c->qc || !c->rad || !c->mass ||
+	    !c->lx || !c->ly || !c->lz) {
 		free_ws(c);
 		return -1;
 	}
@@ -159,7 +171,7 @@ enum { ROW = 1, HAND = 2 };
  * buffers. Constant flags specialise the inlined copies. */
 static inline __attribute__((always_inline)) void
 pass(const coulomb *c, size_t i, size_t ja, size_t jb, int dim3, int soften,
-     int what, vd *ax, vd *ay, vd *az)
+     int dmass, int what, vd *ax, vd *ay, vd *az)
 {
 	if (ja >= jb)
 		return;
@@ -168,7 +180,10 @@ pass(const coulomb *c, size_t i, size_t ja, size_t jb, int dim3, int soften,
 	double *hx = c->lx + (i % W) * c->cap;
 	double *hy = c->ly + (i % W) * c->cap;
 	double *hz = c->lz + (i % W) * c->cap;
-	const vd xi = vsplat(x[i]), qi = vsplat(qc[i]);
+	/* pair_mass = downstream: row j (> i) will scale its sum by
+	 * q_j / m_j, so the term handed to it carries m_j / m_i */
+	const vd xi = vsplat(x[i]),
+		 qi = vsplat(dmass ? qc[i] / c->mass[i] : qc[i]);
 	const vd yi = vsplat(dim3 ? y[i] : 0.0), zi = vsplat(dim3 ? z[i] : 0.0);
 	const vd floor2 = vsplat(R2_FLOOR), one = vsplat(1.0);
 	const vd nzero = vsplat(-0.0), pzero = vsplat(0.0);
@@ -219,6 +234,8 @@ pass(const coulomb *c, size_t i, size_t ja, size_t jb, int dim3, int soften,
 		}                                                              \
 		if (what & HAND) {                                             \
 			vd v = qi * f;                                         \
+			if (dmass)                                             \
+				v = v * vload(c->mass + (j));                  \
 			vd tx = v * dx, ty = v * dy, tz = v * dz;              \
 			if (MASKED) {                                          \
 				tx = vsel(m, tx, pzero);                       \
@@ -261,7 +278,7 @@ pass(const coulomb *c, size_t i, size_t ja, size_t jb, int dim3, int soften,
 
 static inline __attribute__((always_inline)) void
 sweep(const coulomb *c, const js_eval *ev, js_state_view *d, size_t lo,
-      size_t hi, int dim3, int soften)
+      size_t hi, int dim3, int soften, int dmass)
 {
 	const size_t n = ev->n;
 	const size_t cap = c->cap;
@@ -275,7 +292,7 @@ sweep(const coulomb *c, const js_eval *ev, js_state_view *d, size_t lo,
 	for (size_t i = lo > w ? lo - w : 0; i < lo; i++) {
 		size_t jb = JEND(i) < hi ? JEND(i) : hi;
 		vd ax = zero, ay = zero, az = zero;
-		pass(c, i, lo, jb, dim3, soften, HAND, &ax, &ay, &az);
+		pass(c, i, lo, jb, dim3, soften, dmass, HAND, &ax, &ay, &az);
 	}
 	/* the rows, in ascending order */
 	for (size_t i = lo; i < hi; i++) {
@@ -287,8 +304,8 @@ sweep(const coulomb *c, const js_eval *ev, js_state_view *d, size_t lo,
 		}
 		size_t je = JEND(i);
 		size_t jm = je < hi_up ? je : hi_up;
-		pass(c, i, i + 1, jm, dim3, soften, ROW | HAND, &ax, &ay, &az);
-		pass(c, i, jm, je, dim3, soften, ROW, &ax, &ay, &az);
+		pass(c, i, i + 1, jm, dim3, soften, dmass, ROW | HAND, &ax, &ay, &az);
+		pass(c, i, jm, je, dim3, soften, dmass, ROW, &ax, &ay, &az);
 		double sx = 0.0, sy = 0.0, sz = 0.0;
 		for (int l = 0; l < W; l++) {
 			sx += ax[l];
@@ -328,10 +345,13 @@ static int accel(void *self, const js_eval *ev, js_state_view *d, size_t lo,
 	}
 	if (c->soften)
 		memcpy(c->rad, ev->g->radius, n * sizeof(double));
+	if (c->downstream_mass)
+		memcpy(c->mass, ev->m, n * sizeof(double));
 	for (size_t j = n; j < np; j++) {
 		c->x[j] = c->y[j] = c->z[j] = 1e10;
 		c->qc[j] = 0.0;
 		c->rad[j] = 0.0;
+		c->mass[j] = 1.0;
 	}
 	/* the handed-over terms start at +0 in every lane of the rows this
 	 * pass touches: rows from the block of lo on */
@@ -346,14 +366,25 @@ static int accel(void *self, const js_eval *ev, js_state_view *d, size_t lo,
 			       (np - r0) * sizeof(double));
 		}
 	}
+	/* each combination of the flags is its own specialised copy */
+#define SWEEP(D3, SOFT, DM) sweep(c, ev, d, lo, hi, D3, SOFT, DM)
+#define SWEEP_M(D3, SOFT)                                                      \
+	do {                                                                   \
+		if (c->downstream_mass)                                        \
+			SWEEP(D3, SOFT, 1);                                    \
+		else                                                           \
+			SWEEP(D3, SOFT, 0);                                    \
+	} while (0)
 	if (dim3 && c->soften)
-		sweep(c, ev, d, lo, hi, 1, 1);
+		SWEEP_M(1, 1);
 	else if (dim3)
-		sweep(c, ev, d, lo, hi, 1, 0);
+		SWEEP_M(1, 0);
 	else if (c->soften)
-		sweep(c, ev, d, lo, hi, 0, 1);
+		SWEEP_M(0, 1);
 	else
-		sweep(c, ev, d, lo, hi, 0, 0);
+		SWEEP_M(0, 0);
+#undef SWEEP_M
+#undef SWEEP
 	return JS_OK;
 }
 

@@ -81,6 +81,7 @@ typedef struct ak_self {
 	double threshold, spacing, every, start, anchor; /* internal units */
 	double corner_cos;  /* cosine of the corner angle */
 	double min_frac;    /* shortest new element, in units of spacing */
+	int lose_volume;    /* volume_loss = original */
 	double next_due;    /* earliest time of the next test */
 	double t0;          /* time unit, s, for messages */
 	unsigned long long retry; /* no test before this step (after a skip) */
@@ -114,6 +115,13 @@ static const js_param_decl ak_params[] = {
 	 NULL,
 	 "new elements shorter than this fraction of the spacing are merged "
 	 "with a neighbour"},
+	{"volume_loss", JS_PT_CHOICE, "none", JS_DIM_NONE, 0, 0.0, 0.0,
+	 "none|original",
+	 "none: the jet keeps its volume, mass and charge (the manual); "
+	 "original: as the original code (spec section 8.2), the kept "
+	 "nozzle-side volumes move one bead towards the nozzle (two while no "
+	 "bead is frozen) and the last ones are dropped, so each remesh loses "
+	 "about one inserted bead of volume, mass and charge"},
 };
 
 static int ak_create(const js_host *host, js_ctx *ctx, const js_params *p,
@@ -126,9 +134,10 @@ static int ak_create(const js_host *host, js_ctx *ctx, const js_params *p,
 		       *spacing = host->param(p, "spacing"),
 		       *anchor = host->param(p, "anchor"),
 		       *corner = host->param(p, "corner"),
-		       *minf = host->param(p, "min_fraction");
+		       *minf = host->param(p, "min_fraction"),
+		       *loss = host->param(p, "volume_loss");
 	if (!thr || !every || !start || !spacing || !anchor || !corner ||
-	    !minf)
+	    !minf || !loss)
 		return JS_ERR_PLUGIN; /* host->param said why */
 	double sp = spacing->set ? spacing->s : u->Lstep;
 	if (!(sp > 0.0) || sp > thr->s)
@@ -149,6 +158,7 @@ static int ak_create(const js_host *host, js_ctx *ctx, const js_params *p,
 	s->anchor = anchor->set ? anchor->s : 0.0;
 	s->corner_cos = cos(corner->d * (M_PI / 180.0));
 	s->min_frac = minf->d;
+	s->lose_volume = loss->str[0] == 'o';
 	s->next_due = s->start;
 	s->t0 = u->t0;
 	*out = s;
@@ -158,6 +168,42 @@ static int ak_create(const js_host *host, js_ctx *ctx, const js_params *p,
 static void ak_destroy(void *self)
 {
 	free(self);
+}
+
+/* The original's volume bookkeeping (spec section 8.2), reproduced on
+ * request only: it rescales the new elements together with the first kept
+ * one to the volume of the replaced ones alone, then assigns the kept
+ * volumes from one bead further on (two while nothing is frozen), so the
+ * volume of the last one or two nozzle-side beads is lost at every remesh;
+ * masses and charges follow the volumes at the jet's densities. Rows
+ * a..r0-1 are the new elements, r0 the first kept one, nn the new bead
+ * count. */
+static void lose_volume_as_original(js_jet *jet, size_t a, size_t r0,
+				    size_t nn, double Vreplaced)
+{
+	const size_t shift = a > 0 ? 1 : 2;
+	if (r0 + shift >= nn)
+		return;
+	/* the densities, which the original applies to every bead */
+	const double rho = jet->m[a] / jet->vol[a],
+		     rhoq = jet->q[a] / jet->vol[a];
+	/* kept volumes move `shift` beads towards the nozzle; the last
+	 * `shift` fall off the end */
+	const double *vol = jet->vol;
+	double group = 0.0;
+	for (size_t r = a; r < r0 + shift; r++)
+		group += vol[r];
+	for (size_t r = nn - 1; r >= r0 + shift; r--)
+		jet->vol[r] = jet->vol[r - shift];
+	/* the new elements and the first `shift` kept ones share the volume
+	 * of the replaced elements alone */
+	const double f = Vreplaced / group;
+	for (size_t r = a; r < r0 + shift; r++)
+		jet->vol[r] *= f;
+	for (size_t r = a; r < nn; r++) {
+		jet->m[r] = rho * jet->vol[r];
+		jet->q[r] = rhoq * jet->vol[r];
+	}
 }
 
 /* ---- small numerics ------------------------------------------------------ */
@@ -691,11 +737,13 @@ static int ak_remesh(ak_self *s, js_jet *jet, int *changed)
 			goto abandon;
 	}
 	/* totals of the replaced elements a..b-1 */
+	double Vold_all;
 	{
 		const size_t ro = ROW(a), nr = b - a; /* rows a..b-1 */
 		double Vold = sum_c(jet->vol + ro, nr),
 		       Mold = sum_c(jet->m + ro, nr),
 		       Qold = sum_c(jet->q + ro, nr);
+		Vold_all = Vold;
 		conserve(w.evol, w.elen, E, Vold);
 		for (size_t j = 0; j < E; j++) {
 			w.em[j] *= w.evol[j];
@@ -766,6 +814,8 @@ static int ak_remesh(ak_self *s, js_jet *jet, int *changed)
 		memcpy(jet->vol + r0, save + (size_t)(ncomp + 2) * tail,
 		       tail * sizeof *save);
 		memcpy(jet->frozen + r0, sfr, tail);
+		if (s->lose_volume)
+			lose_volume_as_original(jet, a, r0, nn, Vold_all);
 		free(save);
 		free(sfr);
 		if (blocked)
