@@ -222,6 +222,22 @@ static double h_obs_value(js_ctx *ctx, js_obs_key k)
 	return js_obs_value(ctx->run, k.id);
 }
 
+static int h_obs_wanted(js_ctx *ctx, const char *key)
+{
+	int id = js_obs_lookup(key);
+	return id >= 0 && ((ctx->run->obs.want >> id) & 1u);
+}
+
+static int h_gather_rows(js_ctx *ctx, double *a, size_t n)
+{
+	js_comm *c = &ctx->run->comm;
+	if (c->size < 2)
+		return JS_OK;
+	return js_comm_gather_rows(c, &a, 1, n) == 0
+		       ? JS_OK
+		       : h_error(ctx, JS_ERR, "gathering rows failed");
+}
+
 static const char *h_obs_label(js_ctx *ctx, js_obs_key k)
 {
 	return (k.id >= 0 && k.id < JS_OBS_COUNT) ? js_obs_table[k.id].label
@@ -262,4 +278,6 @@ const js_host js_host_table = {
 	.obs_find = h_obs_find,
 	.obs_value = h_obs_value,
 	.obs_label = h_obs_label,
+	.obs_wanted = h_obs_wanted,
+	.gather_rows = h_gather_rows,
 };

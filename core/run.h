@@ -49,6 +49,7 @@ struct js_system {
 	unsigned char *role;
 	size_t work_cap;
 	double *scratch; /* a stage copy for constraints, size cap */
+	unsigned long long chain; /* js_eval.chain: resizes so far */
 };
 
 struct js_run {

@@ -76,6 +76,8 @@ int js_system_resize(js_system *s)
 		s->work_cap = cap;
 	}
 	s->size = nc * n;
+	/* every call follows a change of the chain (or its creation) */
+	s->chain++;
 	/* Roles change only at events, so they are set here, not per stage. */
 	for (size_t i = 0; i < n; i++) {
 		unsigned char role = JS_ROLE_FREE;
@@ -115,6 +117,8 @@ static void make_eval(js_system *s, double t, const double *y, js_eval *ev,
 	ev->u = &r->units;
 	ev->blocked = j->blocked;
 	ev->qc = s->qc;
+	ev->nstep = j->nstep;
+	ev->chain = s->chain;
 	js_geom_in gin = {j->dim,	  j->n,		 j->blocked,
 			  j->vol,	  r->units.a0s, r->air_vx,
 			  r->needs};

@@ -146,6 +146,16 @@ typedef struct js_eval {
 	const js_geometry *g;
 	const js_units *u;
 	size_t blocked;            /* index of the blocked bead or JS_NONE */
+	/* ABI 1.1: where the evaluation sits, for forces that keep state
+	 * between evaluations (coulomb_mts). nstep is the number of steps
+	 * completed when the step being taken began (the same for all its
+	 * stages, rejected trials and event-location retries included); chain
+	 * changes whenever the chain did outside the integrator (insertion,
+	 * release, freezing, removal, remeshing, restart), so bead indices,
+	 * charges and roles are those of the previous evaluation while it
+	 * stays the same. Both equal on every rank. */
+	unsigned long long nstep;
+	unsigned long long chain;
 } js_eval;
 
 /* Forces add to d->vx.. (accelerations) and, for a rheology, d->st (stress
@@ -168,6 +178,14 @@ typedef struct js_force_ops {
 	 * [lo, hi) of d->st only. */
 	int (*after_accel)(void *self, const js_eval *ev, js_state_view *d,
 			   size_t lo, size_t hi);
+	/* ABI 1.1, optional (the core reads these two only from plugins
+	 * built for minor >= 1, whose ops table has them). observe: the value
+	 * of a print key this force computes (nms, erms), in the key's unit;
+	 * returns 1 and sets *value if it provides `key`, 0 otherwise. It must
+	 * give the same value on every rank. interval_end: a print interval
+	 * ended (every output has written), interval sums restart. */
+	int (*observe)(void *self, const char *key, double *value);
+	void (*interval_end)(void *self);
 } js_force_ops;
 
 /* ---- integrators --------------------------------------------------------- */
@@ -339,6 +357,15 @@ struct js_host {
 	int (*obs_find)(js_ctx *ctx, const char *key, js_obs_key *k);
 	double (*obs_value)(js_ctx *ctx, js_obs_key k);
 	const char *(*obs_label)(js_ctx *ctx, js_obs_key k);
+	/* ABI 1.1: 1 if some output prints `key` (so a force computes a
+	 * costly observable only when asked). Complete once the run is set
+	 * up, i.e. from the first evaluation on; not during create(). */
+	int (*obs_wanted)(js_ctx *ctx, const char *key);
+	/* ABI 1.1: gathers rows [lo, hi) of a (n values) from every rank so
+	 * that all ranks hold all rows, as the core does with accelerations.
+	 * Collective: call it from accel only, at the same evaluation on
+	 * every rank (a decision made on replicated data). */
+	int (*gather_rows)(js_ctx *ctx, double *a, size_t n);
 };
 
 /* Every module exports this. */
