@@ -1102,6 +1102,14 @@ static int check_input(reader *r)
 				   "%s:%d: 'kvfluid yes' and 'hbfluid yes' "
 				   "(line %d) exclude each other; keep one",
 				   r->file, r->v[S_KV].line, r->v[S_HB].line);
+	/* the original's check: the build step and the next step's first
+	 * stage are exact, so fewer than 3 steps leave no model step */
+	if (on(r, S_MULTISTEP) && r->v[S_MULTISTEP_EVERY].i <= 2)
+		return js_diag_set(r->d, JS_ERR_CONFIG,
+				   "%s:%d: 'multiple step every' must be "
+				   "greater than 2; found %ld",
+				   r->file, r->v[S_MULTISTEP_EVERY].line,
+				   r->v[S_MULTISTEP_EVERY].i);
 	if (on(r, S_KV) && sys == 4)
 		return js_diag_set(r->d, JS_ERR_CONFIG,
 				   "%s:%d: 'kvfluid yes' works with system 1 "
@@ -1216,18 +1224,18 @@ static void emit(reader *r, emitter *e)
 	put_slot(e, "field", "frequency", S_POTENTIAL_FREQ);
 	put_slot(e, "field", "rise_time", S_POTENTIAL_TIME);
 
-	put(e, "force.coulomb", "plugin", "coulomb_direct",
-	    line_of(r, S_CUTOFF, S_DENSITY_CHARGE));
+	/* multiple step yes: version 1.21's multiple-time-step Coulomb
+	 * (spec 6.6), with its bugs fixed (see plugins/forces/coulomb_mts.c) */
+	int mts = on(r, S_MULTISTEP);
+	put(e, "force.coulomb", "plugin", mts ? "coulomb_mts" : "coulomb_direct",
+	    mts ? r->v[S_MULTISTEP].line
+		: line_of(r, S_CUTOFF, S_DENSITY_CHARGE));
 	put_slot(e, "force.coulomb", "cutoff", S_CUTOFF);
-	/* The multiple-time-step split is an approximation of the direct
-	 * sum; until coulomb_direct offers it the exact sum runs instead. */
-	if (on(r, S_MULTISTEP))
-		warnf(r, r->v[S_MULTISTEP].line,
-		      "'multiple step' (version 1.21's multiple-time-step "
-		      "Coulomb) is not implemented yet; the direct sum is "
-		      "evaluated at every stage instead ('multiple step every', "
-		      "'primary cutoff' and 'maximum displacement' are "
-		      "ignored)");
+	if (mts) {
+		put_slot(e, "force.coulomb", "every", S_MULTISTEP_EVERY);
+		put_slot(e, "force.coulomb", "primary_cutoff", S_PRIMARY_CUTOFF);
+		put_slot(e, "force.coulomb", "max_displacement", S_MAX_DISPL);
+	}
 
 	put(e, "force.viscoelastic", "plugin", "viscoelastic",
 	    r->v[S_VISCOSITY].line);
