@@ -308,13 +308,13 @@ static void test_example5(void)
 	ABSENT(&r, "remesh", "start");
 	VALUE(&r, "output.pdb", "every", "1e-3");
 	VALUE(&r, "output.pdb", "rescale", "1e1");
-	/* multiple step is not implemented yet: a warning, no keys */
-	ABSENT(&r, "force.coulomb", "multistep");
-	ABSENT(&r, "force.coulomb", "multistep_every");
-	ABSENT(&r, "force.coulomb", "primary_cutoff");
-	ABSENT(&r, "force.coulomb", "max_displacement");
-	WARNING(&r, "'multiple step' (version 1.21's multiple-time-step "
-		    "Coulomb) is not implemented yet");
+	/* multiple step: the multiple-time-step plugin, no warning */
+	VALUE(&r, "force.coulomb", "plugin", "coulomb_mts");
+	VALUE(&r, "force.coulomb", "every", "100");
+	VALUE(&r, "force.coulomb", "primary_cutoff", "1");
+	VALUE(&r, "force.coulomb", "max_displacement", "1e-1");
+	check(strstr(r.warn, "multiple") == NULL, __LINE__,
+	      "a warning about multiple step: %s", r.warn);
 	VALUE(&r, "output.log", "keys", "t x vn vc yz n nref angl");
 	release(&r);
 }
@@ -328,8 +328,10 @@ static void test_example6(void)
 	LINE(&r, "force.viscoelastic", "rheology", 44);
 	VALUE(&r, "jet", "elastic_modulus", "1e-2");
 	VALUE(&r, "jet", "density_charge", "88000.0");
-	ABSENT(&r, "force.coulomb", "max_displacement"); /* "displ" */
-	WARNING(&r, "'multiple step'");
+	/* "maximum displ" is the short form of "maximum displacement" */
+	VALUE(&r, "force.coulomb", "plugin", "coulomb_mts");
+	VALUE(&r, "force.coulomb", "max_displacement", "1e-1");
+	VALUE(&r, "force.coulomb", "primary_cutoff", "1");
 	VALUE(&r, "output.pdb", "every", "1e-3");
 	SECTION(&r, "remesh", 0);
 	SECTION(&r, "output.xyz", 0);
