@@ -44,6 +44,9 @@
  * 5. The schedule counts from the last build, not nstep mod every, so a
  *    forced rebuild does not leave a short cycle behind it.
  *
+ * The state is not checkpointed: a restarted run rebuilds at its first
+ * evaluation, so it is close to, not bitwise, the uninterrupted run.
+ *
  * MPI contract (as coulomb_direct): rows [lo, hi) only, each row summed in
  * one fixed order (ascending j, inner and outer apart) from replicated data,
  * so a row's bits do not depend on lo and hi and a run is the same on any
