@@ -36,6 +36,7 @@
 
 static const char *bindir;
 static js_units units;
+static int downstream; /* make_mts: pair_mass = downstream */
 
 /* coulomb_mts with the cutoffs in internal lengths (maxd < 0: none) */
 static int make_mts(ch_force *f, int dim, double pcut, long every, double maxd,
@@ -63,6 +64,8 @@ static int make_mts(ch_force *f, int dim, double pcut, long every, double maxd,
 	}
 	if (soften)
 		ch_set(f, "softening", "radius");
+	if (downstream)
+		ch_set(f, "pair_mass", "downstream");
 	int rc = ch_create(f);
 	CHECK(rc == JS_OK, "coulomb_mts create rc %d", rc);
 	return rc == JS_OK ? 0 : -1;
@@ -176,17 +179,22 @@ static void test_exact_limits(void)
 	for (int dim = 1; dim <= 3; dim += 2)
 		for (int soft = 0; soft < 2; soft++)
 			for (int wi = 0; wi < 2; wi++)
-				for (int mode = 0; mode < 2; mode++) {
+				for (int mode = 0; mode < 4; mode++) {
 					long w = wi ? 9 : -1;
 					ch_jet j;
 					if (jet_for(&j, dim, 120, w, soft))
 						continue;
+					/* modes 2, 3: as 0, 1 with
+					 * pair_mass = downstream (unequal
+					 * masses) */
+					downstream = mode >= 2;
+					j.in.downstream_mass = downstream;
 					ch_force f;
 					/* mode 0: every pair inner; mode 1:
 					 * a small inner shell but every
 					 * evaluation rebuilds */
 					int rc =
-					    mode == 0
+					    mode % 2 == 0
 						? make_mts(&f, dim, 1e6, 3,
 							   -1.0, w, soft)
 						: make_mts(&f, dim, 1.2, 50,
@@ -206,6 +214,7 @@ static void test_exact_limits(void)
 					ch_free(&f);
 					ch_jet_free(&j);
 				}
+	downstream = 0;
 	printf("trivial split vs the direct sum: worst %.3g of the terms' "
 	       "size\n",
 	       worst);

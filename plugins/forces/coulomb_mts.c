@@ -83,6 +83,8 @@ typedef struct mts {
 	double Q, q0, L0;
 	long window; /* index half-width, or -1 for all pairs */
 	int soften;
+	int dmass; /* pair_mass = downstream */
+	double *qm; /* qc / m of every bead, with dmass */
 	double rcut2; /* primary cutoff squared (internal length) */
 	long every;
 	double disp2;  /* (max_displacement / 2)^2, or -1: no test */
@@ -132,6 +134,10 @@ static const js_param_decl params[] = {
     {"softening", JS_PT_CHOICE, "none", JS_DIM_NONE, 0, 0, 0, "none|radius",
      "none: 1/R^2 (manual, version 1.20); radius: 1/(R+a)^2 with the "
      "nozzle-side bead's radius (version 1.21)"},
+    {"pair_mass", JS_PT_CHOICE, "own", JS_DIM_NONE, 0, 0, 0, "own|downstream",
+     "own: each bead's Coulomb force divided by its own mass (the manual); "
+     "downstream: version 1.21 divides both forces of a pair by the mass of "
+     "its collector-side bead (as coulomb_direct)"},
 };
 
 static int create(const js_host *host, js_ctx *ctx, const js_params *p,
@@ -156,6 +162,7 @@ static int create(const js_host *host, js_ctx *ctx, const js_params *p,
 	double w = cut->set ? ceil(cut->d / u->lstep) : -1.0;
 	c->window = w >= 0.0 && w < 1e15 ? (long)w : -1;
 	c->soften = host->param(p, "softening")->str[0] == 'r';
+	c->dmass = host->param(p, "pair_mass")->str[0] == 'd';
 	double pc = host->param(p, "primary_cutoff")->s;
 	c->rcut2 = pc * pc;
 	c->every = host->param(p, "every")->i;
@@ -184,6 +191,7 @@ static void destroy(void *self)
 	free(c->wz);
 	free(c->w2);
 	free(c->err);
+	free(c->qm);
 	free(c);
 }
 
@@ -204,7 +212,8 @@ static int reserve(mts *c, size_t n, size_t r)
 		if (grow(&c->bx, cap) || grow(&c->by, cap) ||
 		    grow(&c->bz, cap) || grow(&c->wx, cap) ||
 		    grow(&c->wy, cap) || grow(&c->wz, cap) ||
-		    grow(&c->w2, cap) || grow(&c->err, cap))
+		    grow(&c->w2, cap) || grow(&c->err, cap) ||
+		    grow(&c->qm, cap))
 			return -1;
 		c->bcap = c->wcap = cap;
 	}
@@ -243,6 +252,10 @@ static void row_terms(mts *c, const js_eval *ev, size_t i, size_t ja, size_t jb)
 	const double *rad = ev->g->radius;
 	const double xi = x[i], yi = dim3 ? y[i] : 0.0, zi = dim3 ? z[i] : 0.0;
 	const double g3 = dim3 ? 1.0 : 0.0;
+	/* pair_mass = downstream: the term of j < i is divided by m_j, not
+	 * by the m_i the row is scaled with (exactly qc_j without it) */
+	const double *qs = c->dmass ? c->qm : qc;
+	const double sm = c->dmass ? ev->m[i] : 1.0;
 	double *restrict wx = c->wx, *restrict wy = c->wy;
 	double *restrict wz = c->wz, *restrict w2 = c->w2;
 	if (c->soften) {
@@ -254,7 +267,8 @@ static void row_terms(mts *c, const js_eval *ev, size_t i, size_t ja, size_t jb)
 			double r = sqrt(r2);
 			/* the pair's a: the nozzle-side (higher-index) bead */
 			double s = r + (j > i ? rad[j] : ai);
-			double f = qc[j] / (s * s * r);
+			double q = j < i ? qs[j] * sm : qc[j];
+			double f = q / (s * s * r);
 			wx[j] = f * dx;
 			wy[j] = f * dy;
 			wz[j] = f * dz;
@@ -265,7 +279,8 @@ static void row_terms(mts *c, const js_eval *ev, size_t i, size_t ja, size_t jb)
 			double dx = xi - x[j];
 			double dy = g3 * (yi - y[j]), dz = g3 * (zi - z[j]);
 			double r2 = dx * dx + dy * dy + dz * dz + R2_FLOOR;
-			double f = qc[j] / (r2 * sqrt(r2));
+			double q = j < i ? qs[j] * sm : qc[j];
+			double f = q / (r2 * sqrt(r2));
 			wx[j] = f * dx;
 			wy[j] = f * dy;
 			wz[j] = f * dz;
@@ -308,9 +323,12 @@ static void row_inner(const mts *c, const js_eval *ev, size_t i, double in[3])
 	const double *x = ev->s.x, *qc = ev->qc;
 	const int dim3 = ev->dim != 1;
 	const double *rad = ev->g->radius;
+	const double *qs = c->dmass ? c->qm : qc;
+	const double sm = c->dmass ? ev->m[i] : 1.0;
 	double ix = 0.0, iy = 0.0, iz = 0.0;
 	for (size_t k = c->ptr[i - c->lo]; k < c->ptr[i - c->lo + 1]; k++) {
 		size_t j = c->nb[k];
+		double q = j < i ? qs[j] * sm : qc[j];
 		double dx = x[i] - x[j];
 		double dy = dim3 ? ev->s.y[i] - ev->s.y[j] : 0.0;
 		double dz = dim3 ? ev->s.z[i] - ev->s.z[j] : 0.0;
@@ -319,9 +337,9 @@ static void row_inner(const mts *c, const js_eval *ev, size_t i, double in[3])
 		if (c->soften) {
 			double r = sqrt(r2);
 			double s = r + (j > i ? rad[j] : rad[i]);
-			f = qc[j] / (s * s * r);
+			f = q / (s * s * r);
 		} else {
-			f = qc[j] / (r2 * sqrt(r2));
+			f = q / (r2 * sqrt(r2));
 		}
 		ix += f * dx;
 		iy += f * dy;
@@ -467,6 +485,9 @@ static int accel(void *self, const js_eval *ev, js_state_view *d, size_t lo,
 		lo = hi;
 	if (reserve(c, n, hi - lo) != 0)
 		return c->host->error(c->ctx, JS_ERR_NOMEM, "out of memory");
+	if (c->dmass)
+		for (size_t j = 0; j < n; j++)
+			c->qm[j] = ev->qc[j] / ev->m[j];
 	if (c->want_erms < 0)
 		c->want_erms =
 		    c->host->obs_wanted && c->host->obs_wanted(c->ctx, "erms");
