@@ -562,6 +562,68 @@ static void test_straight(void)
 	rm_free(&r);
 }
 
+/* volume_loss = original: one remesh loses the volume (and the mass and
+ * charge) of one kept bead when beads are frozen, of two when none is, as
+ * the original's index shift does (spec section 8.2); none loses nothing */
+static void test_volume_loss(void)
+{
+	const double V0s = case5_units().V0s;
+	for (int frozen = 0; frozen < 2; frozen++)
+		for (int lose = 0; lose < 2; lose++) {
+			const size_t N = 16, NL = 9; /* rows 0..NL-1 long */
+			remesher r;
+			rm_init(&r, 3);
+			param_set(&r.par, "threshold", 2.0 * LSTEP_CM);
+			for (size_t i = 0; i < r.par.n; i++)
+				if (strcmp(r.par.decl[i].key, "volume_loss") == 0)
+					r.par.v[i].str = lose ? "original" : "none";
+			CHECK(rm_create(&r) == JS_OK, "create");
+			js_jet j;
+			jet_new(&j, 3, N);
+			js_state_view v = js_jet_view(&j);
+			/* from the nozzle (x = 0) out: short elements of
+			 * one bead's volume, then long ones of 3.3 */
+			double x = 0.0;
+			for (size_t k = 0; k < N; k++) {
+				size_t i = N - 1 - k;
+				v.x[i] = x;
+				x += i <= NL ? 3.3 * LS : 0.5 * LS;
+				if (i < NL) {
+					j.vol[i] = 3.3 * V0s;
+					j.m[i] = j.q[i] = 3.3;
+				}
+			}
+			if (frozen)
+				j.frozen[0] = 1;
+			double t0[3], t1[3];
+			totals(&j, t0);
+			CHECK(step(&r, &j) == 1, "volume loss: no remesh");
+			totals(&j, t1);
+			double lost = lose ? (frozen ? 1.0 : 2.0) : 0.0;
+			for (int k = 0; k < 3; k++) {
+				/* volume in V0s; mass and charge in beads */
+				double unit = k == 2 ? V0s : 1.0;
+				double d = (t0[k] - t1[k]) / unit;
+				CHECK(fabs(d - lost) <= 1e-12 * t0[k] / unit,
+				      "volume_loss %s, frozen %d: total %d lost "
+				      "%.15g beads, want %g",
+				      lose ? "original" : "none", frozen, k, d,
+				      lost);
+			}
+			double rho = 0.0;
+			for (size_t i = 0; i < j.n; i++)
+				rho = fmax(rho, fabs(j.m[i] / j.vol[i] * V0s - 1.0));
+			CHECK(rho <= 1e-12, "volume loss: density off by %g",
+			      rho);
+			printf("volume_loss = %s, %s frozen bead: %zu -> %zu "
+			       "beads, %.15g bead volumes lost\n",
+			       lose ? "original" : "none", frozen ? "a" : "no",
+			       N, j.n, (t0[2] - t1[2]) / V0s);
+			js_jet_free(&j);
+			rm_free(&r);
+		}
+}
+
 /* ---- conservation over 1000 remeshes of a moving jet --------------------- */
 
 /* Deterministic uniform numbers in [0, 1). */
@@ -1164,6 +1226,7 @@ int main(int argc, char **argv)
 		test_curves();
 		test_straight();
 		test_conservation();
+		test_volume_loss();
 		test_kinks();
 		test_1d();
 		test_params();
