@@ -149,8 +149,9 @@ struct js_ctx {
 	js_units u;
 	int dim;
 	int nerrors;
-	int quiet;     /* do not print plugin errors (expected ones) */
-	char msg[512]; /* the last error */
+	int quiet;	/* do not print plugin errors (expected ones) */
+	char msg[512];	/* the last error */
+	char info[512]; /* the last info line (not printed) */
 };
 
 #define CH_MAX_PARAMS 16
@@ -194,6 +195,17 @@ static void ch_msg(js_ctx *ctx, const char *fmt, ...)
 	va_end(ap);
 }
 
+/* info lines (a plugin's choices) are kept for the caller to check */
+static void ch_info(js_ctx *ctx, const char *fmt, ...)
+    __attribute__((format(printf, 2, 3)));
+static void ch_info(js_ctx *ctx, const char *fmt, ...)
+{
+	va_list ap;
+	va_start(ap, fmt);
+	vsnprintf(ctx->info, sizeof ctx->info, fmt, ap);
+	va_end(ap);
+}
+
 static const js_value *ch_param(const js_params *p, const char *key)
 {
 	for (size_t i = 0; i < p->n; i++)
@@ -228,7 +240,7 @@ static const js_host ch_host = {
     .register_plugin = ch_register,
     .error = ch_error,
     .warn = ch_msg,
-    .info = ch_msg,
+    .info = ch_info,
     .param = ch_param,
     .units = ch_units,
     .dim = ch_dim,

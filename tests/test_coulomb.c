@@ -9,7 +9,11 @@
  * with the cutoff window and with softening; two beads against the closed
  * form; Newton's third law; rows computed in pieces are bitwise those
  * computed at once (the MPI split) and no row outside [lo, hi) is written;
- * coincident beads stay finite and exert nothing. coulomb_tree: RMS
+ * coincident beads stay finite and exert nothing. These run once for each
+ * instruction-set variant of coulomb_direct this CPU supports (forced with
+ * JETSPIN_SIMD), and every variant gives bitwise the results of the
+ * portable one; JETSPIN_SIMD=auto takes the fastest, and names it in its
+ * info line. coulomb_tree: RMS
  * relative error below the requested tolerance on a straight jet, a helix
  * and a whipping jet, frozen beads exert nothing, the row split, the
  * exact small-jet path, and the refused set-ups (1-D, softening).
@@ -28,6 +32,9 @@
 #include "check.h"
 
 static const char *bindir;
+
+/* the coulomb_direct variant under test: JETSPIN_SIMD, as create reads it */
+static const char *variant = "auto";
 
 static js_units units;
 
@@ -49,8 +56,12 @@ static int make_direct(ch_force *f, int dim, long w, int soften)
 	}
 	if (soften)
 		ch_set(f, "softening", "radius");
+	setenv("JETSPIN_SIMD", variant, 1);
 	int rc = ch_create(f);
-	CHECK(rc == JS_OK, "coulomb_direct create rc %d", rc);
+	CHECK(rc == JS_OK, "coulomb_direct (%s) create rc %d", variant, rc);
+	CHECK(rc != JS_OK || strcmp(variant, "auto") == 0 ||
+		  strstr(f->ctx.info, variant),
+	      "coulomb_direct forced to %s says '%s'", variant, f->ctx.info);
 	return rc == JS_OK ? 0 : -1;
 }
 
@@ -439,6 +450,119 @@ static void test_coincident(void)
 			}
 }
 
+/* ---- the instruction-set variants of coulomb_direct ---------------------- */
+
+/* the variants, fastest first, as coulomb_direct orders them, and whether
+ * this CPU runs them (asked here independently of the plugin) */
+static const char *const variants[] = {"avx512", "avx2", "sse2"};
+
+static int cpu_has(const char *v)
+{
+#if defined(__x86_64__) && defined(__GNUC__)
+	__builtin_cpu_init();
+	if (strcmp(v, "avx512") == 0)
+		return __builtin_cpu_supports("avx512f");
+	if (strcmp(v, "avx2") == 0)
+		return __builtin_cpu_supports("avx2");
+	return strcmp(v, "sse2") == 0;
+#else
+	return strcmp(v, "sse2") == 0;
+#endif
+}
+
+/* rows [0, n) of a random chain with the current variant */
+static accs direct_result(int dim, size_t n, long w, int soft)
+{
+	accs r = {NULL, NULL, NULL};
+	ch_jet j;
+	if (ch_jet_init(&j, dim, n) != 0)
+		return r;
+	ch_jet_random(&j, units.Lstep, 11 + n + (size_t)w);
+	for (size_t i = 2; i < n; i += 9)
+		j.qc[i] = 0.0;
+	ch_jet_eval(&j, &units, w, soft);
+	ch_force f;
+	if (make_direct(&f, dim, w, soft) == 0) {
+		ch_accel(&f, &j, 0, n);
+		r = result(&j);
+		ch_free(&f);
+	}
+	ch_jet_free(&j);
+	return r;
+}
+
+static int same_accs(const accs *a, const accs *b, int dim, size_t n)
+{
+	if (!a->x || !b->x)
+		return 0;
+	int same = memcmp(a->x, b->x, n * sizeof(double)) == 0;
+	if (dim == 3)
+		same &= memcmp(a->y, b->y, n * sizeof(double)) == 0 &&
+			memcmp(a->z, b->z, n * sizeof(double)) == 0;
+	return same;
+}
+
+/* every supported variant gives bitwise the portable variant's rows;
+ * auto takes the fastest supported one; the others are refused */
+static void test_variants(void)
+{
+	static const size_t sizes[] = {5, 100, 1001};
+	static const long windows[] = {-1, 7};
+	for (int dim = 1; dim <= 3; dim += 2)
+		for (size_t si = 0; si < 3; si++)
+			for (size_t wi = 0; wi < 2; wi++)
+				for (int soft = 0; soft < 2; soft++) {
+					size_t n = sizes[si];
+					variant = "sse2";
+					accs ref = direct_result(
+					    dim, n, windows[wi], soft);
+					for (size_t v = 0; v < 2; v++) {
+						if (!cpu_has(variants[v]))
+							continue;
+						variant = variants[v];
+						accs got = direct_result(
+						    dim, n, windows[wi], soft);
+						CHECK(
+						    same_accs(&got, &ref, dim,
+							      n),
+						    "%s %dD n %zu window %ld "
+						    "soft %d: not the bits of "
+						    "sse2",
+						    variant, dim, n,
+						    windows[wi], soft);
+						accs_free(&got);
+					}
+					accs_free(&ref);
+				}
+	const char *fastest = NULL;
+	for (size_t v = 0; v < 3 && !fastest; v++)
+		if (cpu_has(variants[v]))
+			fastest = variants[v];
+	ch_force f;
+	variant = "auto";
+	if (make_direct(&f, 3, -1, 0) == 0) {
+		CHECK(fastest && strstr(f.ctx.info, fastest),
+		      "auto took '%s', expected %s", f.ctx.info,
+		      fastest ? fastest : "?");
+		printf("coulomb_direct auto: %s\n", f.ctx.info);
+		ch_free(&f);
+	}
+	for (size_t v = 0; v < 4; v++) {
+		const char *name = v < 3 ? variants[v] : "avx9";
+		if (v < 3 && cpu_has(name))
+			continue;
+		if (ch_load(&f, bindir, "coulomb_direct", units, 3) != 0)
+			continue;
+		setenv("JETSPIN_SIMD", name, 1);
+		f.ctx.quiet = 1;
+		int rc = ch_create(&f);
+		CHECK(rc == JS_ERR_CONFIG && strstr(f.ctx.msg, name),
+		      "JETSPIN_SIMD=%s: rc %d (%s)", name, rc, f.ctx.msg);
+		ch_free(&f);
+	}
+	setenv("JETSPIN_SIMD", "auto", 1);
+}
+
 /* ---- coulomb_tree
  * ------------------------------------------------------------ */
 
@@ -644,12 +768,27 @@ int main(int argc, char **argv)
 		return 2;
 	}
 	units = ch_case3_units();
-	test_two_beads();
-	test_direct_oracle();
-	test_direct_jets();
-	test_newton();
-	test_direct_rows();
-	test_coincident();
+	/* JETSPIN_SIMD in the environment chooses the variant to test;
+	 * otherwise every variant this CPU runs */
+	static char only[32];
+	const char *env = getenv("JETSPIN_SIMD");
+	snprintf(only, sizeof only, "%s", env ? env : "");
+	for (size_t v = 0; v < 3; v++) {
+		if (only[0] && strcmp(only, "auto") != 0
+			? strcmp(only, variants[v]) != 0
+			: !cpu_has(variants[v]))
+			continue;
+		variant = variants[v];
+		printf("-- coulomb_direct, variant %s\n", variant);
+		test_two_beads();
+		test_direct_oracle();
+		test_direct_jets();
+		test_newton();
+		test_direct_rows();
+		test_coincident();
+	}
+	variant = "auto";
+	test_variants();
 	test_tree_refused();
 	test_tree_small();
 	test_tree_accuracy();

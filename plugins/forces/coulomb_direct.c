@@ -14,9 +14,9 @@
  *
  * The order of every row's sum is fixed whatever rows [lo, hi) this rank
  * owns, so any number of MPI ranks gives bitwise the same result. Row i
- * keeps W partial sums ("lanes", W the SIMD width of the build): lane l
- * adds, in ascending j, the terms of the beads j = l (mod W) of its window;
- * at the end the lanes are added in lane order. Any computation that feeds
+ * keeps W = 8 partial sums ("lanes"): lane l adds, in ascending j, the
+ * terms of the beads j = l (mod W) of its window; at the end the lanes are
+ * added in lane order. Any computation that feeds
  * each lane its terms in that order gives the same bits, and that freedom is
  * used to halve the work: the factor f = 1/R^3 of a pair is symmetric, and
  * the term of j in row i and of i in row j are qc_j f (r_i - r_j) and
@@ -37,10 +37,13 @@
  * Coincident beads are kept finite without a branch by adding 1e-100 to R^2
  * (exact no-op for R > 1e-42): their term is f * 0 = 0.
  *
- * sqrt and division are the cost; the SIMD lanes use the packed
- * instructions (SSE2 in the x86-64 baseline, AVX, AVX-512 with
- * -march=native) through intrinsics, because the compiler will not
- * vectorise libm's sqrt while -fmath-errno is in force.
+ * sqrt and division are the cost. The kernel (coulomb_direct_kernel.h) is
+ * compiled for SSE2 (the x86-64 baseline), AVX2 and AVX-512, and create
+ * picks the fastest the CPU supports, so the portable build runs at the
+ * machine's speed; JETSPIN_SIMD=sse2|avx2|avx512 forces one (the tests run
+ * each). Every variant keeps eight lanes, so they all give the same bits;
+ * the run log names the variant. sqrt goes through intrinsics because the
+ * compiler will not vectorise libm's sqrt while -fmath-errno is in force.
  */
 #include <math.h>
 #include <stdint.h>
@@ -49,23 +52,11 @@
 
 #include <jetspin/jetspin.h>
 
+#define JS_SIMD_EIGHT
 #include "simd.h"
 
-static inline __attribute__((always_inline)) void vstore(double *p, vd v)
-{
-	memcpy(p, &v, sizeof v);
-}
-
-static inline __attribute__((always_inline)) vd vsplat(double x)
-{
-	return (vd){0} + x;
-}
-
-/* m ? a : b, lane by lane (m all ones or all zeros) */
-static inline __attribute__((always_inline)) vd vsel(vl m, vd a, vd b)
-{
-	return (vd)(((vl)a & m) | ((vl)b & ~m));
-}
+/* eight lanes in every variant (simd.h): the same order, the same bits */
+#define W 8
 
 typedef struct coulomb {
 	double Q;
@@ -76,6 +67,10 @@ typedef struct coulomb {
 	size_t cap;
 	double *x, *y, *z, *qc, *rad;
 	double *lx, *ly, *lz;
+	/* the sweep of the instruction set chosen at create */
+	void (*sweep)(const struct coulomb *c, const js_eval *ev,
+		      js_state_view *d, size_t lo, size_t hi, int dim3,
+		      int soften);
 } coulomb;
 
 static const js_param_decl params[] = {
@@ -88,23 +83,6 @@ static const js_param_decl params[] = {
      "none: 1/R^2 (manual, version 1.20); radius: 1/(R+a)^2 with the "
      "nozzle-side bead's radius (version 1.21)"},
 };
-
-static int create(const js_host *host, js_ctx *ctx, const js_params *p,
-		  void **self)
-{
-	coulomb *c = calloc(1, sizeof *c);
-	if (!c)
-		return host->error(ctx, JS_ERR_NOMEM, "out of memory");
-	const js_units *u = host->units(ctx);
-	c->Q = u->Q;
-	const js_value *cut = host->param(p, "cutoff");
-	/* a window wider than any jet can be is no window */
-	double w = cut->set ? ceil(cut->d / u->lstep) : -1.0;
-	c->window = w >= 0.0 && w < 1e15 ? (long)w : -1;
-	c->soften = host->param(p, "softening")->str[0] == 'r';
-	*self = c;
-	return JS_OK;
-}
 
 static void free_ws(coulomb *c)
 {
@@ -154,155 +132,122 @@ static int reserve(coulomb *c, size_t n)
  * (ROW), hand it to row j (HAND), or both. */
 enum { ROW = 1, HAND = 2 };
 
-/* Row i against the beads j in [ja, jb), all j > i. The lanes of row i
- * come in and go out in ax, ay, az; handed terms go to lane i % W of the
- * buffers. Constant flags specialise the inlined copies. */
-static inline __attribute__((always_inline)) void
-pass(const coulomb *c, size_t i, size_t ja, size_t jb, int dim3, int soften,
-     int what, vd *ax, vd *ay, vd *az)
+/* The kernel once per instruction set. The portable variant is the
+ * x86-64 baseline (SSE2), or plain C elsewhere. */
+#define KNAME(x) x##_sse2
+#define KW	 2
+#define KSQRT	 vsqrt_sse2
+#include "coulomb_direct_kernel.h"
+#undef KNAME
+#undef KW
+#undef KSQRT
+
+#if JS_SIMD_DISPATCH
+#pragma GCC push_options
+#pragma GCC target("avx2")
+#define KNAME(x) x##_avx2
+#define KW	 4
+#define KSQRT	 vsqrt_avx2
+#include "coulomb_direct_kernel.h"
+#undef KNAME
+#undef KW
+#undef KSQRT
+#pragma GCC pop_options
+
+#pragma GCC push_options
+#pragma GCC target("avx512f")
+#define KNAME(x) x##_avx512
+#define KW	 8
+#define KSQRT	 vsqrt_avx512
+#include "coulomb_direct_kernel.h"
+#undef KNAME
+#undef KW
+#undef KSQRT
+#pragma GCC pop_options
+#endif
+
+typedef void (*sweep_fn)(const coulomb *c, const js_eval *ev, js_state_view *d,
+			 size_t lo, size_t hi, int dim3, int soften);
+
+/* The variants, fastest first: create takes the first the CPU (and the
+ * operating system, which must save the wider registers) supports, or
+ * the one named by JETSPIN_SIMD. AVX-512 before AVX2: on this project's
+ * machines (AMD Zen 5) it is the faster (bench/fixed1000/results.txt). */
+static const struct variant {
+	const char *name;
+	sweep_fn sweep;
+} variants[] = {
+#if JS_SIMD_DISPATCH
+    {"avx512", sweep_rows_avx512},
+    {"avx2", sweep_rows_avx2},
+#endif
+    {"sse2", sweep_rows_sse2},
+};
+
+static int supported(const struct variant *v)
 {
-	if (ja >= jb)
-		return;
-	const double *x = c->x, *y = c->y, *z = c->z, *qc = c->qc;
-	const double *rad = c->rad;
-	double *hx = c->lx + (i % W) * c->cap;
-	double *hy = c->ly + (i % W) * c->cap;
-	double *hz = c->lz + (i % W) * c->cap;
-	const vd xi = vsplat(x[i]), qi = vsplat(qc[i]);
-	const vd yi = vsplat(dim3 ? y[i] : 0.0), zi = vsplat(dim3 ? z[i] : 0.0);
-	const vd floor2 = vsplat(R2_FLOOR), one = vsplat(1.0);
-	const vd nzero = vsplat(-0.0), pzero = vsplat(0.0);
-	vd sx = *ax, sy = *ay, sz = *az;
-
-	size_t b0 = ja / W * W;		  /* block of ja */
-	size_t jh = (ja + W - 1) / W * W; /* first whole block */
-	size_t jt = jb / W * W;		  /* end of the whole blocks */
-	vl lane;
-	for (int l = 0; l < W; l++)
-		lane[l] = l;
-	const vl none = (vl){0};
-
-	/* the pair kernel on block j; m selects the lanes that count */
-#define PAIR_BLOCK(j, MASKED, m)                                               \
-	do {                                                                   \
-		vd dx = xi - vload(x + (j));                                   \
-		vd d2 = dx * dx;                                               \
-		vd dy = pzero, dz = pzero;                                     \
-		if (dim3) {                                                    \
-			dy = yi - vload(y + (j));                              \
-			dz = zi - vload(z + (j));                              \
-			d2 = d2 + dy * dy + dz * dz;                           \
-		}                                                              \
-		d2 = d2 + floor2;                                              \
-		vd f;                                                          \
-		if (soften) {                                                  \
-			/* a of the pair = rad[max(i, j)] = rad[j] */          \
-			vd d = vsqrt(d2);                                      \
-			vd s = d + vload(rad + (j));                           \
-			f = one / (s * s * d);                                 \
-		} else {                                                       \
-			f = one / (d2 * vsqrt(d2));                            \
-		}                                                              \
-		if (what & ROW) {                                              \
-			vd w = vload(qc + (j)) * f;                            \
-			vd tx = w * dx, ty = w * dy, tz = w * dz;              \
-			if (MASKED) {                                          \
-				tx = vsel(m, tx, nzero);                       \
-				ty = vsel(m, ty, nzero);                       \
-				tz = vsel(m, tz, nzero);                       \
-			}                                                      \
-			sx += tx;                                              \
-			if (dim3) {                                            \
-				sy += ty;                                      \
-				sz += tz;                                      \
-			}                                                      \
-		}                                                              \
-		if (what & HAND) {                                             \
-			vd v = qi * f;                                         \
-			vd tx = v * dx, ty = v * dy, tz = v * dz;              \
-			if (MASKED) {                                          \
-				tx = vsel(m, tx, pzero);                       \
-				ty = vsel(m, ty, pzero);                       \
-				tz = vsel(m, tz, pzero);                       \
-			}                                                      \
-			vstore(hx + (j), vload(hx + (j)) - tx);                \
-			if (dim3) {                                            \
-				vstore(hy + (j), vload(hy + (j)) - ty);        \
-				vstore(hz + (j), vload(hz + (j)) - tz);        \
-			}                                                      \
-		}                                                              \
-	} while (0)
-
-	/* the blocks in ascending j: a masked head if ja is not aligned, the
-	 * whole blocks, a masked tail if jb is not; a range inside one block
-	 * is one masked block */
-#define EDGE_BLOCK(j)                                                          \
-	do {                                                                   \
-		vl jv_ = lane + (int64_t)(j);                                  \
-		vl m_ = (jv_ >= (int64_t)ja) & (jv_ < (int64_t)jb);            \
-		PAIR_BLOCK(j, 1, m_);                                          \
-	} while (0)
-	if (jh > jt) {
-		EDGE_BLOCK(b0);
-	} else {
-		if (b0 < ja)
-			EDGE_BLOCK(b0);
-		for (size_t j = jh; j < jt; j += W)
-			PAIR_BLOCK(j, 0, none);
-		if (jt < jb)
-			EDGE_BLOCK(jt);
-	}
-#undef EDGE_BLOCK
-#undef PAIR_BLOCK
-	*ax = sx;
-	*ay = sy;
-	*az = sz;
+#if JS_SIMD_DISPATCH
+	__builtin_cpu_init();
+	if (strcmp(v->name, "avx512") == 0)
+		return __builtin_cpu_supports("avx512f");
+	if (strcmp(v->name, "avx2") == 0)
+		return __builtin_cpu_supports("avx2");
+#endif
+	return 1;
 }
 
-static inline __attribute__((always_inline)) void
-sweep(const coulomb *c, const js_eval *ev, js_state_view *d, size_t lo,
-      size_t hi, int dim3, int soften)
+/* The variant to run: JETSPIN_SIMD = avx512, avx2 or sse2 forces one (the
+ * tests run each the CPU supports), unset or "auto" takes the fastest. */
+static int choose(const js_host *host, js_ctx *ctx, coulomb *c)
 {
-	const size_t n = ev->n;
-	const size_t cap = c->cap;
-	const size_t w = c->window >= 0 ? (size_t)c->window : n;
-	/* the end of the window of row i, exclusive */
-#define JEND(i) ((i) + 1 + (w < n - (i) ? w : n - (i)-1))
-	size_t hi_up = (hi + W - 1) / W * W;
-	vd zero = vsplat(0.0);
-
-	/* phase A: pairs (i, j) with i < lo <= j, handed to rows j */
-	for (size_t i = lo > w ? lo - w : 0; i < lo; i++) {
-		size_t jb = JEND(i) < hi ? JEND(i) : hi;
-		vd ax = zero, ay = zero, az = zero;
-		pass(c, i, lo, jb, dim3, soften, HAND, &ax, &ay, &az);
+	const char *want = getenv("JETSPIN_SIMD");
+	int any = !want || !want[0] || strcmp(want, "auto") == 0;
+	size_t nv = sizeof variants / sizeof variants[0];
+	for (size_t k = 0; k < nv; k++) {
+		const struct variant *v = &variants[k];
+		if (!any && strcmp(want, v->name) != 0)
+			continue;
+		if (!supported(v)) {
+			if (any)
+				continue;
+			return host->error(ctx, JS_ERR_CONFIG,
+					   "JETSPIN_SIMD=%s: this CPU does not "
+					   "support %s",
+					   want, v->name);
+		}
+		c->sweep = v->sweep;
+		host->info(ctx, "pair kernel: %s, 8 lanes%s", v->name,
+			   any ? "" : " (JETSPIN_SIMD)");
+		return JS_OK;
 	}
-	/* the rows, in ascending order */
-	for (size_t i = lo; i < hi; i++) {
-		vd ax, ay, az;
-		for (int l = 0; l < W; l++) {
-			ax[l] = c->lx[(size_t)l * cap + i];
-			ay[l] = dim3 ? c->ly[(size_t)l * cap + i] : 0.0;
-			az[l] = dim3 ? c->lz[(size_t)l * cap + i] : 0.0;
-		}
-		size_t je = JEND(i);
-		size_t jm = je < hi_up ? je : hi_up;
-		pass(c, i, i + 1, jm, dim3, soften, ROW | HAND, &ax, &ay, &az);
-		pass(c, i, jm, je, dim3, soften, ROW, &ax, &ay, &az);
-		double sx = 0.0, sy = 0.0, sz = 0.0;
-		for (int l = 0; l < W; l++) {
-			sx += ax[l];
-			sy += ay[l];
-			sz += az[l];
-		}
-		double k = c->Q * ev->q[i] / ev->m[i];
-		d->vx[i] += k * sx;
-		if (dim3) {
-			d->vy[i] += k * sy;
-			d->vz[i] += k * sz;
-		}
+	return host->error(ctx, JS_ERR_CONFIG,
+			   "JETSPIN_SIMD=%s: expected auto, "
+#if JS_SIMD_DISPATCH
+			   "avx512, avx2 or "
+#endif
+			   "sse2",
+			   want);
+}
+static int create(const js_host *host, js_ctx *ctx, const js_params *p,
+		  void **self)
+{
+	coulomb *c = calloc(1, sizeof *c);
+	if (!c)
+		return host->error(ctx, JS_ERR_NOMEM, "out of memory");
+	const js_units *u = host->units(ctx);
+	c->Q = u->Q;
+	const js_value *cut = host->param(p, "cutoff");
+	/* a window wider than any jet can be is no window */
+	double w = cut->set ? ceil(cut->d / u->lstep) : -1.0;
+	c->window = w >= 0.0 && w < 1e15 ? (long)w : -1;
+	c->soften = host->param(p, "softening")->str[0] == 'r';
+	int rc = choose(host, ctx, c);
+	if (rc != JS_OK) {
+		free(c);
+		return rc;
 	}
-#undef JEND
+	*self = c;
+	return JS_OK;
 }
 
 static int accel(void *self, const js_eval *ev, js_state_view *d, size_t lo,
@@ -346,14 +291,7 @@ static int accel(void *self, const js_eval *ev, js_state_view *d, size_t lo,
 			       (np - r0) * sizeof(double));
 		}
 	}
-	if (dim3 && c->soften)
-		sweep(c, ev, d, lo, hi, 1, 1);
-	else if (dim3)
-		sweep(c, ev, d, lo, hi, 1, 0);
-	else if (c->soften)
-		sweep(c, ev, d, lo, hi, 0, 1);
-	else
-		sweep(c, ev, d, lo, hi, 0, 0);
+	c->sweep(c, ev, d, lo, hi, dim3, c->soften);
 	return JS_OK;
 }
 
@@ -367,10 +305,10 @@ static void destroy(void *self)
 
 /* designated: the struct grows at its end (plugin.h) */
 static const js_force_ops ops = {
-	.needs = JS_NEED_RADIUS,
-	.create = create,
-	.accel = accel,
-	.destroy = destroy,
+    .needs = JS_NEED_RADIUS,
+    .create = create,
+    .accel = accel,
+    .destroy = destroy,
 };
 
 static const js_plugin plugin = {
