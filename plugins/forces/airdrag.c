@@ -30,6 +30,7 @@ typedef struct drag_self {
 	const js_host *host;
 	js_ctx *ctx;
 	double gamma;
+	double opposed; /* 1: direction = opposed, 0: original */
 } drag_self;
 
 static const js_param_decl drag_params[] = {
@@ -45,6 +46,11 @@ static const js_param_decl drag_params[] = {
 	 "manual says \"with respect to the z axis\". The drag opposes the "
 	 "relative tangential speed u (the original pushed towards the nozzle "
 	 "whatever the sign of u)"},
+	{"direction", JS_PT_CHOICE, "opposed", JS_DIM_NONE, 0, 0.0, 0.0,
+	 "opposed|original",
+	 "opposed: the drag opposes the relative tangential speed u; original: "
+	 "|u|^1.19 along -t whatever the sign of u, as versions 1.20 and 1.21 "
+	 "(spec section 11, bug 4; for reproducing their logs)"},
 };
 
 static int drag_create(const js_host *host, js_ctx *ctx, const js_params *p,
@@ -53,7 +59,8 @@ static int drag_create(const js_host *host, js_ctx *ctx, const js_params *p,
 	const js_units *u = host->units(ctx);
 	const js_value *rho = host->param(p, "air_density");
 	const js_value *nu = host->param(p, "air_viscosity");
-	if (!rho || !nu)
+	const js_value *dir = host->param(p, "direction");
+	if (!rho || !nu || !dir)
 		return JS_ERR_PLUGIN;
 	if (!(rho->d > 0.0) || !(nu->d > 0.0))
 		return host->error(ctx, JS_ERR_CONFIG,
@@ -63,6 +70,7 @@ static int drag_create(const js_host *host, js_ctx *ctx, const js_params *p,
 		return host->error(ctx, JS_ERR_NOMEM, "out of memory");
 	self->host = host;
 	self->ctx = ctx;
+	self->opposed = dir->str[0] == 'o' && dir->str[1] == 'p' ? 1.0 : 0.0;
 	/* Gamma in the original's evaluation order (spec Appendix A) */
 	const double tf = js_ziabicki_tf(u, rho->d, nu->d);
 	self->gamma = (((tf * u->t0) * pow(u->L0, 0.905)) *
@@ -86,10 +94,12 @@ static int drag_accel(void *self_, const js_eval *ev, js_state_view *d,
 	if (ev->dim == 3) {
 		for (size_t i = lo; i < e; i++) {
 			double ui = g->ut[i];
+			/* the sign of u, or + (original) */
+			double sgn = self->opposed * ui + (1.0 - self->opposed);
 			/* f4 = (Gamma/m |l|^0.905) |u|^1.19, signed by u */
 			double f4 = ((self->gamma / ev->m[i]) *
 				     pow(fabs(g->len[i]), 0.905)) *
-				    copysign(pow(fabs(ui), 1.19), ui);
+				    copysign(pow(fabs(ui), 1.19), sgn);
 			d->vx[i] -= f4 * g->tx[i];
 			d->vy[i] -= f4 * g->ty[i];
 			d->vz[i] -= f4 * g->tz[i];
@@ -97,9 +107,10 @@ static int drag_accel(void *self_, const js_eval *ev, js_state_view *d,
 	} else {
 		for (size_t i = lo; i < e; i++) {
 			double ui = g->ut[i];
+			double sgn = self->opposed * ui + (1.0 - self->opposed);
 			double f4 = ((self->gamma / ev->m[i]) *
 				     pow(fabs(g->len[i]), 0.905)) *
-				    copysign(pow(fabs(ui), 1.19), ui);
+				    copysign(pow(fabs(ui), 1.19), sgn);
 			d->vx[i] -= f4 * g->tx[i];
 		}
 	}
