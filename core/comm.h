@@ -33,13 +33,21 @@ js_counter *js_counter_create(js_comm *c);
 long js_counter_next(js_counter *k);
 void js_counter_free(js_counter *k);
 
-/* This rank's contiguous rows [lo, hi) of n rows: an even split whose
- * boundaries depend only on n and the number of ranks. */
+/* This rank's contiguous rows [lo, hi) of n rows: whole pair-tile blocks
+ * (js_rows of jetspin/comm.h), the boundaries depending only on n and the
+ * number of ranks. */
 void js_comm_rows(const js_comm *c, size_t n, size_t *lo, size_t *hi);
 
 /* Gathers every rank's block of each of the narr arrays (n rows each) so
  * that all ranks hold all rows. Returns 0 or a negative status. */
 int js_comm_gather_rows(js_comm *c, double *const *arr, size_t narr, size_t n);
+
+/* Every rank sends scount[r] doubles from send + sdispl[r] to rank r and
+ * receives rcount[r] from it at recv + rdispl[r] (MPI_Alltoallv; the pair
+ * tiles' partials). Returns 0 or -1. */
+int js_comm_alltoallv(js_comm *c, const double *send, const int *scount,
+		      const int *sdispl, double *recv, const int *rcount,
+		      const int *rdispl);
 
 /* Logical OR of a flag over ranks (errors on any rank stop all ranks). */
 int js_comm_any(js_comm *c, int flag);

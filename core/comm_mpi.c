@@ -100,6 +100,16 @@ int js_comm_gather_rows(js_comm *c, double *const *arr, size_t narr, size_t n)
 	return 0;
 }
 
+int js_comm_alltoallv(js_comm *c, const double *send, const int *scount,
+		      const int *sdispl, double *recv, const int *rcount,
+		      const int *rdispl)
+{
+	return MPI_Alltoallv(send, scount, sdispl, MPI_DOUBLE, recv, rcount,
+			     rdispl, MPI_DOUBLE, mpi(c)) == MPI_SUCCESS
+		   ? 0
+		   : -1;
+}
+
 int js_comm_any(js_comm *c, int flag)
 {
 	int in = flag != 0, out = 0;

@@ -40,6 +40,14 @@ int js_comm_gather_rows(js_comm *c, double *const *arr, size_t narr, size_t n)
 	return 0;
 }
 
+int js_comm_alltoallv(js_comm *c, const double *send, const int *scount,
+		      const int *sdispl, double *recv, const int *rcount,
+		      const int *rdispl)
+{
+	/* one rank: nothing leaves it */
+	return 0;
+}
+
 int js_comm_any(js_comm *c, int flag)
 {
 	return flag != 0;

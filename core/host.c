@@ -228,6 +228,31 @@ static const char *h_obs_label(js_ctx *ctx, js_obs_key k)
 						  : "?";
 }
 
+static const js_tiles *h_tiles(js_ctx *ctx, size_t n, size_t window)
+{
+	const js_tiles *t =
+	    js_tile_plan_get(&ctx->tiles, &ctx->run->comm, n, window);
+	if (!t)
+		h_error(ctx, JS_ERR_NOMEM, "out of memory (pair tiles of %zu "
+					   "beads)",
+			n);
+	return t;
+}
+
+static int h_tiles_reduce(js_ctx *ctx, const js_tiles *t, const double *part,
+			  size_t ncomp, double *sum)
+{
+	if (!ctx->tiles || t != js_tile_plan_get(&ctx->tiles, &ctx->run->comm,
+						 t->n, t->window))
+		return h_error(ctx, JS_ERR, "tiles_reduce: not the tiles of "
+					    "this instance");
+	if (js_tile_plan_reduce(ctx->tiles, &ctx->run->comm, part, ncomp,
+				sum) != 0)
+		return h_error(ctx, JS_ERR_NOMEM,
+			       "exchange of the pair tiles' partials failed");
+	return JS_OK;
+}
+
 const js_host js_host_table = {
 	.abi_major = JS_ABI_MAJOR,
 	.abi_minor = JS_ABI_MINOR,
@@ -262,4 +287,6 @@ const js_host js_host_table = {
 	.obs_find = h_obs_find,
 	.obs_value = h_obs_value,
 	.obs_label = h_obs_label,
+	.tiles = h_tiles,
+	.tiles_reduce = h_tiles_reduce,
 };

@@ -115,6 +115,7 @@ static void free_ctx(js_ctx *c)
 		}
 	}
 	js_params_free(c->params);
+	js_tile_plan_free(c->tiles);
 	free(c->section);
 	free(c);
 }

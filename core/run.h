@@ -9,6 +9,7 @@
 #include "checkpoint.h"
 #include "comm.h"
 #include "config.h"
+#include "tiles.h"
 #include "geometry.h"
 #include "observables.h"
 #include "params.h"
@@ -29,6 +30,7 @@ struct js_ctx {
 	double next_write; /* outputs: next due time */
 	double seconds;    /* wall time spent in this instance */
 	unsigned long long calls;
+	js_tile_plan *tiles; /* host->tiles of this instance, or NULL */
 };
 
 typedef struct js_group {

@@ -20,6 +20,7 @@
 #include <stddef.h>
 #include <stdio.h>
 
+#include "jetspin/comm.h"
 #include "jetspin/jet.h"
 #include "jetspin/units.h"
 #include "jetspin/version.h"
@@ -339,6 +340,19 @@ struct js_host {
 	int (*obs_find)(js_ctx *ctx, const char *key, js_obs_key *k);
 	double (*obs_value)(js_ctx *ctx, js_obs_key k);
 	const char *(*obs_label)(js_ctx *ctx, js_obs_key k);
+
+	/* ABI 1.1: pair sums by tiles (comm.h). tiles() returns the tiles
+	 * this rank computes for n beads and the pairs |i - j| <= window,
+	 * and this rank's rows (NULL, with the message set, if out of
+	 * memory); it stays valid until the instance's next call. Given
+	 * their partials (part: ncomp components of t->len doubles, laid out
+	 * as the tiles say), tiles_reduce() writes the sums of this rank's
+	 * rows to sum[c * (t->hi - t->lo) + i - t->lo]. It is collective:
+	 * every rank of the run calls it once per evaluation, also a rank
+	 * without rows or tiles. */
+	const js_tiles *(*tiles)(js_ctx *ctx, size_t n, size_t window);
+	int (*tiles_reduce)(js_ctx *ctx, const js_tiles *t, const double *part,
+			    size_t ncomp, double *sum);
 };
 
 /* Every module exports this. */

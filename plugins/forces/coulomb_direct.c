@@ -62,15 +62,24 @@ typedef struct coulomb {
 	double Q;
 	long window; /* index half-width, or -1 for all pairs */
 	int soften;
-	/* workspace, W-aligned and padded: positions, charges, radii; lane
-	 * buffers LX[l * cap + j] of the terms handed to row j */
+	const js_host *host;
+	js_ctx *ctx;
+	/* workspace, W-aligned and padded: positions, charges, radii */
 	size_t cap;
 	double *x, *y, *z, *qc, *rad;
-	double *lx, *ly, *lz;
-	/* the sweep of the instruction set chosen at create */
-	void (*sweep)(const struct coulomb *c, const js_eval *ev,
-		      js_state_view *d, size_t lo, size_t hi, int dim3,
-		      int soften);
+	/* the partials of the tiles (3 components of len + W doubles) and
+	 * the row sums (3 components of hi - lo) */
+	double *part, *sum;
+	size_t part_cap, sum_cap;
+	/* the tiles of the rows [lo, hi) when the host does not share them
+	 * out, and where each row block finds its partial over block K */
+	js_tile *lt;
+	size_t *src;
+	size_t lt_cap, src_cap;
+	/* the tile loop of the instruction set chosen at create */
+	void (*tiles)(const struct coulomb *c, const js_tile *t, size_t nt,
+		      size_t bsize, size_t n, size_t w, int dim3, int soften,
+		      double *part, size_t len);
 } coulomb;
 
 static const js_param_decl params[] = {
@@ -86,8 +95,7 @@ static const js_param_decl params[] = {
 
 static void free_ws(coulomb *c)
 {
-	double **b[] = {&c->x,	 &c->y,	 &c->z,	 &c->qc,
-			&c->rad, &c->lx, &c->ly, &c->lz};
+	double **b[] = {&c->x, &c->y, &c->z, &c->qc, &c->rad};
 	for (size_t k = 0; k < sizeof b / sizeof b[0]; k++) {
 		free(*b[k]);
 		*b[k] = NULL;
@@ -116,11 +124,7 @@ static int reserve(coulomb *c, size_t n)
 	c->z = alloc_aligned(cap);
 	c->qc = alloc_aligned(cap);
 	c->rad = alloc_aligned(cap);
-	c->lx = alloc_aligned(W * cap);
-	c->ly = alloc_aligned(W * cap);
-	c->lz = alloc_aligned(W * cap);
-	if (!c->x || !c->y || !c->z || !c->qc || !c->rad || !c->lx || !c->ly ||
-	    !c->lz) {
+	if (!c->x || !c->y || !c->z || !c->qc || !c->rad) {
 		free_ws(c);
 		return -1;
 	}
@@ -128,9 +132,20 @@ static int reserve(coulomb *c, size_t n)
 	return 0;
 }
 
-/* What a kernel call does with a pair's term: add it to row i's lanes
- * (ROW), hand it to row j (HAND), or both. */
-enum { ROW = 1, HAND = 2 };
+/* *buf holds at least count doubles (grows only; contents lost) */
+static int grow(double **buf, size_t *cap, size_t count)
+{
+	if (count <= *cap)
+		return 0;
+	free(*buf);
+	*cap = count + count / 2;
+	*buf = alloc_aligned(*cap);
+	if (!*buf) {
+		*cap = 0;
+		return -1;
+	}
+	return 0;
+}
 
 /* The kernel once per instruction set. The portable variant is the
  * x86-64 baseline (SSE2), or plain C elsewhere. */
@@ -166,8 +181,9 @@ enum { ROW = 1, HAND = 2 };
 #pragma GCC pop_options
 #endif
 
-typedef void (*sweep_fn)(const coulomb *c, const js_eval *ev, js_state_view *d,
-			 size_t lo, size_t hi, int dim3, int soften);
+typedef void (*tiles_fn)(const coulomb *c, const js_tile *t, size_t nt,
+			 size_t bsize, size_t n, size_t w, int dim3, int soften,
+			 double *part, size_t len);
 
 /* The variants, fastest first: create takes the first the CPU (and the
  * operating system, which must save the wider registers) supports, or
@@ -175,13 +191,13 @@ typedef void (*sweep_fn)(const coulomb *c, const js_eval *ev, js_state_view *d,
  * machines (AMD Zen 5) it is the faster (bench/fixed1000/results.txt). */
 static const struct variant {
 	const char *name;
-	sweep_fn sweep;
+	tiles_fn tiles;
 } variants[] = {
 #if JS_SIMD_DISPATCH
-    {"avx512", sweep_rows_avx512},
-    {"avx2", sweep_rows_avx2},
+    {"avx512", tiles_avx512},
+    {"avx2", tiles_avx2},
 #endif
-    {"sse2", sweep_rows_sse2},
+    {"sse2", tiles_sse2},
 };
 
 static int supported(const struct variant *v)
@@ -215,7 +231,7 @@ static int choose(const js_host *host, js_ctx *ctx, coulomb *c)
 					   "support %s",
 					   want, v->name);
 		}
-		c->sweep = v->sweep;
+		c->tiles = v->tiles;
 		host->info(ctx, "pair kernel: %s, 8 lanes%s", v->name,
 			   any ? "" : " (JETSPIN_SIMD)");
 		return JS_OK;
@@ -236,6 +252,8 @@ static int create(const js_host *host, js_ctx *ctx, const js_params *p,
 		return host->error(ctx, JS_ERR_NOMEM, "out of memory");
 	const js_units *u = host->units(ctx);
 	c->Q = u->Q;
+	c->host = host;
+	c->ctx = ctx;
 	const js_value *cut = host->param(p, "cutoff");
 	/* a window wider than any jet can be is no window */
 	double w = cut->set ? ceil(cut->d / u->lstep) : -1.0;
@@ -250,6 +268,60 @@ static int create(const js_host *host, js_ctx *ctx, const js_params *p,
 	return JS_OK;
 }
 
+/* The tiles that rows [lo, hi) need, all computed here, when the host
+ * does not share the tiles out between ranks (a host older than ABI 1.1,
+ * or rows that are not this rank's whole blocks): tile (min(I, K),
+ * max(I, K)) for each block I of the rows and each K, once. Sets
+ * src[(I - Ia) * nb + K] to the offset of P(I <- K), or SIZE_MAX. */
+static int local_tiles(coulomb *c, size_t n, size_t w, size_t lo, size_t hi,
+		       size_t *nt, size_t *len)
+{
+	size_t bs = js_tile_size(n), nb = js_tile_blocks(n);
+	size_t Ia = lo / bs, Ib = (hi - 1) / bs + 1;
+	size_t need = (Ib - Ia) * nb;
+	if (need > c->src_cap || need > c->lt_cap) {
+		free(c->src);
+		free(c->lt);
+		c->src_cap = c->lt_cap = need + need / 2;
+		c->src = malloc(c->src_cap * sizeof *c->src);
+		c->lt = malloc(c->lt_cap * sizeof *c->lt);
+		if (!c->src || !c->lt) {
+			c->src_cap = c->lt_cap = 0;
+			return -1;
+		}
+	}
+	size_t k = 0, off = 0;
+	for (size_t I = Ia; I < Ib; I++)
+		for (size_t K = 0; K < nb; K++) {
+			size_t a = I < K ? I : K, b = I < K ? K : I;
+			c->src[(I - Ia) * nb + K] = SIZE_MAX;
+			if (!js_tile_in_window(bs, a, b, w))
+				continue;
+			if (K > I && K < Ib) /* the pair of blocks of I < K */
+				continue;
+			size_t la = (a + 1) * bs < n ? bs : n - a * bs;
+			size_t lb = (b + 1) * bs < n ? bs : n - b * bs;
+			js_tile t = {a, b, off, 0};
+			off += (la + W - 1) / W * W;
+			if (a != b) {
+				t.col = off;
+				off += (lb + W - 1) / W * W;
+			}
+			c->lt[k++] = t;
+		}
+	/* where each row block of the rows finds P(I <- K) */
+	for (size_t t = 0; t < k; t++) {
+		const js_tile *e = &c->lt[t];
+		if (e->I >= Ia && e->I < Ib)
+			c->src[(e->I - Ia) * nb + e->J] = e->row;
+		if (e->I != e->J && e->J >= Ia && e->J < Ib)
+			c->src[(e->J - Ia) * nb + e->I] = e->col;
+	}
+	*nt = k;
+	*len = off;
+	return 0;
+}
+
 static int accel(void *self, const js_eval *ev, js_state_view *d, size_t lo,
 		 size_t hi)
 {
@@ -257,11 +329,38 @@ static int accel(void *self, const js_eval *ev, js_state_view *d, size_t lo,
 	const size_t n = ev->n;
 	if (hi > n)
 		hi = n;
-	if (lo >= hi)
+	const size_t w =
+	    c->window >= 0 && (size_t)c->window < n ? (size_t)c->window : n;
+	const js_host *h = c->host;
+	/* The host's tiles when it shares them out and these are its rows:
+	 * then every rank must take part in tiles_reduce, even one without
+	 * rows or tiles. */
+	const js_tiles *plan = NULL;
+	if (h->abi_minor >= 1 && h->tiles && n > 0) {
+		plan = h->tiles(c->ctx, n, w);
+		if (!plan)
+			return JS_ERR;
+		if (plan->lo != lo || plan->hi != hi)
+			plan = NULL;
+	}
+	if (!plan && lo >= hi)
 		return JS_OK;
-	if (reserve(c, n) != 0)
-		return JS_ERR_NOMEM;
 	const int dim3 = ev->dim != 1;
+	const size_t nc = dim3 ? 3 : 1;
+	size_t nt, len;
+	const js_tile *tl;
+	if (plan) {
+		nt = plan->ntiles;
+		len = plan->len;
+		tl = plan->tile;
+	} else {
+		if (local_tiles(c, n, w, lo, hi, &nt, &len) != 0)
+			return h->error(c->ctx, JS_ERR_NOMEM, "out of memory");
+		tl = c->lt;
+	}
+	if (reserve(c, n) != 0 || grow(&c->part, &c->part_cap, 3 * len + W) ||
+	    grow(&c->sum, &c->sum_cap, nc * (hi - lo) + 1))
+		return h->error(c->ctx, JS_ERR_NOMEM, "out of memory");
 	/* aligned copies, padded to whole blocks with far, neutral beads
 	 * (finite, so masked lanes stay finite) */
 	size_t np = (n + W - 1) / W * W + W;
@@ -278,28 +377,58 @@ static int accel(void *self, const js_eval *ev, js_state_view *d, size_t lo,
 		c->qc[j] = 0.0;
 		c->rad[j] = 0.0;
 	}
-	/* the handed-over terms start at +0 in every lane of the rows this
-	 * pass touches: rows from the block of lo on */
-	size_t r0 = lo / W * W;
-	for (int l = 0; l < W; l++) {
-		memset(c->lx + (size_t)l * c->cap + r0, 0,
-		       (np - r0) * sizeof(double));
-		if (dim3) {
-			memset(c->ly + (size_t)l * c->cap + r0, 0,
-			       (np - r0) * sizeof(double));
-			memset(c->lz + (size_t)l * c->cap + r0, 0,
-			       (np - r0) * sizeof(double));
+	/* the host's block size: its tiles are cut with it */
+	size_t bs = plan ? plan->bsize : js_tile_size(n);
+	size_t nb = plan ? plan->nblocks : js_tile_blocks(n);
+	c->tiles(c, tl, nt, bs, n, w, dim3, c->soften, c->part, len);
+	size_t nr = hi - lo;
+	if (plan) {
+		int rc = h->tiles_reduce(c->ctx, plan, c->part, nc, c->sum);
+		if (rc != JS_OK)
+			return rc;
+	} else {
+		/* row i: its partials from +0 in ascending K, as the host's
+		 * tiles_reduce adds them */
+		memset(c->sum, 0, nc * nr * sizeof(double));
+		size_t Ia = lo / bs;
+		for (size_t I = Ia; I * bs < hi; I++) {
+			size_t r0 = I * bs > lo ? I * bs : lo;
+			size_t r1 = (I + 1) * bs < hi ? (I + 1) * bs : hi;
+			for (size_t K = 0; K < nb; K++) {
+				size_t off = c->src[(I - Ia) * nb + K];
+				if (off == SIZE_MAX)
+					continue;
+				for (size_t m = 0; m < nc; m++) {
+					const double *pp =
+					    c->part + m * len + off;
+					double *sm = c->sum + m * nr;
+					for (size_t i = r0; i < r1; i++)
+						sm[i - lo] += pp[i - I * bs];
+				}
+			}
 		}
 	}
-	c->sweep(c, ev, d, lo, hi, dim3, c->soften);
+	for (size_t i = lo; i < hi; i++) {
+		double k = c->Q * ev->q[i] / ev->m[i];
+		d->vx[i] += k * c->sum[i - lo];
+		if (dim3) {
+			d->vy[i] += k * c->sum[nr + i - lo];
+			d->vz[i] += k * c->sum[2 * nr + i - lo];
+		}
+	}
 	return JS_OK;
 }
 
 static void destroy(void *self)
 {
 	coulomb *c = self;
-	if (c)
+	if (c) {
 		free_ws(c);
+		free(c->part);
+		free(c->sum);
+		free(c->lt);
+		free(c->src);
+	}
 	free(c);
 }
 

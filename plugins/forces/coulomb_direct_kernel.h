@@ -35,13 +35,13 @@ typedef int64_t KNAME(vm) __attribute__((vector_size(8 * KW)));
 #define VSEL(m, a, b) ((vn)(((vm)(a) & (m)) | ((vm)(b) & ~(m))))
 
 /* Row i against the beads j in [ja, jb), all j > i. The lanes of row i
- * come in and go out in ax, ay, az (G registers each); handed terms are
- * subtracted from hx, hy, hz at j. Constant flags specialise the inlined
- * copies. */
+ * come in and go out in ax, ay, az (G registers each); the term of each
+ * pair is also handed to row j: subtracted from hx, hy, hz at j - h0 (h0
+ * a multiple of W). Constant flags specialise the inlined copies. */
 static inline __attribute__((always_inline)) void
 KNAME(pass)(const coulomb *c, size_t i, size_t ja, size_t jb, int dim3,
-	    int soften, int what, vn *ax, vn *ay, vn *az, double *hx,
-	    double *hy, double *hz)
+	    int soften, vn *ax, vn *ay, vn *az, double *hx, double *hy,
+	    double *hz, size_t h0)
 {
 	if (ja >= jb)
 		return;
@@ -91,33 +91,30 @@ KNAME(pass)(const coulomb *c, size_t i, size_t ja, size_t jb, int dim3,
 		} else {                                                       \
 			f = one / (d2 * KSQRT(d2));                            \
 		}                                                              \
-		if (what & ROW) {                                              \
-			vn w = VLOAD(qc + (j)) * f;                            \
-			vn tx = w * dx, ty = w * dy, tz = w * dz;              \
-			if (MASKED) {                                          \
-				tx = VSEL(m, tx, nzero);                       \
-				ty = VSEL(m, ty, nzero);                       \
-				tz = VSEL(m, tz, nzero);                       \
-			}                                                      \
-			sx[g] += tx;                                           \
-			if (dim3) {                                            \
-				sy[g] += ty;                                   \
-				sz[g] += tz;                                   \
-			}                                                      \
+		vn w = VLOAD(qc + (j)) * f;                                    \
+		vn tx = w * dx, ty = w * dy, tz = w * dz;                      \
+		if (MASKED) {                                                  \
+			tx = VSEL(m, tx, nzero);                               \
+			ty = VSEL(m, ty, nzero);                               \
+			tz = VSEL(m, tz, nzero);                               \
 		}                                                              \
-		if (what & HAND) {                                             \
-			vn v = qi * f;                                         \
-			vn tx = v * dx, ty = v * dy, tz = v * dz;              \
-			if (MASKED) {                                          \
-				tx = VSEL(m, tx, pzero);                       \
-				ty = VSEL(m, ty, pzero);                       \
-				tz = VSEL(m, tz, pzero);                       \
-			}                                                      \
-			VSTORE(hx + (j), VLOAD(hx + (j)) - tx);                \
-			if (dim3) {                                            \
-				VSTORE(hy + (j), VLOAD(hy + (j)) - ty);        \
-				VSTORE(hz + (j), VLOAD(hz + (j)) - tz);        \
-			}                                                      \
+		sx[g] += tx;                                                   \
+		if (dim3) {                                                    \
+			sy[g] += ty;                                           \
+			sz[g] += tz;                                           \
+		}                                                              \
+		vn v = qi * f;                                                 \
+		vn ux = v * dx, uy = v * dy, uz = v * dz;                      \
+		if (MASKED) {                                                  \
+			ux = VSEL(m, ux, pzero);                               \
+			uy = VSEL(m, uy, pzero);                               \
+			uz = VSEL(m, uz, pzero);                               \
+		}                                                              \
+		size_t h_ = (j)-h0;                                            \
+		VSTORE(hx + h_, VLOAD(hx + h_) - ux);                          \
+		if (dim3) {                                                    \
+			VSTORE(hy + h_, VLOAD(hy + h_) - uy);                  \
+			VSTORE(hz + h_, VLOAD(hz + h_) - uz);                  \
 		}                                                              \
 	} while (0)
 
@@ -158,87 +155,83 @@ KNAME(pass)(const coulomb *c, size_t i, size_t ja, size_t jb, int dim3,
 	}
 }
 
-static inline __attribute__((always_inline)) void
-KNAME(sweep)(const coulomb *c, const js_eval *ev, js_state_view *d, size_t lo,
-	     size_t hi, int dim3, int soften)
-{
-	const size_t n = ev->n;
-	const size_t cap = c->cap;
-	const size_t w = c->window >= 0 ? (size_t)c->window : n;
-	/* the end of the window of row i, exclusive */
-#define JEND(i) ((i) + 1 + (w < n - (i) ? w : n - (i)-1))
-	/* the hand-over buffers of lane i % W */
-#define HBUF(i)                                                                \
-	c->lx + ((i) % W) * cap, c->ly + ((i) % W) * cap,                      \
-	    c->lz + ((i) % W) * cap
-	size_t hi_up = (hi + W - 1) / W * W;
-	const vn zero = VSPLAT(0.0);
+/* s plus the lanes of a row, added as a tree (lanes l and l + 4, then
+ * l and l + 2, then the two): three dependent additions rather than
+ * eight, the same in every variant */
+#define LANESUM(s, a)                                                          \
+	({                                                                     \
+		double t_[W];                                                  \
+		memcpy(t_, (a), sizeof t_);                                    \
+		double u0_ = t_[0] + t_[4], u1_ = t_[1] + t_[5];               \
+		double u2_ = t_[2] + t_[6], u3_ = t_[3] + t_[7];               \
+		(s) + ((u0_ + u2_) + (u1_ + u3_));                             \
+	})
 
-	/* phase A: pairs (i, j) with i < lo <= j, handed to rows j */
-	for (size_t i = lo > w ? lo - w : 0; i < lo; i++) {
-		size_t jb = JEND(i) < hi ? JEND(i) : hi;
+/* Tile (I, J): rows [i0, i1) of block I against [j0, j1) of block J, the
+ * pairs with j - i <= w. p[k] is the partial of component k (x, y, z) of
+ * the rows of block I, q[k] that of block J; both are written here. For
+ * I < J, row i's lanes sum its terms over j in ascending j (lane j mod W)
+ * and add up from +0; row j's partial takes the terms of i in ascending i
+ * from +0. For I == J (q unused) each row i first takes the terms handed
+ * from i' < i, then adds its own lanes over j > i to them. Either way the
+ * order depends on the tile alone, never on which rank computes it. */
+static inline __attribute__((always_inline)) void
+KNAME(tile)(const coulomb *c, size_t i0, size_t i1, size_t j0, size_t j1,
+	    size_t w, int dim3, int soften, double *const *p, double *const *q)
+{
+	const vn zero = VSPLAT(0.0);
+	int diag = i0 == j0;
+	double *const *h = diag ? p : q;
+	size_t hl = ((diag ? i1 - i0 : j1 - j0) + W - 1) / W * W;
+	for (int k = 0; k < (dim3 ? 3 : 1); k++)
+		memset(h[k], 0, hl * sizeof(double));
+	double *hy = dim3 ? h[1] : NULL, *hz = dim3 ? h[2] : NULL;
+	for (size_t i = i0; i < i1; i++) {
 		vn ax[G], ay[G], az[G];
 		for (int g = 0; g < G; g++)
 			ax[g] = ay[g] = az[g] = zero;
+		size_t ja = diag ? i + 1 : j0;
+		size_t jb = i + w + 1 < j1 ? i + w + 1 : j1;
 		KNAME(pass)
-		(c, i, lo, jb, dim3, soften, HAND, ax, ay, az, HBUF(i));
-	}
-	/* the rows, in ascending order */
-	for (size_t i = lo; i < hi; i++) {
-		/* G registers hold lanes 0..W-1 in order: memory order */
-		double tx[W], ty[W], tz[W];
-		for (int l = 0; l < W; l++) {
-			tx[l] = c->lx[(size_t)l * cap + i];
-			ty[l] = dim3 ? c->ly[(size_t)l * cap + i] : 0.0;
-			tz[l] = dim3 ? c->lz[(size_t)l * cap + i] : 0.0;
-		}
-		vn ax[G], ay[G], az[G];
-		memcpy(ax, tx, sizeof ax);
-		memcpy(ay, ty, sizeof ay);
-		memcpy(az, tz, sizeof az);
-		size_t je = JEND(i);
-		size_t jm = je < hi_up ? je : hi_up;
-		KNAME(pass)
-		(c, i, i + 1, jm, dim3, soften, ROW | HAND, ax, ay, az,
-		 HBUF(i));
-		KNAME(pass)
-		(c, i, jm, je, dim3, soften, ROW, ax, ay, az, HBUF(i));
-		memcpy(tx, ax, sizeof tx);
-		memcpy(ty, ay, sizeof ty);
-		memcpy(tz, az, sizeof tz);
-		double sx = 0.0, sy = 0.0, sz = 0.0;
-		for (int l = 0; l < W; l++) {
-			sx += tx[l];
-			sy += ty[l];
-			sz += tz[l];
-		}
-		double k = c->Q * ev->q[i] / ev->m[i];
-		d->vx[i] += k * sx;
+		(c, i, ja, jb, dim3, soften, ax, ay, az, h[0], hy, hz, j0);
+		size_t r = i - i0;
+		p[0][r] = LANESUM(diag ? p[0][r] : 0.0, ax);
 		if (dim3) {
-			d->vy[i] += k * sy;
-			d->vz[i] += k * sz;
+			p[1][r] = LANESUM(diag ? p[1][r] : 0.0, ay);
+			p[2][r] = LANESUM(diag ? p[2][r] : 0.0, az);
 		}
 	}
-#undef HBUF
-#undef JEND
 }
 
-/* the entry of this variant: the sweep specialised for the dimension and
- * the softening, so the inner loop tests neither */
-static void KNAME(sweep_rows)(const coulomb *c, const js_eval *ev,
-			      js_state_view *d, size_t lo, size_t hi, int dim3,
-			      int soften)
+/* the entry of this variant: the tiles of a list, each specialised for
+ * the dimension and the softening so the inner loop tests neither; the
+ * partials of tile k start at part + t[k].row (and .col), component k of
+ * len doubles apart */
+static void KNAME(tiles)(const coulomb *c, const js_tile *t, size_t nt,
+			 size_t bsize, size_t n, size_t w, int dim3, int soften,
+			 double *part, size_t len)
 {
-	if (dim3 && soften)
-		KNAME(sweep)(c, ev, d, lo, hi, 1, 1);
-	else if (dim3)
-		KNAME(sweep)(c, ev, d, lo, hi, 1, 0);
-	else if (soften)
-		KNAME(sweep)(c, ev, d, lo, hi, 0, 1);
-	else
-		KNAME(sweep)(c, ev, d, lo, hi, 0, 0);
+	for (size_t k = 0; k < nt; k++) {
+		size_t i0 = t[k].I * bsize, j0 = t[k].J * bsize;
+		size_t i1 = i0 + bsize < n ? i0 + bsize : n;
+		size_t j1 = j0 + bsize < n ? j0 + bsize : n;
+		double *p[3], *q[3];
+		for (int m = 0; m < 3; m++) {
+			p[m] = part + (size_t)m * len + t[k].row;
+			q[m] = part + (size_t)m * len + t[k].col;
+		}
+		if (dim3 && soften)
+			KNAME(tile)(c, i0, i1, j0, j1, w, 1, 1, p, q);
+		else if (dim3)
+			KNAME(tile)(c, i0, i1, j0, j1, w, 1, 0, p, q);
+		else if (soften)
+			KNAME(tile)(c, i0, i1, j0, j1, w, 0, 1, p, q);
+		else
+			KNAME(tile)(c, i0, i1, j0, j1, w, 0, 0, p, q);
+	}
 }
 
+#undef LANESUM
 #undef VSEL
 #undef VSPLAT
 #undef VSTORE
