@@ -20,6 +20,7 @@
 #include <stddef.h>
 #include <stdio.h>
 
+#include "jetspin/comm.h"
 #include "jetspin/jet.h"
 #include "jetspin/units.h"
 #include "jetspin/version.h"
@@ -366,6 +367,19 @@ struct js_host {
 	 * Collective: call it from accel only, at the same evaluation on
 	 * every rank (a decision made on replicated data). */
 	int (*gather_rows)(js_ctx *ctx, double *a, size_t n);
+
+	/* ABI 1.1: pair sums by tiles (comm.h). tiles() returns the tiles
+	 * this rank computes for n beads and the pairs |i - j| <= window,
+	 * and this rank's rows (NULL, with the message set, if out of
+	 * memory); it stays valid until the instance's next call. Given
+	 * their partials (part: ncomp components of t->len doubles, laid out
+	 * as the tiles say), tiles_reduce() writes the sums of this rank's
+	 * rows to sum[c * (t->hi - t->lo) + i - t->lo]. It is collective:
+	 * every rank of the run calls it once per evaluation, also a rank
+	 * without rows or tiles. */
+	const js_tiles *(*tiles)(js_ctx *ctx, size_t n, size_t window);
+	int (*tiles_reduce)(js_ctx *ctx, const js_tiles *t, const double *part,
+			    size_t ncomp, double *sum);
 };
 
 /* Every module exports this. */
