@@ -9,7 +9,8 @@
 # 5e-3 s, so -t 6e-3 shows a few of them.
 #
 # usage: bench/case5/run.sh [-b BUILD] [-t T_END] [-p v121|v120]
-#                           [-s SPACING_CM] [-o OUTDIR] [-- jetspin args]
+#                           [-s SPACING_CM] [-c mts|direct] [-o OUTDIR]
+#                           [-- jetspin args]
 #   -b  build directory holding jetspin (default: build)
 #   -t  final time, s (default 2e-3)
 #   -p  v121 (default): as the version that wrote the log - Coulomb
@@ -19,6 +20,8 @@
 #       v120: the file as it is (the manual's model; spacing l_step: ten
 #       times the beads, far slower)
 #   -s  [remesh] spacing in cm (overrides the profile's)
+#   -c  mts (default: configs/case5.ini, the input's multiple-time-step
+#       Coulomb) or direct (coulomb_direct, all pairs at every stage)
 #   -o  output directory (default: out/case5)
 set -euo pipefail
 here=$(cd "$(dirname "$0")/../.." && pwd)
@@ -27,19 +30,31 @@ t_end=2e-3
 profile=v121
 spacing=
 out=$here/out/case5
-while getopts "b:t:p:s:o:" opt; do
+coulomb=mts
+while getopts "b:t:p:s:c:o:" opt; do
 	case $opt in
 	b) build=$OPTARG ;;
 	t) t_end=$OPTARG ;;
 	p) profile=$OPTARG ;;
 	s) spacing=$OPTARG ;;
+	c) coulomb=$OPTARG ;;
 	o) out=$OPTARG ;;
-	*) sed -n '2,23p' "$0"; exit 2 ;;
+	*) sed -n '2,26p' "$0"; exit 2 ;;
 	esac
 done
 shift $((OPTIND - 1))
 
-args=(--config "$here/configs/case5.ini" --set "run.final_time=$t_end"
+mkdir -p "$out"
+config=$here/configs/case5.ini
+case $coulomb in
+mts) ;;
+direct) # the same case with the plain direct sum
+	config=$out/case5-direct.ini
+	sed -e '/^\[force.coulomb\]/,/^\[/{s/^plugin = coulomb_mts/plugin = coulomb_direct/;/^every\|^primary_cutoff\|^max_displacement/d}' \
+		"$here/configs/case5.ini" >"$config" ;;
+*) echo "unknown Coulomb $coulomb (mts or direct)" >&2; exit 2 ;;
+esac
+args=(--config "$config" --set "run.final_time=$t_end"
       --set "run.output_dir=$out")
 case $profile in
 v121) args+=(--set force.coulomb.softening=radius
