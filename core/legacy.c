@@ -15,6 +15,7 @@
  * any order.
  */
 #include "legacy.h"
+#include "params.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -457,31 +458,11 @@ static void double_text(char *out, size_t n, double x)
 
 /* ---- matching ------------------------------------------------------------- */
 
+/* Both sides cut to 63 characters: a hint needs no more. */
 static size_t edit_distance(const char *a, const char *b)
 {
 	size_t la = strlen(a), lb = strlen(b);
-	if (la > 63)
-		la = 63;
-	if (lb > 63)
-		lb = 63;
-	size_t row[64];
-	for (size_t j = 0; j <= lb; j++)
-		row[j] = j;
-	for (size_t i = 1; i <= la; i++) {
-		size_t diag = row[0];
-		row[0] = i;
-		for (size_t j = 1; j <= lb; j++) {
-			size_t up = row[j];
-			size_t best = diag + (a[i - 1] != b[j - 1]);
-			if (up + 1 < best)
-				best = up + 1;
-			if (row[j - 1] + 1 < best)
-				best = row[j - 1] + 1;
-			row[j] = best;
-			diag = up;
-		}
-	}
-	return row[lb];
+	return js_edit_distance_n(a, la > 63 ? 63 : la, b, lb > 63 ? 63 : lb);
 }
 
 /* The i-th word of a form's word list: start and length, 0 if none. */
@@ -510,28 +491,35 @@ static int form_nwords(const form *f)
 	return n;
 }
 
-/* Copies the spelling of word w (alternatives "a|b") closest to tok, or the
- * longest one when tok is NULL (the canonical, spelled-out name). */
-static void pick_spelling(const char *w, size_t len, const char *tok,
-			  char *out, size_t n)
+/* The spelling of word w (alternatives "a|b") closest to tok, or the
+ * longest one when tok is NULL (the canonical, spelled-out name): *out
+ * points at it inside w, the length is returned. No copies: the hints of
+ * an unknown directive call this for every word of every form. */
+static size_t pick_spelling(const char *w, size_t len, const char *tok,
+			    const char **out)
 {
 	const char *p = w, *end = w + len;
 	size_t best = (size_t)-1, bestlen = 0;
-	const char *bestp = w;
+	size_t tl = tok ? strlen(tok) : 0;
+	*out = w;
+	if (!memchr(w, '|', len)) /* one spelling: nothing to choose */
+		return len > 63 ? 63 : len;
 	while (p < end) {
 		const char *bar = memchr(p, '|', (size_t)(end - p));
 		size_t al = bar ? (size_t)(bar - p) : (size_t)(end - p);
-		char alt[64];
-		snprintf(alt, sizeof alt, "%.*s", (int)al, p);
-		size_t score = tok ? edit_distance(alt, tok) : (size_t)(64 - al);
+		if (al > 63)
+			al = 63;
+		size_t score = tok ? js_edit_distance_n(p, al, tok,
+							tl > 63 ? 63 : tl)
+				   : (size_t)(64 - al);
 		if (score < best || (score == best && al > bestlen)) {
 			best = score;
 			bestlen = al;
-			bestp = p;
+			*out = p;
 		}
-		p += al + 1;
+		p += (bar ? (size_t)(bar - p) : (size_t)(end - p)) + 1;
 	}
-	snprintf(out, n, "%.*s", (int)bestlen, bestp);
+	return bestlen;
 }
 
 static int spelling_is(const char *w, size_t len, const char *tok)
@@ -548,52 +536,44 @@ static int spelling_is(const char *w, size_t len, const char *tok)
 	return 0;
 }
 
-/* Number of leading tokens the form matches, 0 if it does not match. */
+/* Number of leading tokens the form matches, 0 if it does not match. One
+ * pass over the word list: every line is tried against every form. */
 static int form_match(const form *f, char **tok, int ntok)
 {
-	int nw = form_nwords(f);
-	if (nw > ntok)
-		return 0;
-	for (int i = 0; i < nw; i++) {
-		const char *w;
-		size_t len;
-		form_word(f, i, &w, &len);
-		if (!spelling_is(w, len, tok[i]))
+	const char *p = f->words;
+	for (int i = 0;; i++) {
+		const char *end = strchr(p, ' ');
+		size_t len = end ? (size_t)(end - p) : strlen(p);
+		if (i >= ntok || !spelling_is(p, len, tok[i]))
 			return 0;
-	}
-	return nw;
-}
-
-/* The form's first maxw words, spelled like the user's words where they
- * are close. */
-static void form_name_upto(const form *f, char **tok, int ntok, int maxw,
-			   char *out, size_t n)
-{
-	size_t k = 0;
-	out[0] = '\0';
-	int nw = form_nwords(f);
-	if (nw > maxw)
-		nw = maxw;
-	for (int i = 0; i < nw && k + 1 < n; i++) {
-		const char *w;
-		size_t len;
-		char word[64];
-		form_word(f, i, &w, &len);
-		pick_spelling(w, len, i < ntok ? tok[i] : NULL, word,
-			      sizeof word);
-		int m = snprintf(out + k, n - k, "%s%s", i ? " " : "", word);
-		if (m < 0)
-			break;
-		k += (size_t)m;
-		if (k >= n)
-			k = n - 1;
+		if (!end)
+			return i + 1;
+		p = end + 1;
 	}
 }
 
+/* The form's words, spelled like the user's words where they are close. */
 static void form_name(const form *f, char **tok, int ntok, char *out,
 		      size_t n)
 {
-	form_name_upto(f, tok, ntok, form_nwords(f), out, n);
+	size_t k = 0;
+	const char *p = f->words;
+	for (int i = 0; k + 1 < n; i++) {
+		const char *end = strchr(p, ' ');
+		size_t len = end ? (size_t)(end - p) : strlen(p);
+		const char *sp;
+		size_t sl = pick_spelling(p, len, i < ntok ? tok[i] : NULL, &sp);
+		if (i)
+			out[k++] = ' ';
+		if (sl > n - 1 - k)
+			sl = n - 1 - k;
+		memcpy(out + k, sp, sl);
+		k += sl;
+		if (!end)
+			break;
+		p = end + 1;
+	}
+	out[k] = '\0';
 }
 
 static int looks_like_value(const char *t)
@@ -631,14 +611,32 @@ static int unknown_directive(reader *r, int line, char **tok, int ntok)
 	/* Ranked against the directive cut to the words typed, so 'density'
 	 * is nearest to 'density mass'; the full name breaks ties. */
 	size_t bestd = (size_t)-1, bestfull = (size_t)-1;
+	size_t tl = strlen(typed);
+	if (tl > 63)
+		tl = 63; /* as edit_distance cuts it */
 	for (size_t i = 0; i < NFORMS; i++) {
 		if (forms[i].flags &
 		    (F_DRAG_TYPE | F_RESCALE_MANUAL | F_CUTOFF_POINTS))
 			continue;
-		form_name_upto(&forms[i], tok, nw, nw, cand, sizeof cand);
-		size_t dist = edit_distance(typed, cand);
+		/* the cut name is the full name's first nw words (the same
+		 * spellings are picked), so one name serves both */
 		form_name(&forms[i], tok, nw, cand, sizeof cand);
-		size_t full = edit_distance(typed, cand);
+		size_t cut = 0;
+		for (int w = 0; cand[cut] && (cand[cut] != ' ' || ++w < nw);
+		     cut++)
+			;
+		/* a distance is at least the difference of the lengths: a
+		 * form that cannot reach bestd is not worth the distance */
+		size_t cl = cut > 63 ? 63 : cut;
+		if ((tl > cl ? tl - cl : cl - tl) > bestd)
+			continue;
+		char c = cand[cut];
+		cand[cut] = '\0';
+		size_t dist = edit_distance(typed, cand);
+		cand[cut] = c;
+		if (dist > bestd)
+			continue;
+		size_t full = c ? edit_distance(typed, cand) : dist;
 		if (dist < bestd || (dist == bestd && full < bestfull)) {
 			bestd = dist;
 			bestfull = full;
@@ -1379,11 +1377,18 @@ int js_legacy_read(js_config *cfg, const char *path, FILE *warn, js_diag *d)
 	if (!fp)
 		return js_diag_set(d, JS_ERR_CONFIG, "%s: cannot open: %s",
 				   path, strerror(errno));
+	int rc = js_legacy_read_stream(cfg, fp, path, warn, d);
+	fclose(fp);
+	return rc;
+}
+
+int js_legacy_read_stream(js_config *cfg, FILE *fp, const char *name,
+			  FILE *warn, js_diag *d)
+{
 	reader *r = calloc(1, sizeof *r);
-	const char *file = js_config_file(cfg, path);
+	const char *file = js_config_file(cfg, name);
 	if (!r || !file) {
 		free(r);
-		fclose(fp);
 		return js_diag_set(d, JS_ERR_NOMEM, "out of memory");
 	}
 	r->cfg = cfg;
@@ -1391,7 +1396,6 @@ int js_legacy_read(js_config *cfg, const char *path, FILE *warn, js_diag *d)
 	r->warn = warn;
 	r->d = d;
 	int rc = read_file(r, fp);
-	fclose(fp);
 	if (rc == JS_OK)
 		rc = check_input(r);
 	if (rc == JS_OK) {

@@ -22,4 +22,9 @@
  * (JS_ERR_NOMEM when memory runs out). */
 int js_legacy_read(js_config *cfg, const char *path, FILE *warn, js_diag *d);
 
+/* The same from an open stream; name is the file named in the messages
+ * (the fuzz harness reads from memory: no file, no system call). */
+int js_legacy_read_stream(js_config *cfg, FILE *fp, const char *name,
+			  FILE *warn, js_diag *d);
+
 #endif

@@ -4,30 +4,56 @@
 #include <ctype.h>
 #include <errno.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
+
+/* Bit-parallel Levenshtein distance (Myers 1999, in Hyyro's form for the
+ * global distance): one column of the table is two bit vectors, so a pair
+ * costs O(lb) word operations instead of O(la * lb) cells. The "did you
+ * mean" hints compare a typed word with every directive or key, so the
+ * quadratic table was most of the time of rejecting a bad input (and of
+ * the fuzz_legacy target). a is the bit-vector side: la <= 64. */
+size_t js_edit_distance_n(const char *a, size_t la, const char *b, size_t lb)
+{
+	if (!la)
+		return lb;
+	uint64_t peq[256];
+	/* only the entries b can look up: cheaper than clearing all 256 */
+	for (size_t j = 0; j < lb; j++)
+		peq[(unsigned char)b[j]] = 0;
+	for (size_t i = 0; i < la; i++)
+		peq[(unsigned char)a[i]] = 0;
+	for (size_t i = 0; i < la; i++)
+		peq[(unsigned char)a[i]] |= (uint64_t)1 << i;
+	const uint64_t last = (uint64_t)1 << (la - 1);
+	uint64_t pv = ~(uint64_t)0, mv = 0;
+	size_t score = la;
+	/* bits above la - 1 only ever carry upwards: they never reach last */
+	for (size_t j = 0; j < lb; j++) {
+		uint64_t eq = peq[(unsigned char)b[j]];
+		uint64_t xv = eq | mv;
+		uint64_t xh = (((eq & pv) + pv) ^ pv) | eq;
+		uint64_t ph = mv | ~(xh | pv);
+		uint64_t mh = pv & xh;
+		if (ph & last)
+			score++;
+		else if (mh & last)
+			score--;
+		ph = (ph << 1) | 1; /* row 0 of the table is 0, 1, 2, ... */
+		mh <<= 1;
+		pv = mh | ~(xv | ph);
+		mv = ph & xv;
+	}
+	return score;
+}
 
 size_t js_edit_distance(const char *a, const char *b)
 {
 	size_t la = strlen(a), lb = strlen(b);
 	if (la > 64 || lb > 64)
 		return la > lb ? la : lb;
-	size_t row[65];
-	for (size_t j = 0; j <= lb; j++)
-		row[j] = j;
-	for (size_t i = 1; i <= la; i++) {
-		size_t prev = row[0];
-		row[0] = i;
-		for (size_t j = 1; j <= lb; j++) {
-			size_t cur = row[j];
-			size_t sub = prev + (a[i - 1] != b[j - 1]);
-			size_t del = row[j] + 1, ins = row[j - 1] + 1;
-			row[j] = sub < del ? (sub < ins ? sub : ins)
-					   : (del < ins ? del : ins);
-			prev = cur;
-		}
-	}
-	return row[lb];
+	return js_edit_distance_n(a, la, b, lb);
 }
 
 int js_parse_bool(const char *s, int *out)

@@ -36,6 +36,9 @@ const js_value *js_params_get(const js_params *p, const char *key);
 /* Levenshtein distance, for "did you mean" hints. */
 size_t js_edit_distance(const char *a, const char *b);
 
+/* The same of a[0..la) and b[0..lb), la <= 64 (not NUL-terminated). */
+size_t js_edit_distance_n(const char *a, size_t la, const char *b, size_t lb);
+
 /* Parses a bool as written in configs (yes/no, true/false, on/off, 1/0). */
 int js_parse_bool(const char *s, int *out);
 

@@ -56,7 +56,8 @@ else
 	rm -f "$OUT/include/jetspin/version.h.new"
 fi
 
-SAN="-fsanitize=address,undefined -fno-sanitize-recover=undefined"
+SAN="-fsanitize=address,undefined -fno-sanitize-recover=undefined \
+ -fsanitize-coverage-ignorelist=$SRC/tests/fuzz/coverage-ignore.txt"
 CFLAGS="-std=gnu11 -g -O1 -fno-omit-frame-pointer -ffp-contract=off $SAN \
  -Wall -Wextra -Wno-unused-parameter -Wno-missing-field-initializers \
  -I$SRC/include -I$OUT/include -I$SRC/core"
@@ -70,7 +71,8 @@ stale() {
 	shift
 	[ -e "$out" ] || return 0
 	local f
-	for f in "$@" "$SRC"/include/jetspin/*.h "$SRC"/core/*.h; do
+	for f in "$@" "$SRC"/include/jetspin/*.h "$SRC"/core/*.h \
+		"$SRC"/tests/fuzz/coverage-ignore.txt "$0"; do
 		[ "$f" -nt "$out" ] && return 0
 	done
 	return 1

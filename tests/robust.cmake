@@ -3,6 +3,10 @@
 # of bad inputs (tests/bad-input/), the hard cases (tests/hard/) and the
 # valgrind check. Included after e2e.cmake (js_script_test).
 
+# The bit-parallel edit distance of the "did you mean" hints.
+js_unit_test(test_edit_distance)
+set_tests_properties(test_edit_distance PROPERTIES LABELS robust)
+
 # The harness' code path built with the project's compiler: every input
 # found by the fuzzers stays a regression test. GCC's -fsanitize=undefined
 # leaves out float-cast-overflow (the UB the fuzzers found in plugins), so

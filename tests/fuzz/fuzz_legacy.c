@@ -1,5 +1,6 @@
 /* tests/fuzz/fuzz_legacy.c - libFuzzer target: bytes as a JETSPIN input.dat,
- * through js_legacy_read (on a memfd) and the validation of js_run_setup().
+ * through js_legacy_read_stream (in memory) and the validation of
+ * js_run_setup().
  * Built by scripts/fuzz.sh (clang -fsanitize=fuzzer,address,undefined). */
 #include <stdlib.h>
 

@@ -16,14 +16,11 @@
 #define _GNU_SOURCE
 #include "harness.h"
 
-#include <errno.h>
 #include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/mman.h>
-#include <unistd.h>
 
 #include "jetcore.h"
 #include "legacy.h"
@@ -34,8 +31,6 @@
 
 static js_registry g_reg;
 static int g_ready;
-static int g_memfd = -1;
-static char g_memfd_path[64];
 static FILE *g_null; /* legacy warnings go through the real code path */
 static js_comm g_comm; /* one communicator (MPI is initialised once) */
 
@@ -69,13 +64,6 @@ int jsf_init(const char *plugin_dir)
 		if (g_reg.mod[i].failure)
 			fprintf(stderr, "jsf: warning: %s\n",
 				g_reg.mod[i].failure);
-	g_memfd = memfd_create("jsf-input.dat", MFD_CLOEXEC);
-	if (g_memfd < 0) {
-		fprintf(stderr, "jsf: memfd_create: %s\n", strerror(errno));
-		return -1;
-	}
-	snprintf(g_memfd_path, sizeof g_memfd_path, "/proc/self/fd/%d",
-		 g_memfd);
 	g_null = fopen("/dev/null", "w");
 	if (js_comm_init(&g_comm, NULL, NULL) != 0) {
 		fprintf(stderr, "jsf: cannot start the communication layer\n");
@@ -90,8 +78,6 @@ void jsf_fini(void)
 	if (!g_ready)
 		return;
 	js_registry_free(&g_reg);
-	close(g_memfd);
-	g_memfd = -1;
 	if (g_null)
 		fclose(g_null);
 	g_null = NULL;
@@ -419,12 +405,9 @@ static int setup(js_run *r)
 static int read_input(js_run *r, const uint8_t *data, size_t size, int format)
 {
 	js_diag *d = r->d;
-	if (format == JSF_LEGACY) {
-		if (ftruncate(g_memfd, 0) != 0 ||
-		    (size && pwrite(g_memfd, data, size, 0) != (ssize_t)size))
-			abort(); /* the harness itself failed */
-		return js_legacy_read(&r->cfg, g_memfd_path, g_null, d);
-	}
+	/* both readers on an in-memory stream: a file per input (a memfd
+	 * written, truncated, stat'ed and opened by path) was a sixth of
+	 * fuzz_legacy's time in system calls */
 	static char empty[1];
 	FILE *fp = size ? fmemopen((void *)data, size, "r")
 			: fmemopen(empty, 1, "r");
@@ -432,7 +415,11 @@ static int read_input(js_run *r, const uint8_t *data, size_t size, int format)
 		abort();
 	if (!size)
 		(void)fgetc(fp); /* at the end: an empty file */
-	int rc = js_config_read_ini_stream(&r->cfg, fp, "fuzz.ini", d);
+	int rc = format == JSF_LEGACY
+			 ? js_legacy_read_stream(&r->cfg, fp, "input.dat",
+						 g_null, d)
+			 : js_config_read_ini_stream(&r->cfg, fp, "fuzz.ini",
+						     d);
 	fclose(fp);
 	return rc;
 }
