@@ -420,7 +420,9 @@ static int real_text(const char *tok, char *out, size_t n, double *x)
 	double v = strtod(out, &end);
 	if (*end)
 		return 0;
-	if (errno == ERANGE || !isfinite(v))
+	/* a subnormal (ERANGE, not 0) is a finite double: the checks of
+	 * the values decide; 0 from a non-zero text or inf is refused */
+	if (!isfinite(v) || (errno == ERANGE && v == 0.0))
 		return -1;
 	*x = v;
 	return 1;

@@ -73,19 +73,41 @@ int js_parse_bool(const char *s, int *out)
 	return 0;
 }
 
-int js_parse_double(const char *s, double *out)
+int js_parse_double_why(const char *s, double *out, int *why)
 {
 	char *end;
+	*why = JS_NUM_SYNTAX;
 	errno = 0;
 	double v = strtod(s, &end);
 	if (end == s)
 		return 0;
 	while (isspace((unsigned char)*end))
 		end++;
-	if (*end != '\0' || errno == ERANGE || !isfinite(v))
+	if (*end != '\0' || isnan(v))
 		return 0;
+	if (isinf(v)) {
+		/* "inf" is not a number of a case file; "1e999" is one that
+		 * no double holds */
+		*why = errno == ERANGE ? JS_NUM_OVERFLOW : JS_NUM_SYNTAX;
+		return 0;
+	}
+	/* ERANGE with a result that is not 0 is a subnormal: finite and as
+	 * exact as a double can be. Whether it makes sense is the range
+	 * check's business. A non-zero text that reads as 0 is refused: a
+	 * silent 0 is another value than the one written. */
+	if (errno == ERANGE && v == 0.0) {
+		*why = JS_NUM_UNDERFLOW;
+		return 0;
+	}
 	*out = v;
+	*why = JS_NUM_OK;
 	return 1;
+}
+
+int js_parse_double(const char *s, double *out)
+{
+	int why;
+	return js_parse_double_why(s, out, &why);
 }
 
 static int parse_long(const char *s, long *out)
@@ -227,15 +249,24 @@ static int convert(js_params *p, js_value *v, const js_param_decl *dc,
 	v->str = text;
 	switch (dc->type) {
 	case JS_PT_DOUBLE:
-		if (!js_parse_double(text, &v->d))
-			return js_diag_set(d, JS_ERR_CONFIG,
-					   "%s: %s.%s: '%s' is not a finite "
-					   "number; expected a number in %s",
-					   where, sec, dc->key, text,
-					   *js_dim_unit(dc->dim)
-						   ? js_dim_unit(dc->dim)
-						   : "(dimensionless)");
-		break;
+	{
+		int why;
+		if (js_parse_double_why(text, &v->d, &why))
+			break;
+		static const char *const what[] = {
+			[JS_NUM_SYNTAX] = "is not a finite number",
+			[JS_NUM_OVERFLOW] = "is not a finite number (beyond "
+					    "the largest double, 1.8e308)",
+			[JS_NUM_UNDERFLOW] = "is below the smallest positive "
+					     "double (4.9e-324) and would "
+					     "read as 0",
+		};
+		return js_diag_set(d, JS_ERR_CONFIG,
+				   "%s: %s.%s: '%s' %s; expected a number in %s",
+				   where, sec, dc->key, text, what[why],
+				   *js_dim_unit(dc->dim) ? js_dim_unit(dc->dim)
+							 : "(dimensionless)");
+	}
 	case JS_PT_INT:
 		if (!parse_long(text, &v->i))
 			return js_diag_set(d, JS_ERR_CONFIG,
@@ -355,17 +386,22 @@ int js_params_build(js_params **out, const js_config *cfg, const char *section,
 			continue;
 		if (!decl[k].def) {
 			const char *u_txt = js_dim_unit(decl[k].dim);
-			/* no such section: name the file that lacks it */
-			const char *where = sec && sec->line > 0 ? sec->file
-					    : cfg->nfiles ? cfg->files[0]
-							  : "(config)";
+			/* no such section in a file: name the file that
+			 * lacks it, not a line 0 */
+			char where[512];
+			if (sec && sec->line > 0)
+				snprintf(where, sizeof where, "%s:%d", sec->file,
+					 sec->line);
+			else
+				snprintf(where, sizeof where, "%s: no [%s] section",
+					 cfg->nfiles ? cfg->files[0] : "(config)",
+					 section);
 			js_diag_set(d, JS_ERR_CONFIG,
-				    "%s:%d: %s.%s: missing mandatory value "
-				    "(%s%s%s%s): %s",
-				    where, sec && sec->line > 0 ? sec->line : 0, section,
-				    decl[k].key,
+				    "%s: %s.%s: missing mandatory value "
+				    "(%s%s%s): %s",
+				    where, section, decl[k].key,
 				    type_text(decl[k].type), *u_txt ? " in " : "",
-				    u_txt, "", decl[k].doc ? decl[k].doc : "");
+				    u_txt, decl[k].doc ? decl[k].doc : "");
 			js_params_free(p);
 			return d->status;
 		}

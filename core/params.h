@@ -42,7 +42,14 @@ size_t js_edit_distance_n(const char *a, size_t la, const char *b, size_t lb);
 /* Parses a bool as written in configs (yes/no, true/false, on/off, 1/0). */
 int js_parse_bool(const char *s, int *out);
 
-/* Parses a whole string as a finite double (strtod, nothing left over). */
+/* Parses a whole string as a finite double (strtod, nothing left over).
+ * Subnormal values are accepted; a non-zero text that underflows to 0 is
+ * not. */
 int js_parse_double(const char *s, double *out);
+
+/* The same; *why tells a 0 apart: not a finite number, too large, or a
+ * non-zero value that would read as 0. */
+enum { JS_NUM_OK, JS_NUM_SYNTAX, JS_NUM_OVERFLOW, JS_NUM_UNDERFLOW };
+int js_parse_double_why(const char *s, double *out, int *why);
 
 #endif
