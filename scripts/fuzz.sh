@@ -13,8 +13,9 @@
 # "ini legacy"), FUZZ_FORK (default 1: libFuzzer's -fork=N mode, which goes on after
 # a crash and collects every distinct one; empty: the plain mode, which stops
 # at the first), FUZZ_CORPUS (a folder kept
-# between runs, outside the repository; default: a temporary one), CC
-# (default clang, else clang-14).
+# between runs, outside the repository; default: a temporary one),
+# FUZZ_RUNS (stop after this many executions, within SECONDS; default: no
+# limit), CC (default clang, else clang-14).
 #
 # Without FUZZ_CORPUS the corpora live in a temporary folder that is removed
 # at the end; crash/leak/timeout artifacts are kept in build-fuzz/artifacts/. Each one
@@ -134,7 +135,8 @@ export JETSPIN_FUZZ_PLUGINS="$OUT/plugins"
 run_target() {
 	local t=$1
 	local log="$OUT/fuzz_$t.log"
-	local maxlen=8192 fork=()
+	local maxlen=8192 fork=() runs=()
+	[ -n "${FUZZ_RUNS:-}" ] && runs=(-runs="$FUZZ_RUNS")
 	[ "$t" = legacy ] && maxlen=4096
 	if [ -n "${FUZZ_FORK:-}" ]; then
 		fork=(-fork="$FUZZ_FORK" -ignore_crashes=1 -ignore_ooms=1 -ignore_timeouts=1)
@@ -145,7 +147,7 @@ run_target() {
 	set +e
 	"$OUT/fuzz_$t" -max_total_time="$TIME" -timeout=10 -rss_limit_mb=2560 \
 		-max_len="$maxlen" -print_final_stats=1 -dict="$SRC/tests/fuzz/$t.dict" \
-		"${fork[@]}" -artifact_prefix="$OUT/artifacts/$t-" "$WORK/$t" >"$log" 2>&1
+		"${fork[@]}" "${runs[@]}" -artifact_prefix="$OUT/artifacts/$t-" "$WORK/$t" >"$log" 2>&1
 	local rc=$?
 	set -e
 	local execs

@@ -31,7 +31,7 @@ static int write_row(void *self, const js_jet *jet)
 		return JS_OK; /* not the root rank */
 	if (t->rows % 100 == 0)
 		js_table_header(t, out);
-	return js_table_row(t, out, jet);
+	return js_table_row(t, out, "the standard output", jet);
 }
 
 static void destroy(void *self)

@@ -73,11 +73,15 @@ static inline int js_out_mkdirs(const js_host *host, js_ctx *ctx,
 static inline int js_out_commit(const js_host *host, js_ctx *ctx, FILE *f,
 				const char *tmp, const char *path)
 {
+	errno = 0;
 	int bad = fflush(f) != 0 || ferror(f);
+	int we = errno;
 	if (fclose(f) != 0 || bad) {
+		if (!we)
+			we = errno; /* the fclose's own failure */
 		remove(tmp);
-		return host->error(ctx, JS_ERR_IO,
-				   "cannot write %s (disk full?)", tmp);
+		return host->error(ctx, JS_ERR_IO, "cannot write %s: %s", tmp,
+				   we ? strerror(we) : "write error");
 	}
 	if (rename(tmp, path) != 0) {
 		int e = errno;
@@ -93,9 +97,12 @@ static inline int js_out_commit(const js_host *host, js_ctx *ctx, FILE *f,
 static inline int js_out_flush(const js_host *host, js_ctx *ctx, FILE *f,
 			       const char *path)
 {
-	if (fflush(f) != 0 || ferror(f))
-		return host->error(ctx, JS_ERR_IO,
-				   "cannot write %s (disk full?)", path);
+	errno = 0;
+	int bad = fflush(f) != 0;
+	int e = errno;
+	if (bad || ferror(f))
+		return host->error(ctx, JS_ERR_IO, "cannot write %s: %s", path,
+				   bad && e ? strerror(e) : "write error");
 	return JS_OK;
 }
 

@@ -13,6 +13,7 @@ typedef struct statdat {
 	js_table t;
 	FILE *f;
 	const char *name; /* inside run.output_dir */
+	char path[4096];  /* output_dir/name, for the messages */
 } statdat;
 
 static const js_param_decl params[] = {
@@ -54,10 +55,12 @@ static int write_row(void *self, const js_jet *jet)
 		int rc = host->open_output(s->t.ctx, s->name, &s->f, &resumed);
 		if (rc != JS_OK)
 			return rc;
+		snprintf(s->path, sizeof s->path, "%s/%s",
+			 host->output_dir(s->t.ctx), s->name);
 		if (!resumed)
 			js_table_header(&s->t, s->f);
 	}
-	return js_table_row(&s->t, s->f, jet);
+	return js_table_row(&s->t, s->f, s->path, jet);
 }
 
 static int close_file(void *self, const js_jet *jet)

@@ -3,9 +3,11 @@
 #ifndef JS_OUTPUT_TABLE_H
 #define JS_OUTPUT_TABLE_H
 
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include <jetspin/jetspin.h>
 
@@ -97,7 +99,10 @@ static inline void js_table_number(FILE *f, double v, int csv, int digits)
 		fprintf(f, " %*.*g", w, digits, v);
 }
 
-static inline int js_table_row(js_table *t, FILE *f, const js_jet *jet)
+/* Writes one row to f; `what` names f in a failure ("standard output",
+ * the file's path). */
+static inline int js_table_row(js_table *t, FILE *f, const char *what,
+			       const js_jet *jet)
 {
 	fprintf(f, t->csv ? "%llu" : "%10llu", jet->nstep);
 	for (size_t i = 0; i < t->nkeys; i++)
@@ -105,10 +110,16 @@ static inline int js_table_row(js_table *t, FILE *f, const js_jet *jet)
 				t->csv, t->digits);
 	fputc('\n', f);
 	t->rows++;
-	/* a crash loses at most the row being written */
-	if (fflush(f) != 0 || ferror(f))
+	/* a crash loses at most the row being written; errno is read right
+	 * after the fflush that failed (the observables may set it too) */
+	errno = 0;
+	int bad = fflush(f) != 0;
+	int e = errno;
+	if (bad || ferror(f))
 		return t->host->error(t->ctx, JS_ERR_IO,
-				      "cannot write a row (disk full?)");
+				      "cannot write row %lu to %s: %s", t->rows,
+				      what, bad && e ? strerror(e)
+						     : "write error");
 	return JS_OK;
 }
 
