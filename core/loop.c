@@ -121,6 +121,18 @@ static int close_outputs(js_run *r)
 	return rc;
 }
 
+/* The time of an instance: what was measured, plus the calls that were
+ * not timed at the mean of the samples after the first evaluations (of
+ * all the timed calls when there are none). */
+double js_ctx_seconds(const js_ctx *c)
+{
+	if (!c->ntimed || c->ntimed >= c->calls)
+		return c->seconds;
+	double mean = c->nlate ? c->late / (double)c->nlate
+			       : c->seconds / (double)c->ntimed;
+	return c->seconds + (double)(c->calls - c->ntimed) * mean;
+}
+
 static void summary(js_run *r, double wall)
 {
 	FILE *out = r->log;
@@ -146,17 +158,18 @@ static void summary(js_run *r, double wall)
 		"seconds", "share");
 	double total = 0.0;
 	for (size_t k = 0; k < r->nforces; k++)
-		total += r->forces[k]->seconds;
+		total += js_ctx_seconds(r->forces[k]);
 	for (size_t k = 0; k < r->noutputs; k++)
-		total += r->outputs[k]->seconds;
+		total += js_ctx_seconds(r->outputs[k]);
 	for (size_t k = 0; k < r->nforces + r->noutputs; k++) {
 		js_ctx *c = k < r->nforces ? r->forces[k]
 					   : r->outputs[k - r->nforces];
 		char name[64];
 		snprintf(name, sizeof name, "%s [%s]", c->plugin->name,
 			 c->section);
+		double sec = js_ctx_seconds(c);
 		fprintf(out, "  %-28s %10llu %12.4f %6.1f%%\n", name, c->calls,
-			c->seconds, wall > 0 ? 100.0 * c->seconds / wall : 0.0);
+			sec, wall > 0 ? 100.0 * sec / wall : 0.0);
 	}
 	fprintf(out, "  %-28s %10s %12.4f %6.1f%%\n", "core and integrator",
 		"", wall - total, wall > 0 ? 100.0 * (wall - total) / wall : 0.0);

@@ -27,8 +27,13 @@ struct js_ctx {
 	void *self;
 	double every;      /* outputs: period (internal time), 0 = print time */
 	double next_write; /* outputs: next due time */
-	double seconds;    /* wall time spent in this instance */
+	double seconds;    /* wall time measured in this instance */
 	unsigned long long calls;
+	/* forces are timed on a sample of their calls (system.c): ntimed of
+	 * the calls are in `seconds`, nlate of them after the first
+	 * JS_PROFILE_EVERY evaluations (in `late`); 0: every call is timed */
+	unsigned long long ntimed, nlate;
+	double late;
 };
 
 typedef struct js_group {
@@ -110,6 +115,8 @@ int js_run_setup(js_run *r, const char *argv0, js_diag *d);
 
 /* The time loop: integrates to final_time, running events and outputs. */
 int js_run_loop(js_run *r);
+/* Wall time of a plugin instance, the sampled calls extrapolated. */
+double js_ctx_seconds(const js_ctx *c);
 
 void js_run_free(js_run *r);
 

@@ -148,17 +148,28 @@ int js_system_rhs(js_system *s, double t, const double *y, double *f)
 	size_t lo, hi;
 	js_comm_rows(&r->comm, n, &lo, &hi);
 	/* The profile samples one evaluation in JS_PROFILE_EVERY: reading the
-	 * clock around every call would cost more than a small jet's forces. */
-	int timed = (s->nrhs % JS_PROFILE_EVERY) == 0;
+	 * clock around every call would cost more than a small jet's forces.
+	 * The first JS_PROFILE_EVERY evaluations are all timed, so that a
+	 * short run is measured rather than extrapolated from its first and
+	 * coldest call (the summary showed shares above 100 %); the summary
+	 * extrapolates the untimed calls from the later samples. */
+	int early = s->nrhs < JS_PROFILE_EVERY;
+	int timed = early || (s->nrhs % JS_PROFILE_EVERY) == 0;
 	for (size_t k = 0; k < r->nforces; k++) {
 		js_ctx *c = r->forces[k];
 		const js_force_ops *o = c->plugin->ops;
 		double w0 = timed ? js_wall_seconds() : 0.0;
 		int rc = o->accel(c->self, &ev, &d, lo, hi);
-		if (timed)
-			c->seconds += JS_PROFILE_EVERY *
-				      fmax(js_wall_seconds() - w0 - s->clock_cost,
-					   0.0);
+		if (timed) {
+			double dt = fmax(js_wall_seconds() - w0 - s->clock_cost,
+					 0.0);
+			c->seconds += dt;
+			c->ntimed++;
+			if (!early) {
+				c->late += dt;
+				c->nlate++;
+			}
+		}
 		c->calls++;
 		if (rc != JS_OK)
 			return rc;
