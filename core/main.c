@@ -164,8 +164,18 @@ int main(int argc, char **argv)
 	if (rc == JS_OK && restart)
 		rc = js_checkpoint_apply(&run);
 	/* a plugin may refuse on the root rank only (a file, a program
-	 * check): then no rank may start the loop */
-	if (js_comm_any(&run.comm, rc != JS_OK) && rc == JS_OK)
+	 * check): then no rank may start the loop. A signal that reached
+	 * one rank during the set-up (or after its last check) stops all of
+	 * them here, not at the first step. Both calls are collective: every
+	 * rank makes them, whatever its rc. */
+	int stopped = js_comm_any(&run.comm, js_stop_signal != 0);
+	int failed = js_comm_any(&run.comm, rc != JS_OK);
+	if (rc == JS_OK && stopped)
+		rc = js_diag_set(&d, JS_ERR_INTERRUPTED,
+				 "stopped by a signal during the set-up, "
+				 "before the first step: nothing was "
+				 "computed, no checkpoint written");
+	else if (rc == JS_OK && failed)
 		rc = js_diag_set(&d, JS_ERR_CONFIG, "set-up failed on another "
 						    "rank");
 	if (rc == JS_OK) {

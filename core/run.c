@@ -267,6 +267,21 @@ static int setup_air(js_run *r)
 	return JS_OK;
 }
 
+/* A SIGINT or SIGTERM during the set-up (main installs the handler) stops
+ * it at the next phase instead of at the first step: nothing has been
+ * computed, so there is no checkpoint to write, and the stop comes before
+ * the output folder is made. Exit status 3, as for a stopped run. */
+static int interrupted(js_run *r)
+{
+	if (!js_stop_signal)
+		return 0;
+	js_diag_set(r->d, JS_ERR_INTERRUPTED,
+		    "stopped by signal %d during the set-up, before the first "
+		    "step: nothing was computed, no checkpoint written",
+		    (int)js_stop_signal);
+	return 1;
+}
+
 int js_run_setup(js_run *r, const char *argv0, js_diag *d)
 {
 	r->d = d;
@@ -288,7 +303,7 @@ int js_run_setup(js_run *r, const char *argv0, js_diag *d)
 	if (setup_time(r) != JS_OK)
 		return d->status;
 
-	if (js_registry_discover(&r->reg, argv0, d) != JS_OK)
+	if (interrupted(r) || js_registry_discover(&r->reg, argv0, d) != JS_OK)
 		return d->status;
 	const js_value *load = js_params_get(r->run_p, "load");
 	for (size_t i = 0; load->set && i < load->nitems; i++) {
@@ -387,8 +402,10 @@ int js_run_setup(js_run *r, const char *argv0, js_diag *d)
 
 	/* Create in dependency order: forces, nozzle, collector, remesher,
 	 * integrator; then the jet; outputs last. */
+	if (interrupted(r))
+		goto fail;
 	for (size_t k = 0; k < r->nforces; k++) {
-		if (create_ctx(r, r->forces[k]) != JS_OK)
+		if (create_ctx(r, r->forces[k]) != JS_OK || interrupted(r))
 			goto fail;
 		const js_force_ops *fo = r->forces[k]->plugin->ops;
 		r->needs |= fo->needs;
@@ -397,7 +414,7 @@ int js_run_setup(js_run *r, const char *argv0, js_diag *d)
 	}
 	js_ctx *seq[] = {r->nozzle, r->collector, r->remesher, r->integrator};
 	for (size_t k = 0; k < 4; k++)
-		if (seq[k] && create_ctx(r, seq[k]) != JS_OK)
+		if ((seq[k] && create_ctx(r, seq[k]) != JS_OK) || interrupted(r))
 			goto fail;
 	const js_integrator_ops *io = r->integrator->plugin->ops;
 	for (size_t k = 0; k < r->nforces; k++) {
@@ -414,7 +431,7 @@ int js_run_setup(js_run *r, const char *argv0, js_diag *d)
 			goto fail;
 		}
 	}
-	if (js_initial_jet(r, d) != JS_OK)
+	if (js_initial_jet(r, d) != JS_OK || interrupted(r))
 		goto fail;
 	const js_nozzle_ops *no = r->nozzle->plugin->ops;
 	if (no->init && no->init(r->nozzle->self, &r->jet) != JS_OK)
@@ -462,13 +479,13 @@ int js_run_setup(js_run *r, const char *argv0, js_diag *d)
 				goto fail;
 			}
 		}
-	if (setup_output_dir(r) != JS_OK)
+	if (interrupted(r) || setup_output_dir(r) != JS_OK)
 		goto fail;
 	r->outputs = outs;
 	r->noutputs = nouts;
 	outs = NULL;
 	for (size_t k = 0; k < r->noutputs; k++)
-		if (create_ctx(r, r->outputs[k]) != JS_OK)
+		if (create_ctx(r, r->outputs[k]) != JS_OK || interrupted(r))
 			return d->status;
 	return JS_OK;
 fail:

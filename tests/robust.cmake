@@ -67,3 +67,14 @@ if(JS_VALGRIND)
   set_tests_properties(valgrind PROPERTIES LABELS "long;valgrind"
     ENVIRONMENT "JS_SOURCE_DIR=${PROJECT_SOURCE_DIR};JS_BINARY_DIR=${PROJECT_BINARY_DIR};JS_VALGRIND=${JS_VALGRIND};JS_SANITIZE=${JETSPIN_SANITIZE}")
 endif()
+
+# SIGINT and SIGTERM during the set-up (a test force whose create() takes a
+# while): the run stops after that phase with exit status 3, writing
+# nothing. Kept out of the plugin folder, like the broken test plugins.
+add_library(tp_slow_setup MODULE ${CMAKE_CURRENT_SOURCE_DIR}/plugins/slow_setup.c)
+set_target_properties(tp_slow_setup PROPERTIES PREFIX "" OUTPUT_NAME slow_setup C_VISIBILITY_PRESET hidden
+  LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests/testplugins)
+target_include_directories(tp_slow_setup PRIVATE
+  ${PROJECT_SOURCE_DIR}/include ${PROJECT_BINARY_DIR}/include)
+js_script_test(signals_setup check_signals.py)
+set_tests_properties(signals_setup PROPERTIES LABELS robust)
