@@ -18,12 +18,16 @@
  * STATS.gp (the last one drawn), with its data inline: rerun
  * `gnuplot jet.gp` to restyle it. A gnuplot that cannot be run, or lacks
  * the terminal, is an error when the run is set up, not at its end. */
-#define _POSIX_C_SOURCE 200809L
+#define _GNU_SOURCE /* pipe2 */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <errno.h>
+#include <fcntl.h>
+#include <sys/types.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <jetspin/jetspin.h>
 
@@ -69,47 +73,75 @@ static const js_param_decl params[] = {
 	{"terminal", JS_PT_CHOICE, "pngcairo", JS_DIM_NONE, 0, 0, 0,
 	 "pngcairo|png", "gnuplot terminal drawing the PNG files"},
 	{"gnuplot", JS_PT_STRING, "gnuplot", JS_DIM_NONE, 0, 0, 0, NULL,
-	 "command running gnuplot (a shell word, e.g. a full path)"},
+	 "the gnuplot program: a name looked up in PATH or a path, run "
+	 "directly, without a shell (no arguments, no shell syntax)"},
 };
 
-/* Appends s to the shell command cmd in single quotes. */
-static int shell_quote(char *cmd, size_t n, const char *s)
-{
-	size_t k = strlen(cmd);
-	if (k + 1 >= n)
-		return -1;
-	cmd[k++] = '\'';
-	for (; *s; s++) {
-		const char *piece = *s == '\'' ? "'\\''" : NULL;
-		size_t len = piece ? strlen(piece) : 1;
-		if (k + len + 2 >= n)
-			return -1;
-		if (piece) {
-			memcpy(cmd + k, piece, len);
-			k += len;
-		} else
-			cmd[k++] = *s;
-	}
-	cmd[k++] = '\'';
-	cmd[k] = '\0';
-	return 0;
-}
-
-/* Runs cmd (stderr joined to stdout), keeps the end of what it printed in
- * msg and returns its exit status, or -1 if it could not be started or was
+/* Runs prog with the arguments args (NULL-terminated) with execvp, not
+ * through a shell: the program name comes from the config, and a shell
+ * would run whatever else it says ("gnuplot; rm -rf ~"). Its stdout and
+ * stderr go to a pipe, stdin is /dev/null. Keeps the end of what it
+ * printed in msg and returns its exit status, 127 when it could not be
+ * executed (msg says why), or -1 when it could not be started or was
  * killed. */
-static int run_cmd(const char *cmd, char *msg, size_t n)
+static int run_prog(const char *prog, const char *const *args, char *msg,
+		    size_t n)
 {
+	const char *argv[8];
+	size_t na = 0;
+	argv[na++] = prog;
+	for (; *args && na + 1 < sizeof argv / sizeof argv[0]; args++)
+		argv[na++] = *args;
+	argv[na] = NULL;
 	msg[0] = '\0';
-	FILE *f = popen(cmd, "r");
-	if (!f)
+	/* fd: the program's output; ex: execvp's errno when it fails (closed
+	 * on exec, so it stays empty when the program starts) */
+	int fd[2], ex[2];
+	if (pipe(fd) != 0)
 		return -1;
+	if (pipe2(ex, O_CLOEXEC) != 0) {
+		close(fd[0]);
+		close(fd[1]);
+		return -1;
+	}
+	fflush(NULL); /* the child must not write our buffers again */
+	pid_t pid = fork();
+	if (pid < 0) {
+		close(fd[0]);
+		close(fd[1]);
+		close(ex[0]);
+		close(ex[1]);
+		return -1;
+	}
+	if (pid == 0) {
+		/* only async-signal-safe calls between fork and _exit */
+		int in = open("/dev/null", O_RDONLY);
+		if (in >= 0)
+			dup2(in, 0);
+		dup2(fd[1], 1);
+		dup2(fd[1], 2);
+		close(fd[0]);
+		close(fd[1]);
+		close(ex[0]);
+		execvp(prog, (char *const *)argv);
+		int e = errno;
+		ssize_t wr = write(ex[1], &e, sizeof e);
+		(void)wr;
+		_exit(127);
+	}
+	close(fd[1]);
+	close(ex[1]);
 	size_t len = 0;
 	char buf[256];
-	size_t got;
-	while ((got = fread(buf, 1, sizeof buf, f)) > 0) {
+	ssize_t got;
+	while ((got = read(fd[0], buf, sizeof buf)) != 0) {
+		if (got < 0) {
+			if (errno == EINTR)
+				continue;
+			break;
+		}
 		/* keep the last n-1 bytes: gnuplot's error is at the end */
-		for (size_t i = 0; i < got; i++) {
+		for (ssize_t i = 0; i < got; i++) {
 			if (len == n - 1) {
 				memmove(msg, msg + n / 2, len - n / 2);
 				len -= n / 2;
@@ -118,25 +150,40 @@ static int run_cmd(const char *cmd, char *msg, size_t n)
 		}
 		msg[len] = '\0';
 	}
+	close(fd[0]);
+	int e = 0;
+	ssize_t ne;
+	while ((ne = read(ex[0], &e, sizeof e)) < 0 && errno == EINTR)
+		;
+	close(ex[0]);
 	while (len && (msg[len - 1] == '\n' || msg[len - 1] == ' '))
 		msg[--len] = '\0';
-	int st = pclose(f);
-	if (st == -1 || !WIFEXITED(st))
+	int st;
+	while (waitpid(pid, &st, 0) < 0)
+		if (errno != EINTR)
+			return -1;
+	if (ne == (ssize_t)sizeof e) {
+		snprintf(msg, n, "%s", strerror(e));
+		return 127;
+	}
+	if (!WIFEXITED(st))
 		return -1;
 	return WEXITSTATUS(st);
 }
 
-/* gnuplot with the given arguments (already quoted); JS_OK or an error
+/* gnuplot with the given arguments (NULL-terminated); JS_OK or an error
  * naming what failed. */
-static int gnuplot(plot *p, js_status kind, const char *args,
+static int gnuplot(plot *p, js_status kind, const char *const *args,
 		   const char *what)
 {
-	char shown[2 * JS_PATH_MAX + 64], cmd[sizeof shown + 8], msg[1024];
-	int w = snprintf(shown, sizeof shown, "%s %s", p->gnuplot, args);
+	char shown[2 * JS_PATH_MAX + 64], msg[1024];
+	int w = snprintf(shown, sizeof shown, "%s", p->gnuplot);
+	for (const char *const *a = args; *a && w >= 0 &&
+					  (size_t)w < sizeof shown; a++)
+		w += snprintf(shown + w, sizeof shown - (size_t)w, " %s", *a);
 	if (w < 0 || (size_t)w >= sizeof shown)
 		return p->host->error(p->ctx, kind, "gnuplot command too long");
-	snprintf(cmd, sizeof cmd, "%s 2>&1", shown);
-	int st = run_cmd(cmd, msg, sizeof msg);
+	int st = run_prog(p->gnuplot, args, msg, sizeof msg);
 	if (st == 0)
 		return JS_OK;
 	if (st == 127 || st == 126)
@@ -144,7 +191,8 @@ static int gnuplot(plot *p, js_status kind, const char *args,
 			p->ctx, kind,
 			"cannot run gnuplot ('%s' exited with %d: %s): install "
 			"it (Debian: apt-get install gnuplot-nox), give its "
-			"path as gnuplot = ..., or remove this section",
+			"path as gnuplot = ... (a program, run without a "
+			"shell), or remove this section",
 			shown, st, msg[0] ? msg : "no output");
 	if (st < 0)
 		return p->host->error(p->ctx, kind,
@@ -193,11 +241,13 @@ static int create(const js_host *host, js_ctx *ctx, const js_params *p,
 	/* only the root rank draws, so only it needs gnuplot */
 	if (!host->is_root(ctx))
 		return JS_OK;
-	rc = gnuplot(g, JS_ERR_CONFIG, "--version", "checking gnuplot");
+	static const char *const version[] = {"--version", NULL};
+	rc = gnuplot(g, JS_ERR_CONFIG, version, "checking gnuplot");
 	if (rc != JS_OK)
 		return rc;
-	char args[128];
-	snprintf(args, sizeof args, "-e 'set terminal %s'", g->terminal);
+	char set[128];
+	snprintf(set, sizeof set, "set terminal %s", g->terminal);
+	const char *const args[] = {"-e", set, NULL};
 	return gnuplot(g, JS_ERR_CONFIG, args,
 		       "gnuplot has no such terminal (see terminal =)");
 }
@@ -367,10 +417,7 @@ static int draw(plot *g, const char *name, const char *png_name,
 	fn(g, f, jet, png);
 	if ((rc = js_out_commit(g->host, g->ctx, f, tmp, gp)) != JS_OK)
 		return rc;
-	char args[JS_PATH_MAX + 64] = "";
-	if (shell_quote(args, sizeof args, gp) != 0)
-		return g->host->error(g->ctx, JS_ERR_IO, "path too long: %s",
-				      gp);
+	const char *const args[] = {gp, NULL};
 	char what[JS_PATH_MAX + 32];
 	snprintf(what, sizeof what, "drawing %s", png);
 	return gnuplot(g, JS_ERR_IO, args, what);

@@ -552,4 +552,14 @@ t.check(code == 2 and "[output.plot]" in err and "cannot run gnuplot" in err and
         "missing gnuplot: exit status 2 with a clear message (%d, %r)" % (code, err.strip()))
 t.check(not os.path.isdir(res) or not os.listdir(res),
         "missing gnuplot: nothing written (%s)" % (os.listdir(res) if os.path.isdir(res) else ""))
+t.check("No such file or directory" in err, "missing gnuplot: the reason is named (%r)" % err.strip())
+
+# ==== gnuplot = is a program, run without a shell =======================================
+# Through a shell this would run gnuplot and then touch the file.
+pwned = os.path.join(out, "pwned")
+code, so, err = run(["--config", cfg, "--quiet", "--set", "run.output_dir=" + res,
+                     "--set", "output.plot.gnuplot=gnuplot --version; touch " + pwned])
+t.check(code == 2 and "cannot run gnuplot" in err,
+        "gnuplot with shell syntax: refused as a program that does not exist (%d, %r)" % (code, err.strip()))
+t.check(not os.path.exists(pwned), "gnuplot = ...: the rest of the line was run by a shell")
 t.finish()

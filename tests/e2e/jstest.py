@@ -1,6 +1,8 @@
 """Helpers shared by the end-to-end tests: paths, running jetspin, reading
 its tables, and a tally that ends with the 'N passed, M failed' line."""
+import atexit
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -37,8 +39,25 @@ def read_table(path):
     return header, rows
 
 
+_tmpdirs = []
+
+
+def _remove_tmpdirs():
+    for d in _tmpdirs:
+        shutil.rmtree(d, ignore_errors=True)
+
+
+atexit.register(_remove_tmpdirs)
+
+
 def tmpdir(prefix):
-    return tempfile.mkdtemp(prefix="js-" + prefix + "-")
+    """A fresh folder, removed when the test ends (whatever its result:
+    the tests used to leave thousands of js-* folders in /tmp). With
+    JS_KEEP_TMP=1 it is kept, to look at after a failure."""
+    d = tempfile.mkdtemp(prefix="js-" + prefix + "-")
+    if os.environ.get("JS_KEEP_TMP") != "1":
+        _tmpdirs.append(d)
+    return d
 
 
 class Tally:
