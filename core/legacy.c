@@ -295,7 +295,6 @@ static const char *const known_keys[] = {
 
 #define NKEYS (sizeof known_keys / sizeof known_keys[0])
 
-#define MAX_TOKENS 256
 #define NUM_TEXT 128
 
 typedef struct slot_val {
@@ -933,21 +932,30 @@ static int read_directive(reader *r, int line, char **tok, int ntok)
 	return JS_OK;
 }
 
-/* Comment, case and whitespace rules; returns the number of tokens. */
-static int split_line(char *buf, char **tok, int max)
+/* Comment, case and whitespace rules; returns the number of tokens, -1
+ * when memory runs out. *tok grows with the line (*cap entries): a line
+ * has as many words as it has, a list of keys has no fixed length. */
+static int split_line(char *buf, char ***tok, size_t *cap)
 {
 	buf[strcspn(buf, "#!")] = '\0';
 	for (char *p = buf; *p; p++)
 		*p = (char)tolower((unsigned char)*p);
-	int n = 0;
+	size_t n = 0;
 	char *save = NULL;
 	for (char *t = strtok_r(buf, " \t\r\n\v\f", &save); t;
 	     t = strtok_r(NULL, " \t\r\n\v\f", &save)) {
-		if (n == max)
-			return -1;
-		tok[n++] = t;
+		if (n == *cap) {
+			size_t c = *cap ? 2 * *cap : 64;
+			char **g = c <= INT_MAX ? realloc(*tok, c * sizeof *g)
+						: NULL;
+			if (!g)
+				return -1;
+			*tok = g;
+			*cap = c;
+		}
+		(*tok)[n++] = t;
 	}
-	return n;
+	return (int)n;
 }
 
 static int read_file(reader *r, FILE *fp)
@@ -955,38 +963,42 @@ static int read_file(reader *r, FILE *fp)
 	char *buf = NULL;
 	size_t cap = 0;
 	int line = 0;
-	char *tok[MAX_TOKENS];
+	char **tok = NULL;
+	size_t ntokcap = 0;
+	int rc = JS_OK;
 	while (getline(&buf, &cap, fp) >= 0) {
 		line++;
-		int ntok = split_line(buf, tok, MAX_TOKENS);
+		int ntok = split_line(buf, &tok, &ntokcap);
 		if (ntok < 0) {
-			free(buf);
-			return js_diag_set(r->d, JS_ERR_CONFIG,
-					   "%s:%d: more than %d words on one "
-					   "line",
-					   r->file, line, MAX_TOKENS);
+			rc = js_diag_set(r->d, JS_ERR_NOMEM,
+					 "%s:%d: out of memory splitting the "
+					 "line into words",
+					 r->file, line);
+			break;
 		}
 		if (!ntok)
 			continue;
 		if (strcmp(tok[0], "finish") == 0) {
-			if (ntok > 1) {
-				js_diag_set(r->d, JS_ERR_CONFIG,
-					    "%s:%d: 'finish' takes no value; "
-					    "unexpected '%s' after it",
-					    r->file, line, tok[1]);
-				free(buf);
-				return r->d->status;
-			}
-			r->finish_line = line;
+			if (ntok > 1)
+				rc = js_diag_set(r->d, JS_ERR_CONFIG,
+						 "%s:%d: 'finish' takes no "
+						 "value; unexpected '%s' after "
+						 "it",
+						 r->file, line, tok[1]);
+			else
+				r->finish_line = line;
 			break;
 		}
 		if (read_directive(r, line, tok, ntok) != JS_OK) {
-			free(buf);
-			return r->d->status;
+			rc = r->d->status;
+			break;
 		}
 	}
 	int err = ferror(fp);
 	free(buf);
+	free(tok);
+	if (rc != JS_OK)
+		return rc;
 	if (err)
 		return js_diag_set(r->d, JS_ERR_IO, "%s: read error", r->file);
 	if (!r->finish_line)

@@ -435,6 +435,28 @@ static void test_errors(void)
 	ERROR(&r, ":13: 'timestep' given twice (first at line 3)");
 	release(&r);
 
+	/* no limit on the words of a line (there was one of 256): a list of
+	 * 300 keys is read whole, and 300 words after a number are reported
+	 * as what they are */
+	{
+		static char text[8192];
+		int k = snprintf(text, sizeof text, "%sprintstat list", BASE);
+		for (int i = 0; i < 300; i++)
+			k += snprintf(text + k, sizeof text - (size_t)k, " %s",
+				      i == 299 ? "rc" : "t");
+		snprintf(text + k, sizeof text - (size_t)k, "\nfinish\n");
+		convert_text(&r, text);
+		OK(&r);
+		release(&r);
+		k = snprintf(text, sizeof text, "%stimestep 1.d-8", BASE_HEAD);
+		for (int i = 0; i < 300; i++)
+			k += snprintf(text + k, sizeof text - (size_t)k, " w%d",
+				      i);
+		convert_text(&r, text);
+		ERROR(&r, ":10: 'timestep' takes one number; unexpected 'w0'");
+		release(&r);
+	}
+
 	convert_text(&r, "system 1\n\n! only this\nfinish\n");
 	ERROR(&r, "incomplete input; missing: ");
 	static const char *const need[] = {
