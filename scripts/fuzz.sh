@@ -163,19 +163,33 @@ run_target() {
 }
 
 status=0
+npass=0
+nfail=0
 pids=()
 if [ "$JOBS" -gt 1 ]; then
 	for t in $TARGETS; do
 		run_target "$t" &
 		pids+=($!)
 	done
-	for p in "${pids[@]}"; do wait "$p" || status=1; done
+	for p in "${pids[@]}"; do
+		if wait "$p"; then npass=$((npass + 1)); else nfail=$((nfail + 1)); status=1; fi
+	done
 else
-	for t in $TARGETS; do run_target "$t" || status=1; done
+	for t in $TARGETS; do
+		if run_target "$t"; then npass=$((npass + 1)); else nfail=$((nfail + 1)); status=1; fi
+	done
 fi
 if [ "$status" != 0 ]; then
-	echo "fuzz.sh: findings in $OUT/artifacts/:" >&2
-	ls -l "$OUT/artifacts/" >&2
+	echo "fuzz.sh: FINDINGS (crash, leak, timeout or out-of-memory inputs):" >&2
+	for f in "$OUT"/artifacts/*; do
+		[ -f "$f" ] && echo "fuzz.sh: artifact: $f ($(stat -c %s "$f") bytes)" >&2
+	done
+	for t in $TARGETS; do
+		grep -m 3 -E '^==[0-9]+==ERROR|runtime error|^SUMMARY|Test unit written' 			"$OUT/fuzz_$t.log" >&2 || true
+	done
 	echo "fuzz.sh: copy each to tests/fuzz/regressions/{ini,legacy}/ (fuzz_replay replays them)" >&2
 fi
+# one line per run that CI logs can read: a target passes when it ran its
+# time without a finding
+echo "fuzz: $npass passed, $nfail failed"
 exit $status
