@@ -13,8 +13,9 @@
 # "ini legacy"), FUZZ_FORK (default 1: libFuzzer's -fork=N mode, which goes on after
 # a crash and collects every distinct one; empty: the plain mode, which stops
 # at the first), FUZZ_CORPUS (a folder kept
-# between runs, outside the repository; default: a temporary one), CC
-# (default clang, else clang-14).
+# between runs, outside the repository; default: a temporary one),
+# FUZZ_RUNS (stop after this many executions, within SECONDS; default: no
+# limit), CC (default clang, else clang-14).
 #
 # Without FUZZ_CORPUS the corpora live in a temporary folder that is removed
 # at the end; crash/leak/timeout artifacts are kept in build-fuzz/artifacts/. Each one
@@ -56,7 +57,8 @@ else
 	rm -f "$OUT/include/jetspin/version.h.new"
 fi
 
-SAN="-fsanitize=address,undefined -fno-sanitize-recover=undefined"
+SAN="-fsanitize=address,undefined -fno-sanitize-recover=undefined \
+ -fsanitize-coverage-ignorelist=$SRC/tests/fuzz/coverage-ignore.txt"
 CFLAGS="-std=gnu11 -g -O1 -fno-omit-frame-pointer -ffp-contract=off $SAN \
  -Wall -Wextra -Wno-unused-parameter -Wno-missing-field-initializers \
  -I$SRC/include -I$OUT/include -I$SRC/core"
@@ -70,7 +72,8 @@ stale() {
 	shift
 	[ -e "$out" ] || return 0
 	local f
-	for f in "$@" "$SRC"/include/jetspin/*.h "$SRC"/core/*.h; do
+	for f in "$@" "$SRC"/include/jetspin/*.h "$SRC"/core/*.h \
+		"$SRC"/tests/fuzz/coverage-ignore.txt "$0"; do
 		[ "$f" -nt "$out" ] && return 0
 	done
 	return 1
@@ -132,7 +135,8 @@ export JETSPIN_FUZZ_PLUGINS="$OUT/plugins"
 run_target() {
 	local t=$1
 	local log="$OUT/fuzz_$t.log"
-	local maxlen=8192 fork=()
+	local maxlen=8192 fork=() runs=()
+	[ -n "${FUZZ_RUNS:-}" ] && runs=(-runs="$FUZZ_RUNS")
 	[ "$t" = legacy ] && maxlen=4096
 	if [ -n "${FUZZ_FORK:-}" ]; then
 		fork=(-fork="$FUZZ_FORK" -ignore_crashes=1 -ignore_ooms=1 -ignore_timeouts=1)
@@ -143,7 +147,7 @@ run_target() {
 	set +e
 	"$OUT/fuzz_$t" -max_total_time="$TIME" -timeout=10 -rss_limit_mb=2560 \
 		-max_len="$maxlen" -print_final_stats=1 -dict="$SRC/tests/fuzz/$t.dict" \
-		"${fork[@]}" -artifact_prefix="$OUT/artifacts/$t-" "$WORK/$t" >"$log" 2>&1
+		"${fork[@]}" "${runs[@]}" -artifact_prefix="$OUT/artifacts/$t-" "$WORK/$t" >"$log" 2>&1
 	local rc=$?
 	set -e
 	local execs
@@ -159,19 +163,33 @@ run_target() {
 }
 
 status=0
+npass=0
+nfail=0
 pids=()
 if [ "$JOBS" -gt 1 ]; then
 	for t in $TARGETS; do
 		run_target "$t" &
 		pids+=($!)
 	done
-	for p in "${pids[@]}"; do wait "$p" || status=1; done
+	for p in "${pids[@]}"; do
+		if wait "$p"; then npass=$((npass + 1)); else nfail=$((nfail + 1)); status=1; fi
+	done
 else
-	for t in $TARGETS; do run_target "$t" || status=1; done
+	for t in $TARGETS; do
+		if run_target "$t"; then npass=$((npass + 1)); else nfail=$((nfail + 1)); status=1; fi
+	done
 fi
 if [ "$status" != 0 ]; then
-	echo "fuzz.sh: findings in $OUT/artifacts/:" >&2
-	ls -l "$OUT/artifacts/" >&2
+	echo "fuzz.sh: FINDINGS (crash, leak, timeout or out-of-memory inputs):" >&2
+	for f in "$OUT"/artifacts/*; do
+		[ -f "$f" ] && echo "fuzz.sh: artifact: $f ($(stat -c %s "$f") bytes)" >&2
+	done
+	for t in $TARGETS; do
+		grep -m 3 -E '^==[0-9]+==ERROR|runtime error|^SUMMARY|Test unit written' 			"$OUT/fuzz_$t.log" >&2 || true
+	done
 	echo "fuzz.sh: copy each to tests/fuzz/regressions/{ini,legacy}/ (fuzz_replay replays them)" >&2
 fi
+# one line per run that CI logs can read: a target passes when it ran its
+# time without a finding
+echo "fuzz: $npass passed, $nfail failed"
 exit $status

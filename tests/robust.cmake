@@ -3,6 +3,10 @@
 # of bad inputs (tests/bad-input/), the hard cases (tests/hard/) and the
 # valgrind check. Included after e2e.cmake (js_script_test).
 
+# The bit-parallel edit distance of the "did you mean" hints.
+js_unit_test(test_edit_distance)
+set_tests_properties(test_edit_distance PROPERTIES LABELS robust)
+
 # The harness' code path built with the project's compiler: every input
 # found by the fuzzers stays a regression test. GCC's -fsanitize=undefined
 # leaves out float-cast-overflow (the UB the fuzzers found in plugins), so
@@ -53,7 +57,8 @@ set_tests_properties(fuzz_regressions fuzz_seeds fuzz_bad_inputs PROPERTIES
 
 js_script_test(bad_inputs check_bad_inputs.py)
 js_script_test(hard_cases check_hard.py)
-set_tests_properties(bad_inputs hard_cases PROPERTIES LABELS robust)
+js_script_test(run_summary check_summary.py)
+set_tests_properties(bad_inputs hard_cases run_summary PROPERTIES LABELS robust)
 
 # Cases 1 and 3 (short) under valgrind: no memory error, no leak. Long.
 find_program(JS_VALGRIND valgrind)
@@ -62,3 +67,14 @@ if(JS_VALGRIND)
   set_tests_properties(valgrind PROPERTIES LABELS "long;valgrind"
     ENVIRONMENT "JS_SOURCE_DIR=${PROJECT_SOURCE_DIR};JS_BINARY_DIR=${PROJECT_BINARY_DIR};JS_VALGRIND=${JS_VALGRIND};JS_SANITIZE=${JETSPIN_SANITIZE}")
 endif()
+
+# SIGINT and SIGTERM during the set-up (a test force whose create() takes a
+# while): the run stops after that phase with exit status 3, writing
+# nothing. Kept out of the plugin folder, like the broken test plugins.
+add_library(tp_slow_setup MODULE ${CMAKE_CURRENT_SOURCE_DIR}/plugins/slow_setup.c)
+set_target_properties(tp_slow_setup PROPERTIES PREFIX "" OUTPUT_NAME slow_setup C_VISIBILITY_PRESET hidden
+  LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests/testplugins)
+target_include_directories(tp_slow_setup PRIVATE
+  ${PROJECT_SOURCE_DIR}/include ${PROJECT_BINARY_DIR}/include)
+js_script_test(signals_setup check_signals.py)
+set_tests_properties(signals_setup PROPERTIES LABELS robust)
