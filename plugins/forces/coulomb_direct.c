@@ -56,7 +56,6 @@
 
 #include <jetspin/jetspin.h>
 
-#define JS_SIMD_EIGHT
 #include "simd.h"
 
 /* eight lanes in every variant (simd.h): the same order, the same bits */
@@ -196,65 +195,15 @@ typedef void (*tiles_fn)(const coulomb *c, const js_tile *t, size_t nt,
 			 size_t bsize, size_t n, size_t w, int dim3, int soften,
 			 double *part, size_t len);
 
-/* The variants, fastest first: create takes the first the CPU (and the
- * operating system, which must save the wider registers) supports, or
- * the one named by JETSPIN_SIMD. AVX-512 before AVX2: on this project's
- * machines (AMD Zen 5) it is the faster (bench/fixed1000/results.txt). */
-static const struct variant {
-	const char *name;
-	tiles_fn tiles;
-} variants[] = {
+/* the kernel of each variant, by js_simd_choose's index */
+static const tiles_fn tiles_of[JS_SIMD_NVARIANTS] = {
 #if JS_SIMD_DISPATCH
-    {"avx512", tiles_avx512},
-    {"avx2", tiles_avx2},
+    [JS_SIMD_AVX512] = tiles_avx512,
+    [JS_SIMD_AVX2] = tiles_avx2,
 #endif
-    {"sse2", tiles_sse2},
+    [JS_SIMD_SSE2] = tiles_sse2,
 };
 
-static int supported(const struct variant *v)
-{
-#if JS_SIMD_DISPATCH
-	__builtin_cpu_init();
-	if (strcmp(v->name, "avx512") == 0)
-		return __builtin_cpu_supports("avx512f");
-	if (strcmp(v->name, "avx2") == 0)
-		return __builtin_cpu_supports("avx2");
-#endif
-	return 1;
-}
-
-/* The variant to run: JETSPIN_SIMD = avx512, avx2 or sse2 forces one (the
- * tests run each the CPU supports), unset or "auto" takes the fastest. */
-static int choose(const js_host *host, js_ctx *ctx, coulomb *c)
-{
-	const char *want = getenv("JETSPIN_SIMD");
-	int any = !want || !want[0] || strcmp(want, "auto") == 0;
-	size_t nv = sizeof variants / sizeof variants[0];
-	for (size_t k = 0; k < nv; k++) {
-		const struct variant *v = &variants[k];
-		if (!any && strcmp(want, v->name) != 0)
-			continue;
-		if (!supported(v)) {
-			if (any)
-				continue;
-			return host->error(ctx, JS_ERR_CONFIG,
-					   "JETSPIN_SIMD=%s: this CPU does not "
-					   "support %s",
-					   want, v->name);
-		}
-		c->tiles = v->tiles;
-		host->info(ctx, "pair kernel: %s, 8 lanes%s", v->name,
-			   any ? "" : " (JETSPIN_SIMD)");
-		return JS_OK;
-	}
-	return host->error(ctx, JS_ERR_CONFIG,
-			   "JETSPIN_SIMD=%s: expected auto, "
-#if JS_SIMD_DISPATCH
-			   "avx512, avx2 or "
-#endif
-			   "sse2",
-			   want);
-}
 static int create(const js_host *host, js_ctx *ctx, const js_params *p,
 		  void **self)
 {
@@ -271,11 +220,13 @@ static int create(const js_host *host, js_ctx *ctx, const js_params *p,
 	c->window = w >= 0.0 && w < 1e15 ? (long)w : -1;
 	c->soften = host->param(p, "softening")->str[0] == 'r';
 	c->downstream_mass = host->param(p, "pair_mass")->str[0] == 'd';
-	int rc = choose(host, ctx, c);
+	int v = JS_SIMD_SSE2;
+	int rc = js_simd_choose(host, ctx, "pair kernel", ", 8 lanes", &v);
 	if (rc != JS_OK) {
 		free(c);
 		return rc;
 	}
+	c->tiles = tiles_of[v];
 	*self = c;
 	return JS_OK;
 }

@@ -27,8 +27,14 @@
  * if given, overrides it.
  *
  * The lists of a leaf are copied into SIMD-aligned arrays and every bead of
- * the leaf sums them with packed arithmetic (lanes over list entries, added
- * in lane order at the end), as coulomb_direct does.
+ * the leaf sums them with packed arithmetic (W = 8 lanes over list entries,
+ * added in lane order at the end). That kernel (coulomb_tree_kernel.h) is
+ * compiled for SSE2 (the x86-64 baseline), AVX2 and AVX-512, and create
+ * picks the fastest the CPU supports, as coulomb_direct does, so the
+ * portable build runs the tree at the machine's speed; JETSPIN_SIMD =
+ * sse2|avx2|avx512 forces one (the tests run each) and the run log names
+ * it. Every variant keeps the eight lanes, so all give the same bits; the
+ * build and walk are compiled once, and depend on the beads alone.
  */
 #include <math.h>
 #include <stdint.h>
@@ -39,18 +45,9 @@
 
 #include "simd.h"
 
-static inline __attribute__((always_inline)) vd vsplat(double x)
-{
-	return (vd){0} + x;
-}
-
-static inline __attribute__((always_inline)) double vsum(vd v)
-{
-	double s = 0.0;
-	for (int l = 0; l < W; l++)
-		s += v[l];
-	return s;
-}
+/* eight lanes in every variant (simd.h): the same order, the same bits;
+ * the lists are padded to whole blocks of W */
+#define W 8
 
 /* ---- the tree -------------------------------------------------------------
  */
@@ -124,6 +121,7 @@ typedef struct tree {
 	double *bl; /* 4 * bcap */
 	int32_t *stack;
 	size_t stackcap;
+	int simd; /* the instruction set chosen at create (kernels[]) */
 } tree;
 
 static const js_param_decl params[] = {
@@ -180,6 +178,11 @@ static int create(const js_host *host, js_ctx *ctx, const js_params *p,
 	t->tol = host->param(p, "tolerance")->d;
 	t->leaf = (unsigned)host->param(p, "leaf_size")->i;
 	t->direct_below = (size_t)host->param(p, "direct_below")->i;
+	int rc = js_simd_choose(host, ctx, "tree kernel", "", &t->simd);
+	if (rc != JS_OK) {
+		free(t);
+		return rc;
+	}
 	*self = t;
 	return JS_OK;
 }
@@ -538,108 +541,54 @@ static void list_pad(tree *t, size_t nm, size_t nb)
 	}
 }
 
-/* Field of the listed multipoles at (x, y, z), order 2 or 3. */
-static inline __attribute__((always_inline)) void
-field_multipoles(const tree *t, size_t nm, double x, double y, double z,
-		 int octupole, double e[3])
-{
-	const double *f = t->ml;
-	const size_t c = t->mcap;
-	const vd vx = vsplat(x), vy = vsplat(y), vz = vsplat(z);
-	const vd one = vsplat(1.0), three = vsplat(3.0), h25 = vsplat(2.5);
-	const vd h175 = vsplat(17.5), h75 = vsplat(7.5), h15 = vsplat(1.5);
-	const vd two = vsplat(2.0);
-	vd ex = vsplat(0.0), ey = ex, ez = ex;
-	for (size_t k = 0; k < nm; k += W) {
-#define LD(F) vload(f + (F)*c + k)
-		vd rx = vx - LD(F_CX), ry = vy - LD(F_CY), rz = vz - LD(F_CZ);
-		vd xx = rx * rx, yy = ry * ry, zz = rz * rz;
-		vd r2 = xx + yy + zz;
-		vd ir = one / vsqrt(r2);
-		vd ir2 = ir * ir;
-		vd ir3 = ir2 * ir, ir5 = ir3 * ir2, ir7 = ir5 * ir2;
-		vd dx = LD(F_DX), dy = LD(F_DY), dz = LD(F_DZ);
-		vd dr = dx * rx + dy * ry + dz * rz;
-		vd qxy = LD(F_QXY), qxz = LD(F_QXZ), qyz = LD(F_QYZ);
-		vd qx = LD(F_QXX) * rx + qxy * ry + qxz * rz;
-		vd qy = qxy * rx + LD(F_QYY) * ry + qyz * rz;
-		vd qz = qxz * rx + qyz * ry + LD(F_QZZ) * rz;
-		vd rqr = rx * qx + ry * qy + rz * qz;
-		vd radial = LD(F_M) * ir3 + three * dr * ir5 + h25 * rqr * ir7;
-		vd gx = dx * ir3 + qx * ir5, gy = dy * ir3 + qy * ir5;
-		vd gz = dz * ir3 + qz * ir5;
-		if (octupole) {
-			/* tv = T(r, r, .), tau = T(r, r, r), u = V . r */
-			vd xy2 = two * rx * ry, xz2 = two * rx * rz;
-			vd yz2 = two * ry * rz;
-			vd txxy = LD(F_TXXY), txxz = LD(F_TXXZ);
-			vd txyy = LD(F_TXYY), tyyz = LD(F_TYYZ);
-			vd txzz = LD(F_TXZZ), tyzz = LD(F_TYZZ);
-			vd txyz = LD(F_TXYZ);
-			vd tvx = LD(F_TXXX) * xx + txyy * yy + txzz * zz +
-				 txxy * xy2 + txxz * xz2 + txyz * yz2;
-			vd tvy = txxy * xx + LD(F_TYYY) * yy + tyzz * zz +
-				 txyy * xy2 + txyz * xz2 + tyyz * yz2;
-			vd tvz = txxz * xx + tyyz * yy + LD(F_TZZZ) * zz +
-				 txyz * xy2 + txzz * xz2 + tyzz * yz2;
-			vd tau = rx * tvx + ry * tvy + rz * tvz;
-			vd wx = LD(F_VX), wy = LD(F_VY), wz = LD(F_VZ);
-			vd u = wx * rx + wy * ry + wz * rz;
-			vd ir9 = ir7 * ir2;
-			radial = radial + (h175 * tau - h75 * r2 * u) * ir9;
-			gx = gx + (h75 * tvx - h15 * r2 * wx) * ir7;
-			gy = gy + (h75 * tvy - h15 * r2 * wy) * ir7;
-			gz = gz + (h75 * tvz - h15 * r2 * wz) * ir7;
-		}
-#undef LD
-		ex += radial * rx - gx;
-		ey += radial * ry - gy;
-		ez += radial * rz - gz;
-	}
-	e[0] += vsum(ex);
-	e[1] += vsum(ey);
-	e[2] += vsum(ez);
-}
+/* The kernel once per instruction set. The portable variant is the
+ * x86-64 baseline (SSE2), or plain C elsewhere. */
+#define KNAME(x) x##_sse2
+#define KW	 2
+#define KSQRT	 vsqrt_sse2
+#include "coulomb_tree_kernel.h"
+#undef KNAME
+#undef KW
+#undef KSQRT
 
-/* Field of listed beads (x, y, z, q arrays of b, n entries padded). */
-static void field_beads(const double *bx, const double *by, const double *bz,
-			const double *bq, size_t nb, double x, double y,
-			double z, double e[3])
-{
-	const vd vx = vsplat(x), vy = vsplat(y), vz = vsplat(z);
-	const vd one = vsplat(1.0), floor2 = vsplat(R2_FLOOR);
-	vd ex = vsplat(0.0), ey = ex, ez = ex;
-	for (size_t k = 0; k < nb; k += W) {
-		vd dx = vx - vload(bx + k), dy = vy - vload(by + k);
-		vd dz = vz - vload(bz + k);
-		vd d2 = dx * dx + dy * dy + dz * dz + floor2;
-		/* the bead itself: dx = 0, a zero term */
-		vd w = vload(bq + k) * (one / (d2 * vsqrt(d2)));
-		ex += w * dx;
-		ey += w * dy;
-		ez += w * dz;
-	}
-	e[0] += vsum(ex);
-	e[1] += vsum(ey);
-	e[2] += vsum(ez);
-}
+#if JS_SIMD_DISPATCH
+#pragma GCC push_options
+#pragma GCC target("avx2")
+#define KNAME(x) x##_avx2
+#define KW	 4
+#define KSQRT	 vsqrt_avx2
+#include "coulomb_tree_kernel.h"
+#undef KNAME
+#undef KW
+#undef KSQRT
+#pragma GCC pop_options
 
-/* Beads [lo, hi) of the jet summed directly (small jets). */
-static void direct(const tree *t, const js_eval *ev, js_state_view *d,
-		   size_t lo, size_t hi)
-{
-	const size_t n = ev->n;
-	/* the tree-order arrays hold the beads in jet order here */
-	for (size_t i = lo; i < hi; i++) {
-		double e[3] = {0.0, 0.0, 0.0};
-		field_beads(t->px, t->py, t->pz, t->pq, (n + W - 1) / W * W,
-			    ev->s.x[i], ev->s.y[i], ev->s.z[i], e);
-		double k = t->Q * ev->q[i] / ev->m[i];
-		d->vx[i] += k * e[0];
-		d->vy[i] += k * e[1];
-		d->vz[i] += k * e[2];
-	}
-}
+#pragma GCC push_options
+#pragma GCC target("avx512f")
+#define KNAME(x) x##_avx512
+#define KW	 8
+#define KSQRT	 vsqrt_avx512
+#include "coulomb_tree_kernel.h"
+#undef KNAME
+#undef KW
+#undef KSQRT
+#pragma GCC pop_options
+#endif
+
+/* the kernels of each variant, by js_simd_choose's index */
+static const struct kernel {
+	void (*leaf)(const tree *t, const tnode *lf, const js_eval *ev,
+		     js_state_view *d, size_t lo, size_t hi, size_t nm,
+		     size_t nb);
+	void (*direct)(const tree *t, const js_eval *ev, js_state_view *d,
+		       size_t lo, size_t hi);
+} kernels[JS_SIMD_NVARIANTS] = {
+#if JS_SIMD_DISPATCH
+    [JS_SIMD_AVX512] = {leaf_avx512, direct_avx512},
+    [JS_SIMD_AVX2] = {leaf_avx2, direct_avx2},
+#endif
+    [JS_SIMD_SSE2] = {leaf_sse2, direct_sse2},
+};
 
 /* Walks the tree for leaf `lf` and sums the field on its beads in [lo, hi). */
 static int eval_leaf(tree *t, const tnode *lf, const js_eval *ev,
@@ -706,25 +655,7 @@ static int eval_leaf(tree *t, const tnode *lf, const js_eval *ev,
 		return -1;
 	list_pad(t, nm, nb);
 	size_t nmp = (nm + W - 1) / W * W, nbp = (nb + W - 1) / W * W;
-	for (uint32_t k = lf->first; k < lf->first + lf->count; k++) {
-		size_t i = t->perm[k];
-		if (i < lo || i >= hi)
-			continue;
-		double e[3] = {0.0, 0.0, 0.0};
-		if (t->order >= 3)
-			field_multipoles(t, nmp, t->px[k], t->py[k], t->pz[k],
-					 1, e);
-		else
-			field_multipoles(t, nmp, t->px[k], t->py[k], t->pz[k],
-					 0, e);
-		field_beads(t->bl, t->bl + t->bcap, t->bl + 2 * t->bcap,
-			    t->bl + 3 * t->bcap, nbp, t->px[k], t->py[k],
-			    t->pz[k], e);
-		double kq = t->Q * ev->q[i] / ev->m[i];
-		d->vx[i] += kq * e[0];
-		d->vy[i] += kq * e[1];
-		d->vz[i] += kq * e[2];
-	}
+	kernels[t->simd].leaf(t, lf, ev, d, lo, hi, nmp, nbp);
 	return 0;
 }
 
@@ -750,7 +681,7 @@ static int accel(void *self, const js_eval *ev, js_state_view *d, size_t lo,
 			t->px[j] = 1e10;
 			t->py[j] = t->pz[j] = t->pq[j] = 0.0;
 		}
-		direct(t, ev, d, lo, hi);
+		kernels[t->simd].direct(t, ev, d, lo, hi);
 		return JS_OK;
 	}
 	/* the root cell: the bounding cube of all beads */

@@ -1,23 +1,22 @@
-/* simd.h - the packed double lanes of the Coulomb sums (coulomb_direct,
- * coulomb_tree). sqrt goes through intrinsics because the compiler will not
- * vectorise libm's sqrt while -fmath-errno is in force.
- *
- * Two kinds of use:
- * - code compiled once for the build's target (coulomb_tree): vd, vl, W,
- *   vsqrt, vload, one lane per double of the widest vector the build
- *   targets. The lane count fixes the summation order, so its results
- *   differ between a portable and a native build by rounding only.
- * - code compiled once per instruction set and chosen at run time
- *   (coulomb_direct, which defines JS_SIMD_EIGHT): the packed sqrt of
- *   each variant's register, vsqrt_sse2, vsqrt_avx2, vsqrt_avx512; the
- *   kernel keeps eight lanes in every variant, so all give the same bits.
+/* simd.h - the instruction-set variants of the Coulomb sums (coulomb_direct,
+ * coulomb_tree). Each plugin compiles its kernel header once per variant
+ * under `#pragma GCC target` and picks one at create (js_simd_choose), so
+ * the portable build runs at the machine's speed. The kernels keep eight
+ * lanes in every variant (a register of 2, 4 or 8 doubles, 4, 2 or 1 of
+ * them), so all variants add the same terms in the same order and give
+ * the same bits (the build has -ffp-contract=off, and none of these
+ * targets implies FMA). sqrt goes through intrinsics because the compiler
+ * will not vectorise libm's sqrt while -fmath-errno is in force.
  */
 #ifndef JS_FORCES_SIMD_H
 #define JS_FORCES_SIMD_H
 
 #include <math.h>
 #include <stdint.h>
+#include <stdlib.h>
 #include <string.h>
+
+#include <jetspin/jetspin.h>
 
 #if defined(__AVX__) || defined(__SSE2__) || defined(__x86_64__)
 #include <immintrin.h>
@@ -25,11 +24,6 @@
 
 /* R^2 floor: keeps 1/R^3 finite (1e150) for coincident beads */
 #define R2_FLOOR 1e-100
-
-/* ---- one register per variant, for the dispatched kernels -----------------
- */
-
-#ifdef JS_SIMD_EIGHT
 
 /* Run-time dispatch needs GCC's target pragmas and x86-64 (whose baseline
  * has SSE2); elsewhere only the portable variant is built. */
@@ -60,43 +54,63 @@
 #define vsqrt_avx512(v) ((__typeof__(v))_mm512_sqrt_pd((__m512d)(v)))
 #endif
 
-/* ---- the build's own width, for code compiled once ----------------------- */
+/* The variants, fastest first: the index of each plugin's table of
+ * kernels. AVX-512 before AVX2: on this project's machines (AMD Zen 5) it
+ * is the faster (bench/fixed1000/results.txt, bench/coulomb). */
+enum { JS_SIMD_AVX512, JS_SIMD_AVX2, JS_SIMD_SSE2, JS_SIMD_NVARIANTS };
+static const char *const js_simd_names[JS_SIMD_NVARIANTS] = {"avx512", "avx2",
+							     "sse2"};
 
-#else
-
-#if defined(__AVX512F__)
-#define W 8
-#elif defined(__AVX__)
-#define W 4
-#else
-#define W 2
-#endif
-
-typedef double vd __attribute__((vector_size(8 * W)));
-typedef int64_t vl __attribute__((vector_size(8 * W)));
-
-static inline __attribute__((always_inline)) vd vsqrt(vd a)
+/* whether this build has variant v and the CPU (and the operating system,
+ * which must save the wider registers) runs it */
+static inline int js_simd_supported(int v)
 {
-#if W == 8
-	return (vd)_mm512_sqrt_pd((__m512d)a);
-#elif W == 4
-	return (vd)_mm256_sqrt_pd((__m256d)a);
-#elif defined(__SSE2__)
-	return (vd)_mm_sqrt_pd((__m128d)a);
+#if JS_SIMD_DISPATCH
+	__builtin_cpu_init();
+	if (v == JS_SIMD_AVX512)
+		return __builtin_cpu_supports("avx512f");
+	if (v == JS_SIMD_AVX2)
+		return __builtin_cpu_supports("avx2");
+	return 1;
 #else
-	vd r;
-	for (int l = 0; l < W; l++)
-		r[l] = sqrt(a[l]);
-	return r;
+	return v == JS_SIMD_SSE2;
 #endif
 }
 
-static inline __attribute__((always_inline)) vd vload(const double *p)
+/* The variant to run, in *v: JETSPIN_SIMD = avx512, avx2 or sse2 forces one
+ * (the tests run each the CPU supports), unset or "auto" takes the fastest.
+ * One info line "<what>: <variant><extra>" names it, so every plugin with
+ * such kernels reads the variable and reports alike. */
+static inline int js_simd_choose(const js_host *host, js_ctx *ctx,
+				 const char *what, const char *extra, int *v)
 {
-	vd v;
-	memcpy(&v, p, sizeof v);
-	return v;
-}
+	const char *want = getenv("JETSPIN_SIMD");
+	int any = !want || !want[0] || strcmp(want, "auto") == 0;
+	for (int k = JS_SIMD_DISPATCH ? 0 : JS_SIMD_SSE2; k < JS_SIMD_NVARIANTS;
+	     k++) {
+		const char *name = js_simd_names[k];
+		if (!any && strcmp(want, name) != 0)
+			continue;
+		if (!js_simd_supported(k)) {
+			if (any)
+				continue;
+			return host->error(ctx, JS_ERR_CONFIG,
+					   "JETSPIN_SIMD=%s: this CPU does not "
+					   "support %s",
+					   want, name);
+		}
+		*v = k;
+		host->info(ctx, "%s: %s%s%s", what, name, extra,
+			   any ? "" : " (JETSPIN_SIMD)");
+		return JS_OK;
+	}
+	return host->error(ctx, JS_ERR_CONFIG,
+			   "JETSPIN_SIMD=%s: expected auto, "
+#if JS_SIMD_DISPATCH
+			   "avx512, avx2 or "
 #endif
+			   "sse2",
+			   want);
+}
 
 #endif
