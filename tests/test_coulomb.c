@@ -16,7 +16,9 @@
  * info line. coulomb_tree: RMS
  * relative error below the requested tolerance on a straight jet, a helix
  * and a whipping jet, frozen beads exert nothing, the row split, the
- * exact small-jet path, and the refused set-ups (1-D, softening).
+ * exact small-jet path, and the refused set-ups (1-D, softening); these
+ * too run for each variant of its kernel this CPU supports, and every
+ * variant gives bitwise the portable one's results.
  */
 #include <float.h>
 #include <math.h>
@@ -33,7 +35,8 @@
 
 static const char *bindir;
 
-/* the coulomb_direct variant under test: JETSPIN_SIMD, as create reads it */
+/* the variant under test (coulomb_direct and coulomb_tree): JETSPIN_SIMD,
+ * as create reads it */
 static const char *variant = "auto";
 
 static js_units units;
@@ -80,8 +83,13 @@ static int make_tree(ch_force *f, const char *tol, const char *theta,
 		ch_set(f, "order", order);
 	if (direct_below)
 		ch_set(f, "direct_below", direct_below);
+	setenv("JETSPIN_SIMD", variant, 1);
 	int rc = ch_create(f);
-	CHECK(rc == JS_OK, "coulomb_tree create rc %d", rc);
+	CHECK(rc == JS_OK, "coulomb_tree (%s) create rc %d", variant, rc);
+	CHECK(rc != JS_OK || strcmp(variant, "auto") == 0 ||
+		  (strstr(f->ctx.info, "tree kernel: ") &&
+		   strstr(f->ctx.info, variant)),
+	      "coulomb_tree forced to %s says '%s'", variant, f->ctx.info);
 	return rc == JS_OK ? 0 : -1;
 }
 
@@ -819,6 +827,85 @@ static void test_tree_refused(void)
 	}
 }
 
+/* the tree's rows [0, n) of a case with the current variant; direct_below
+ * "0" for the tree, NULL for the exact path of small jets */
+static accs tree_result(const jet_case *jc, const char *order,
+			const char *direct_below)
+{
+	accs r = {NULL, NULL, NULL};
+	ch_jet j;
+	if (ch_jet_init(&j, 3, jc->n) != 0)
+		return r;
+	make_case(&j, jc);
+	ch_jet_eval(&j, &units, -1, 0);
+	ch_force f;
+	if (make_tree(&f, "1e-5", NULL, order, direct_below) == 0) {
+		ch_accel(&f, &j, 0, jc->n);
+		r = result(&j);
+		ch_free(&f);
+	}
+	ch_jet_free(&j);
+	return r;
+}
+
+/* every supported variant of the tree's kernel gives bitwise the portable
+ * variant's rows (both orders, and the exact path); auto takes the fastest
+ * and names it; the others are refused with coulomb_direct's errors */
+static void test_tree_variants(void)
+{
+	static const jet_case cases[] = {
+	    {"whip", 2, 3000}, {"helix", 1, 1000}, {"whip", 2, 500}};
+	for (size_t c = 0; c < 3; c++)
+		for (int order = 2; order <= 3; order++) {
+			const char *ord = order == 2 ? "2" : "3";
+			/* the last case: below direct_below, summed exactly */
+			const char *db = c == 2 ? NULL : "0";
+			variant = "sse2";
+			accs ref = tree_result(&cases[c], ord, db);
+			for (size_t v = 0; v < 2; v++) {
+				if (!cpu_has(variants[v]))
+					continue;
+				variant = variants[v];
+				accs got = tree_result(&cases[c], ord, db);
+				CHECK(same_accs(&got, &ref, 3, cases[c].n),
+				      "tree %s %s n %zu order %d%s: not the "
+				      "bits of sse2",
+				      variant, cases[c].name, cases[c].n, order,
+				      db ? "" : " (direct path)");
+				accs_free(&got);
+			}
+			accs_free(&ref);
+		}
+	const char *fastest = NULL;
+	for (size_t v = 0; v < 3 && !fastest; v++)
+		if (cpu_has(variants[v]))
+			fastest = variants[v];
+	ch_force f;
+	variant = "auto";
+	if (make_tree(&f, NULL, NULL, NULL, NULL) == 0) {
+		CHECK(fastest && strstr(f.ctx.info, "tree kernel: ") &&
+			  strstr(f.ctx.info, fastest),
+		      "tree auto took '%s', expected %s", f.ctx.info,
+		      fastest ? fastest : "?");
+		printf("coulomb_tree auto: %s\n", f.ctx.info);
+		ch_free(&f);
+	}
+	for (size_t v = 0; v < 4; v++) {
+		const char *name = v < 3 ? variants[v] : "avx9";
+		if (v < 3 && cpu_has(name))
+			continue;
+		if (ch_load(&f, bindir, "coulomb_tree", units, 3) != 0)
+			continue;
+		setenv("JETSPIN_SIMD", name, 1);
+		f.ctx.quiet = 1;
+		int rc = ch_create(&f);
+		CHECK(rc == JS_ERR_CONFIG && strstr(f.ctx.msg, name),
+		      "tree JETSPIN_SIMD=%s: rc %d (%s)", name, rc, f.ctx.msg);
+		ch_free(&f);
+	}
+	setenv("JETSPIN_SIMD", "auto", 1);
+}
+
 int main(int argc, char **argv)
 {
 	bindir = argc > 1 ? argv[1] : getenv("JS_BINARY_DIR");
@@ -850,11 +937,22 @@ int main(int argc, char **argv)
 	variant = "auto";
 	test_variants();
 	test_direct_downstream_mass();
-	test_tree_refused();
-	test_tree_small();
-	test_tree_accuracy();
-	test_tree_frozen();
-	test_tree_rows();
+	/* the tree's tests likewise, once per variant of its kernel */
+	for (size_t v = 0; v < 3; v++) {
+		if (only[0] && strcmp(only, "auto") != 0
+			? strcmp(only, variants[v]) != 0
+			: !cpu_has(variants[v]))
+			continue;
+		variant = variants[v];
+		printf("-- coulomb_tree, variant %s\n", variant);
+		test_tree_refused();
+		test_tree_small();
+		test_tree_accuracy();
+		test_tree_frozen();
+		test_tree_rows();
+	}
+	variant = "auto";
+	test_tree_variants();
 	printf("%d passed, %d failed\n", n_pass, n_fail);
 	return n_fail ? 1 : 0;
 }
