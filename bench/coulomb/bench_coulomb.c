@@ -8,8 +8,9 @@
  *   1. direct: pair interactions per second per core, N = 100 .. 3000
  *      (an interaction is an ordered pair i != j, N (N - 1) per evaluation,
  *      as the plain double loop counts them);
- *   2. time per force evaluation of direct and tree (tolerance 1e-4 and
- *      1e-6) on a whipping jet, N = 1e3 .. 1e5, with the tree's measured
+ *   2. time per force evaluation of direct and tree (tolerance 1e-4,
+ *      1e-5 and 1e-6; the plot and table 3 show 1e-4 and 1e-6 only) on a
+ *      whipping jet, N = 1e3 .. 1e5, with the tree's measured
  *      RMS relative error against the direct sum;
  *   3. the crossover N above which the tree is faster.
  * Times are thread CPU seconds (a loaded machine does not count), the best
@@ -133,6 +134,7 @@ static void table_pairs(const build *b, int nb, FILE *dat)
 
 typedef struct point {
 	double direct, tree4, tree6, err4, err6;
+	double tree5, err5; /* issue 8's goal is stated at 1e-5 */
 } point;
 
 /* direct and tree at N on build b; errors against the direct sum */
@@ -141,12 +143,22 @@ static int measure(const build *b, size_t n, int with_err, double bdirect,
 {
 	ch_jet j;
 	whip_jet(&j, n);
-	ch_force d, t4, t6;
+	ch_force d, t4, t5, t6;
 	if (load(&d, b, "coulomb_direct", NULL) != 0)
 		return -1;
-	if (load(&t4, b, "coulomb_tree", "1e-4") != 0 ||
-	    load(&t6, b, "coulomb_tree", "1e-6") != 0) {
+	if (load(&t4, b, "coulomb_tree", "1e-4") != 0) {
 		ch_free(&d);
+		return -1;
+	}
+	if (load(&t5, b, "coulomb_tree", "1e-5") != 0) {
+		ch_free(&d);
+		ch_free(&t4);
+		return -1;
+	}
+	if (load(&t6, b, "coulomb_tree", "1e-6") != 0) {
+		ch_free(&d);
+		ch_free(&t4);
+		ch_free(&t5);
 		return -1;
 	}
 	p->direct = time_eval(&d, &j, 0, n, bdirect);
@@ -156,10 +168,17 @@ static int measure(const build *b, size_t n, int with_err, double bdirect,
 	memcpy(rx + 2 * n, j.d.vz, n * sizeof(double));
 	double mx;
 	p->tree4 = time_eval(&t4, &j, 0, n, btree);
-	p->err4 = p->err6 = NAN;
+	p->err4 = p->err5 = p->err6 = NAN;
 	if (with_err)
 		coulomb_error(3, 0, n, j.d.vx, j.d.vy, j.d.vz, rx, rx + n,
 			      rx + 2 * n, &p->err4, &mx);
+	/* only table 2 shows 1e-5: the crossover scan need not pay for it */
+	p->tree5 = NAN;
+	if (with_err) {
+		p->tree5 = time_eval(&t5, &j, 0, n, btree);
+		coulomb_error(3, 0, n, j.d.vx, j.d.vy, j.d.vz, rx, rx + n,
+			      rx + 2 * n, &p->err5, &mx);
+	}
 	p->tree6 = time_eval(&t6, &j, 0, n, btree);
 	if (with_err)
 		coulomb_error(3, 0, n, j.d.vx, j.d.vy, j.d.vz, rx, rx + n,
@@ -167,6 +186,7 @@ static int measure(const build *b, size_t n, int with_err, double bdirect,
 	free(rx);
 	ch_free(&d);
 	ch_free(&t4);
+	ch_free(&t5);
 	ch_free(&t6);
 	ch_jet_free(&j);
 	return 0;
@@ -177,7 +197,7 @@ static void table_times(const build *b, int nb, int quick, FILE *dat)
 	static const size_t ns[] = {1000, 3000, 10000, 30000, 100000};
 	size_t nn = sizeof ns / sizeof *ns;
 	printf("\n2. time per force evaluation (s), whipping jet; tree at "
-	       "tolerance 1e-4 and 1e-6,\n   its RMS relative error "
+	       "tolerance 1e-4, 1e-5 and 1e-6,\n   its RMS relative error "
 	       "||a_tree - a_direct|| / ||a_direct|| and its speed-up over "
 	       "direct\n");
 	fprintf(dat, "# N");
@@ -187,9 +207,10 @@ static void table_times(const build *b, int nb, int quick, FILE *dat)
 	fprintf(dat, "\n");
 	point *pt = calloc(nn * (size_t)nb, sizeof *pt);
 	for (int k = 0; k < nb; k++) {
-		printf("\n   %s\n%8s %11s %11s %9s %8s %11s %9s %8s\n",
+		printf("\n   %s\n%8s %11s %11s %9s %8s %11s %9s %8s %11s %9s "
+		       "%8s\n",
 		       b[k].label, "N", "direct", "tree 1e-4", "rms", "x",
-		       "tree 1e-6", "rms", "x");
+		       "tree 1e-5", "rms", "x", "tree 1e-6", "rms", "x");
 		for (size_t s = 0; s < nn; s++) {
 			size_t n = ns[s];
 			point *p = &pt[s * (size_t)nb + (size_t)k];
@@ -203,9 +224,10 @@ static void table_times(const build *b, int nb, int quick, FILE *dat)
 				    p) != 0)
 				continue;
 			printf("%8zu %11.4g %11.4g %9.2e %8.1f %11.4g %9.2e "
-			       "%8.1f\n",
+			       "%8.1f %11.4g %9.2e %8.1f\n",
 			       n, p->direct, p->tree4, p->err4,
-			       p->direct / p->tree4, p->tree6, p->err6,
+			       p->direct / p->tree4, p->tree5, p->err5,
+			       p->direct / p->tree5, p->tree6, p->err6,
 			       p->direct / p->tree6);
 			fflush(stdout);
 		}
