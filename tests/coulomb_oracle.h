@@ -450,7 +450,7 @@ static inline void ch_jet_eval(ch_jet *j, const js_units *u, long window,
 	j->ev.u = u;
 	j->ev.blocked = JS_NONE;
 	coulomb_input in = {j->dim, j->n, j->s.x, j->s.y, j->s.z, j->qc,
-			    j->q,   j->m, j->rad, u->Q,	  window, soften};
+			    j->q,   j->m, j->rad, u->Q,	  window, soften, 0};
 	j->in = in;
 }
 
