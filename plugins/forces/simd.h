@@ -26,8 +26,10 @@
 #define R2_FLOOR 1e-100
 
 /* Run-time dispatch needs GCC's target pragmas and x86-64 (whose baseline
- * has SSE2); elsewhere only the portable variant is built. */
-#if defined(__x86_64__) && defined(__GNUC__)
+ * has SSE2); elsewhere only the portable variant is built. Clang (which the
+ * fuzz build uses) defines __GNUC__ but ignores `#pragma GCC target`, so it
+ * builds the portable variant only. */
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 #define JS_SIMD_DISPATCH 1
 #else
 #define JS_SIMD_DISPATCH 0
