@@ -84,19 +84,45 @@ void js_comm_rows(const js_comm *c, size_t n, size_t *lo, size_t *hi)
 
 int js_comm_gather_rows(js_comm *c, double *const *arr, size_t narr, size_t n)
 {
-	if (c->size == 1)
+	if (c->size == 1 || narr == 0)
 		return 0;
+	/* One collective for all the arrays (their latency, not their size,
+	 * is the cost at a few thousand beads): rank r's rows of every array
+	 * are packed together at narr * lo_r. Moving data only: the bits are
+	 * those of one Allgatherv per array. */
+	size_t need = narr * n;
+	if (need > c->bufcap) {
+		double *b = realloc(c->buf, (need + need / 2) * sizeof *b);
+		if (!b)
+			return -1;
+		c->buf = b;
+		c->bufcap = need + need / 2;
+	}
+	size_t mlo = 0, mhi = 0;
 	for (int r = 0; r < c->size; r++) {
 		size_t lo, hi;
 		js_rows(n, c->size, r, &lo, &hi);
-		c->counts[r] = (int)(hi - lo);
-		c->displs[r] = (int)lo;
+		c->counts[r] = (int)(narr * (hi - lo));
+		c->displs[r] = (int)(narr * lo);
+		if (r == c->rank)
+			mlo = lo, mhi = hi;
 	}
 	for (size_t a = 0; a < narr; a++)
-		if (MPI_Allgatherv(MPI_IN_PLACE, 0, MPI_DATATYPE_NULL, arr[a],
-				   c->counts, c->displs, MPI_DOUBLE,
-				   mpi(c)) != MPI_SUCCESS)
-			return -1;
+		memcpy(c->buf + narr * mlo + a * (mhi - mlo), arr[a] + mlo,
+		       (mhi - mlo) * sizeof(double));
+	if (MPI_Allgatherv(MPI_IN_PLACE, 0, MPI_DATATYPE_NULL, c->buf,
+			   c->counts, c->displs, MPI_DOUBLE,
+			   mpi(c)) != MPI_SUCCESS)
+		return -1;
+	for (int r = 0; r < c->size; r++) {
+		size_t lo, hi;
+		js_rows(n, c->size, r, &lo, &hi);
+		if (r == c->rank)
+			continue;
+		for (size_t a = 0; a < narr; a++)
+			memcpy(arr[a] + lo, c->buf + narr * lo + a * (hi - lo),
+			       (hi - lo) * sizeof(double));
+	}
 	return 0;
 }
 
