@@ -570,6 +570,37 @@ static int same_accs(const accs *a, const accs *b, int dim, size_t n)
 	return same;
 }
 
+/* the variant JETSPIN_SIMD = auto must take: the fastest this CPU runs */
+static const char *fastest_variant(void)
+{
+	for (size_t v = 0; v < 3; v++)
+		if (cpu_has(variants[v]))
+			return variants[v];
+	return NULL;
+}
+
+/* JETSPIN_SIMD naming a variant this CPU lacks, or no variant at all, is
+ * refused by the plugin with the name in the message */
+static void check_simd_refused(const char *plugin)
+{
+	ch_force f;
+	for (size_t v = 0; v < 4; v++) {
+		const char *name = v < 3 ? variants[v] : "avx9";
+		if (v < 3 && cpu_has(name))
+			continue;
+		if (ch_load(&f, bindir, plugin, units, 3) != 0)
+			continue;
+		setenv("JETSPIN_SIMD", name, 1);
+		f.ctx.quiet = 1;
+		int rc = ch_create(&f);
+		CHECK(rc == JS_ERR_CONFIG && strstr(f.ctx.msg, name),
+		      "%s JETSPIN_SIMD=%s: rc %d (%s)", plugin, name, rc,
+		      f.ctx.msg);
+		ch_free(&f);
+	}
+	setenv("JETSPIN_SIMD", "auto", 1);
+}
+
 /* every supported variant gives bitwise the portable variant's rows;
  * auto takes the fastest supported one; the others are refused */
 static void test_variants(void)
@@ -602,10 +633,7 @@ static void test_variants(void)
 					}
 					accs_free(&ref);
 				}
-	const char *fastest = NULL;
-	for (size_t v = 0; v < 3 && !fastest; v++)
-		if (cpu_has(variants[v]))
-			fastest = variants[v];
+	const char *fastest = fastest_variant();
 	ch_force f;
 	variant = "auto";
 	if (make_direct(&f, 3, -1, 0) == 0) {
@@ -615,20 +643,7 @@ static void test_variants(void)
 		printf("coulomb_direct auto: %s\n", f.ctx.info);
 		ch_free(&f);
 	}
-	for (size_t v = 0; v < 4; v++) {
-		const char *name = v < 3 ? variants[v] : "avx9";
-		if (v < 3 && cpu_has(name))
-			continue;
-		if (ch_load(&f, bindir, "coulomb_direct", units, 3) != 0)
-			continue;
-		setenv("JETSPIN_SIMD", name, 1);
-		f.ctx.quiet = 1;
-		int rc = ch_create(&f);
-		CHECK(rc == JS_ERR_CONFIG && strstr(f.ctx.msg, name),
-		      "JETSPIN_SIMD=%s: rc %d (%s)", name, rc, f.ctx.msg);
-		ch_free(&f);
-	}
-	setenv("JETSPIN_SIMD", "auto", 1);
+	check_simd_refused("coulomb_direct");
 }
 
 /* ---- coulomb_tree
@@ -876,10 +891,7 @@ static void test_tree_variants(void)
 			}
 			accs_free(&ref);
 		}
-	const char *fastest = NULL;
-	for (size_t v = 0; v < 3 && !fastest; v++)
-		if (cpu_has(variants[v]))
-			fastest = variants[v];
+	const char *fastest = fastest_variant();
 	ch_force f;
 	variant = "auto";
 	if (make_tree(&f, NULL, NULL, NULL, NULL) == 0) {
@@ -890,20 +902,7 @@ static void test_tree_variants(void)
 		printf("coulomb_tree auto: %s\n", f.ctx.info);
 		ch_free(&f);
 	}
-	for (size_t v = 0; v < 4; v++) {
-		const char *name = v < 3 ? variants[v] : "avx9";
-		if (v < 3 && cpu_has(name))
-			continue;
-		if (ch_load(&f, bindir, "coulomb_tree", units, 3) != 0)
-			continue;
-		setenv("JETSPIN_SIMD", name, 1);
-		f.ctx.quiet = 1;
-		int rc = ch_create(&f);
-		CHECK(rc == JS_ERR_CONFIG && strstr(f.ctx.msg, name),
-		      "tree JETSPIN_SIMD=%s: rc %d (%s)", name, rc, f.ctx.msg);
-		ch_free(&f);
-	}
-	setenv("JETSPIN_SIMD", "auto", 1);
+	check_simd_refused("coulomb_tree");
 }
 
 int main(int argc, char **argv)

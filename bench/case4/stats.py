@@ -7,22 +7,10 @@ import math, os, statistics as st, sys
 
 here = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(here, "..", "..", "tests", "e2e"))
-from logref import log_rows
+from logref import jetspin_rows, log_rows
 
 T0 = 0.03
 KEYS = ["n", "yz", "angl", "lp", "rc", "vc", "vn"]
-
-
-def run_rows(path):
-    head, rows = None, []
-    with open(path) as f:
-        for line in f:
-            w = line.split()
-            if line.startswith("#") and "t[s]" in line:
-                head = [c.split("[")[0] for c in w[1:]]
-            elif head and w and len(w) == len(head) and w[0].isdigit():
-                rows.append(dict(zip(head, map(float, w))))
-    return rows
 
 
 def window(rows, t1):
@@ -33,7 +21,7 @@ ref_path, out, *seeds = sys.argv[1:]
 ref = window(log_rows(ref_path), 0.5 + 1e-9)
 per_seed, t_end = [], None
 for s in seeds:
-    rows = run_rows(os.path.join(out, f"seed-{s}", "log.txt"))
+    rows = jetspin_rows(os.path.join(out, f"seed-{s}", "log.txt"))
     if not rows:
         sys.exit(f"seed {s}: no rows")
     t_end = rows[-1]["t"]

@@ -9,24 +9,12 @@ import os, sys
 
 here = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(here, "..", "..", "tests", "e2e"))
-from logref import log_rows
-
-
-def run_rows(path):
-    head, rows = None, []
-    with open(path) as f:
-        for line in f:
-            w = line.split()
-            if line.startswith("#") and "t[s]" in line:
-                head = [c.split("[")[0] for c in w[1:]]
-            elif head and w and len(w) == len(head) and w[0].isdigit():
-                rows.append(dict(zip(head, map(float, w))))
-    return rows
+from logref import jetspin_rows, log_rows
 
 
 run_path, ref_path = sys.argv[1:3]
 t0 = float(sys.argv[3]) if len(sys.argv) > 3 else 0.03
-run = run_rows(run_path)
+run = jetspin_rows(run_path)
 t1 = float(sys.argv[4]) if len(sys.argv) > 4 else run[-1]["t"]
 ref = log_rows(ref_path)
 win = lambda rows: [r for r in rows if t0 + 1e-9 < r["t"] <= t1 + 1e-9]

@@ -1,28 +1,17 @@
 #!/usr/bin/env python3
 """Steady-state means over 0.03 < t <= 0.05 s of the log table of each run,
 and their relative differences from the first (reference) run."""
-import sys, os
+import os, sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tests", "e2e"))
+from logref import jetspin_rows
 
 T0, T1 = 0.03, 0.05
 KEYS = ["vn", "vc", "yz", "n", "angl", "lp", "rc"]
 
 
-def table(path):
-    head, rows = None, []
-    with open(path) as f:
-        for line in f:
-            w = line.split()
-            if line.startswith("#") and "t[s]" in line:
-                head = [c.split("[")[0] for c in w[1:]]
-            elif head and w and len(w) == len(head) and w[0].isdigit():
-                rows.append(dict(zip(head, map(float, w))))
-            elif head and rows and not w:
-                break
-    return rows
-
-
 def means(path):
-    rows = [r for r in table(path) if T0 + 1e-12 < r["t"] <= T1 + 1e-12]
+    rows = [r for r in jetspin_rows(path) if T0 + 1e-12 < r["t"] <= T1 + 1e-12]
     if not rows:
         sys.exit(f"{path}: no rows in {T0}..{T1} s")
     return {k: sum(r[k] for r in rows) / len(rows) for k in KEYS}, len(rows)

@@ -17,6 +17,7 @@
  */
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include <jetspin/plugin.h>
 
@@ -30,7 +31,7 @@ typedef struct drag_self {
 	const js_host *host;
 	js_ctx *ctx;
 	double gamma;
-	double opposed; /* 1: direction = opposed, 0: original */
+	int opposed; /* direction = opposed (not original) */
 } drag_self;
 
 static const js_param_decl drag_params[] = {
@@ -70,7 +71,7 @@ static int drag_create(const js_host *host, js_ctx *ctx, const js_params *p,
 		return host->error(ctx, JS_ERR_NOMEM, "out of memory");
 	self->host = host;
 	self->ctx = ctx;
-	self->opposed = dir->str[0] == 'o' && dir->str[1] == 'p' ? 1.0 : 0.0;
+	self->opposed = strcmp(dir->str, "opposed") == 0;
 	/* Gamma in the original's evaluation order (spec Appendix A) */
 	const double tf = js_ziabicki_tf(u, rho->d, nu->d);
 	self->gamma = (((tf * u->t0) * pow(u->L0, 0.905)) *
@@ -95,7 +96,7 @@ static int drag_accel(void *self_, const js_eval *ev, js_state_view *d,
 		for (size_t i = lo; i < e; i++) {
 			double ui = g->ut[i];
 			/* the sign of u, or + (original) */
-			double sgn = self->opposed * ui + (1.0 - self->opposed);
+			double sgn = self->opposed ? ui : 1.0;
 			/* f4 = (Gamma/m |l|^0.905) |u|^1.19, signed by u */
 			double f4 = ((self->gamma / ev->m[i]) *
 				     pow(fabs(g->len[i]), 0.905)) *
@@ -107,7 +108,7 @@ static int drag_accel(void *self_, const js_eval *ev, js_state_view *d,
 	} else {
 		for (size_t i = lo; i < e; i++) {
 			double ui = g->ut[i];
-			double sgn = self->opposed * ui + (1.0 - self->opposed);
+			double sgn = self->opposed ? ui : 1.0;
 			double f4 = ((self->gamma / ev->m[i]) *
 				     pow(fabs(g->len[i]), 0.905)) *
 				    copysign(pow(fabs(ui), 1.19), sgn);

@@ -157,39 +157,9 @@ static int grow(double **buf, size_t *cap, size_t count)
 	return 0;
 }
 
-/* The kernel once per instruction set. The portable variant is the
- * x86-64 baseline (SSE2), or plain C elsewhere. */
-#define KNAME(x) x##_sse2
-#define KW	 2
-#define KSQRT	 vsqrt_sse2
-#include "coulomb_direct_kernel.h"
-#undef KNAME
-#undef KW
-#undef KSQRT
-
-#if JS_SIMD_DISPATCH
-#pragma GCC push_options
-#pragma GCC target("avx2")
-#define KNAME(x) x##_avx2
-#define KW	 4
-#define KSQRT	 vsqrt_avx2
-#include "coulomb_direct_kernel.h"
-#undef KNAME
-#undef KW
-#undef KSQRT
-#pragma GCC pop_options
-
-#pragma GCC push_options
-#pragma GCC target("avx512f")
-#define KNAME(x) x##_avx512
-#define KW	 8
-#define KSQRT	 vsqrt_avx512
-#include "coulomb_direct_kernel.h"
-#undef KNAME
-#undef KW
-#undef KSQRT
-#pragma GCC pop_options
-#endif
+/* the kernel once per instruction set */
+#define JS_SIMD_KERNEL "coulomb_direct_kernel.h"
+#include "simd_variants.h"
 
 typedef void (*tiles_fn)(const coulomb *c, const js_tile *t, size_t nt,
 			 size_t bsize, size_t n, size_t w, int dim3, int soften,

@@ -1,6 +1,6 @@
 /* coulomb_direct_kernel.h - the pair sweep of coulomb_direct, compiled
- * once per instruction set: coulomb_direct.c includes it inside a
- * `#pragma GCC target` region for each variant, with
+ * once per instruction set: coulomb_direct.c includes it through
+ * simd_variants.h, under a `#pragma GCC target` for each variant, with
  *   KNAME(x)  the name of x in this variant (x_sse2, x_avx2, ...)
  *   KW        the doubles of one register of the variant (2, 4 or 8)
  *   KSQRT(v)  the packed sqrt of one such register,

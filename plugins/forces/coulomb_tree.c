@@ -541,39 +541,9 @@ static void list_pad(tree *t, size_t nm, size_t nb)
 	}
 }
 
-/* The kernel once per instruction set. The portable variant is the
- * x86-64 baseline (SSE2), or plain C elsewhere. */
-#define KNAME(x) x##_sse2
-#define KW	 2
-#define KSQRT	 vsqrt_sse2
-#include "coulomb_tree_kernel.h"
-#undef KNAME
-#undef KW
-#undef KSQRT
-
-#if JS_SIMD_DISPATCH
-#pragma GCC push_options
-#pragma GCC target("avx2")
-#define KNAME(x) x##_avx2
-#define KW	 4
-#define KSQRT	 vsqrt_avx2
-#include "coulomb_tree_kernel.h"
-#undef KNAME
-#undef KW
-#undef KSQRT
-#pragma GCC pop_options
-
-#pragma GCC push_options
-#pragma GCC target("avx512f")
-#define KNAME(x) x##_avx512
-#define KW	 8
-#define KSQRT	 vsqrt_avx512
-#include "coulomb_tree_kernel.h"
-#undef KNAME
-#undef KW
-#undef KSQRT
-#pragma GCC pop_options
-#endif
+/* the kernel once per instruction set */
+#define JS_SIMD_KERNEL "coulomb_tree_kernel.h"
+#include "simd_variants.h"
 
 /* the kernels of each variant, by js_simd_choose's index */
 static const struct kernel {

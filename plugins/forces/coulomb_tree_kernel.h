@@ -1,7 +1,8 @@
 /* coulomb_tree_kernel.h - the interaction kernel of coulomb_tree (the field
  * of a leaf's multipole and bead lists on each of its beads, and the exact
  * sum of small jets), compiled once per instruction set: coulomb_tree.c
- * includes it inside a `#pragma GCC target` region for each variant, with
+ * includes it through simd_variants.h, under a `#pragma GCC target` for
+ * each variant, with
  *   KNAME(x)  the name of x in this variant (x_sse2, x_avx2, ...)
  *   KW        the doubles of one register of the variant (2, 4 or 8)
  *   KSQRT(v)  the packed sqrt of one such register,

@@ -1,4 +1,5 @@
-"""Rows of a shipped JETSPIN log: the table under the '#    nstep' header."""
+"""Rows of log tables: a shipped JETSPIN log (log_rows, the table under the
+'#    nstep' header) and jetspin's own terminal table (jetspin_rows)."""
 
 
 def log_rows(path):
@@ -23,4 +24,18 @@ def log_rows(path):
                 continue
             if len(vals) == len(header) + 1:
                 rows.append(dict(zip(["nstep"] + header, vals)))
+    return rows
+
+
+def jetspin_rows(path):
+    """Rows of the table jetspin's log output writes (its header line starts
+    with '#' and names 't[s]'), as dicts keyed by the bare key ('t', 'vn')."""
+    header, rows = None, []
+    with open(path) as f:
+        for line in f:
+            w = line.split()
+            if line.startswith("#") and "t[s]" in line:
+                header = [c.split("[")[0] for c in w[1:]]
+            elif header and w and len(w) == len(header) and w[0].isdigit():
+                rows.append(dict(zip(header, map(float, w))))
     return rows

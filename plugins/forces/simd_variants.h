@@ -1,0 +1,48 @@
+/* simd_variants.h - includes the kernel header named by JS_SIMD_KERNEL
+ * once per instruction set, each copy under its `#pragma GCC target` and
+ * with the macros the kernel headers expect:
+ *   KNAME(x)  the name of x in this variant (x_sse2, x_avx2, x_avx512)
+ *   KW        the doubles of one register of the variant (2, 4 or 8)
+ *   KSQRT(v)  the packed sqrt of one such register.
+ * The portable variant is the x86-64 baseline (SSE2), or plain C elsewhere;
+ * the others exist only where JS_SIMD_DISPATCH (simd.h) is set. The caller
+ * defines JS_SIMD_KERNEL (a quoted header name) and includes this file
+ * after simd.h and after the types its kernel uses. No include guard:
+ * each kernel includes it once. */
+#ifndef JS_SIMD_KERNEL
+#error "define JS_SIMD_KERNEL before including simd_variants.h"
+#endif
+
+#define KNAME(x) x##_sse2
+#define KW	 2
+#define KSQRT	 vsqrt_sse2
+#include JS_SIMD_KERNEL
+#undef KNAME
+#undef KW
+#undef KSQRT
+
+#if JS_SIMD_DISPATCH
+#pragma GCC push_options
+#pragma GCC target("avx2")
+#define KNAME(x) x##_avx2
+#define KW	 4
+#define KSQRT	 vsqrt_avx2
+#include JS_SIMD_KERNEL
+#undef KNAME
+#undef KW
+#undef KSQRT
+#pragma GCC pop_options
+
+#pragma GCC push_options
+#pragma GCC target("avx512f")
+#define KNAME(x) x##_avx512
+#define KW	 8
+#define KSQRT	 vsqrt_avx512
+#include JS_SIMD_KERNEL
+#undef KNAME
+#undef KW
+#undef KSQRT
+#pragma GCC pop_options
+#endif
+
+#undef JS_SIMD_KERNEL
