@@ -1,6 +1,8 @@
 """Convergence orders on manual case 1 (to ts = 1): the step is halved five
 times and the error against the exact solution measured; the fitted orders
-must be Euler 1, Heun 2, RK4 4, each within 0.1."""
+must be Euler 1, Heun 2, RK4 4, each within 0.1. Then the embedded pairs
+bs32 and dp54 at rtol = atol = 1e-5 .. 1e-9 (four decades): their global
+error must be proportional to the tolerance, fitted slope within 0.2 of 1."""
 import math
 import os
 from jstest import SRC, Tally, read_table, run, tmpdir
@@ -77,4 +79,30 @@ for name, order, h0 in CASES:
     t.check(abs(slope - order) <= 0.1, "%s: fitted order %.3f, expected %d +- 0.1" % (name, slope, order))
     t.check(all(abs(p - order) <= 0.1 for p in pair),
             "%s: every halving within 0.1 of order %d: %s" % (name, order, pair))
+
+TOLS = [1e-5, 1e-6, 1e-7, 1e-8, 1e-9]
+for name in ("bs32", "dp54"):
+    errs = []
+    for tol in TOLS:
+        out = tmpdir("tol")
+        run(["--config", os.path.join(SRC, "configs", "case1.ini"),
+             "--set", "run.output_dir=" + out,
+             "--set", "integrator.plugin=" + name,
+             "--set", "integrator.rtol=%g" % tol,
+             "--set", "integrator.atol=%g" % tol,
+             "--set", "run.final_time=%.17g" % T_END_S,
+             "--set", "run.print_time=%.17g" % T_END_S], check=True)
+        header, rows = read_table(os.path.join(out, "statout.dat"))
+        last = rows[-1]
+        got = [last[header.index(k)] for k in ("xs", "sts", "vxs")]
+        errs.append(max(abs(g - e) / abs(e) for g, e in zip(got, exact)))
+    lx = [math.log(x) for x in TOLS]
+    ly = [math.log(e) for e in errs]
+    n = len(lx)
+    mx, my = sum(lx) / n, sum(ly) / n
+    slope = sum((a - mx) * (b - my) for a, b in zip(lx, ly)) / sum((a - mx) ** 2 for a in lx)
+    print("%-6s tol=%s" % (name, " ".join("%.0e" % x for x in TOLS)))
+    print("       err=%s; slope of error against tolerance %.3f (expected 1)"
+          % (" ".join("%.3e" % e for e in errs), slope))
+    t.check(abs(slope - 1.0) <= 0.2, "%s: error against tolerance slope %.3f, expected 1 +- 0.2" % (name, slope))
 t.finish()
