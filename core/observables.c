@@ -126,20 +126,13 @@ void js_obs_start(js_run *r)
 			     : 0.0;
 }
 
-/* The force ops of ctx if its plugin was built for ABI minor >= 1: only
- * then does its ops table have observe and interval_end. */
-static const js_force_ops *force_ops_1_1(const js_ctx *c)
-{
-	return c->plugin->abi_minor >= 1 ? c->plugin->ops : NULL;
-}
-
 /* A key some force computes (nms, erms of coulomb_mts): the first force
  * that provides it, 0 when none does (the key then means nothing in this
  * run, as in the original without multiple step). */
 static double force_value(js_run *r, const char *key)
 {
 	for (size_t k = 0; k < r->nforces; k++) {
-		const js_force_ops *o = force_ops_1_1(r->forces[k]);
+		const js_force_ops *o = (const js_force_ops *)r->forces[k]->plugin->ops;
 		double v;
 		if (o && o->observe && o->observe(r->forces[k]->self, key, &v))
 			return v;
@@ -151,7 +144,7 @@ void js_obs_reset_interval(js_run *r)
 {
 	js_obs *o = &r->obs;
 	for (size_t k = 0; k < r->nforces; k++) {
-		const js_force_ops *fo = force_ops_1_1(r->forces[k]);
+		const js_force_ops *fo = (const js_force_ops *)r->forces[k]->plugin->ops;
 		if (fo && fo->interval_end)
 			fo->interval_end(r->forces[k]->self);
 	}

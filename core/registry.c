@@ -99,6 +99,16 @@ int js_registry_add(js_registry *r, const js_plugin *p)
 		return js_diag_set(r->d, JS_ERR_PLUGIN,
 				   "%s: registers a plugin without a name",
 				   mod);
+	if (p->abi_major < JS_ABI_MAJOR)
+		return js_diag_set(r->d, JS_ERR_PLUGIN,
+				   "%s: plugin '%s' was built for plugin ABI "
+				   "%u.%u, this jetspin has ABI %d.%d: rebuild "
+				   "the module against this jetspin's headers "
+				   "(ABI %d changed the host table, the units "
+				   "and the ops tables; docs/writing-plugins.md, "
+				   "\"From ABI 1\")",
+				   mod, p->name, p->abi_major, p->abi_minor,
+				   JS_ABI_MAJOR, JS_ABI_MINOR, JS_ABI_MAJOR);
 	if (p->abi_major != JS_ABI_MAJOR || p->abi_minor > JS_ABI_MINOR)
 		return js_diag_set(r->d, JS_ERR_PLUGIN,
 				   "%s: plugin '%s' was built for plugin ABI "

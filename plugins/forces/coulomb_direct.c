@@ -320,7 +320,7 @@ static int accel(void *self, const js_eval *ev, js_state_view *d, size_t lo,
 	 * then every rank must take part in tiles_reduce, even one without
 	 * rows or tiles. */
 	const js_tiles *plan = NULL;
-	if (h->abi_minor >= 1 && h->tiles && n > 0) {
+	if (h->tiles && n > 0) {
 		plan = h->tiles(c->ctx, n, w);
 		if (!plan)
 			return JS_ERR;

@@ -143,11 +143,6 @@ static const js_param_decl params[] = {
 static int create(const js_host *host, js_ctx *ctx, const js_params *p,
 		  void **self)
 {
-	if (host->abi_minor < 1)
-		return host->error(ctx, JS_ERR_PLUGIN,
-				   "needs plugin ABI 1.1 (js_eval.nstep and "
-				   ".chain), this jetspin has %u.%u",
-				   host->abi_major, host->abi_minor);
 	mts *c = calloc(1, sizeof *c);
 	if (!c)
 		return host->error(ctx, JS_ERR_NOMEM, "out of memory");

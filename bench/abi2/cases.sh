@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Runs shortened versions of the manual's cases 1-6 (and the demo) with one
+# build and writes every output into OUT/caseN/, so that two builds (before
+# and after a change that must not move any number) can be compared byte for
+# byte with bench/abi2/compare.sh.
+#   bash bench/abi2/cases.sh BUILD OUT
+set -euo pipefail
+here=$(cd "$(dirname "$0")/../.." && pwd)
+build=${1:?build folder}
+out=${2:?output folder}
+mkdir -p "$out"
+run() {
+	local name=$1; shift
+	rm -rf "$out/$name"
+	"$build/jetspin" --config "$here/configs/$name.ini" --quiet \
+		--set run.output_dir="$out/$name" "$@" > "$out/$name.log" 2>&1
+}
+run case1
+run case2 --set run.final_time=0.05
+run case3 --set run.final_time=0.01
+run case4 --set run.final_time=0.005
+run case5 --set run.final_time=0.004
+run case6 --set run.final_time=0.002
+run demo --set run.final_time=0.003
+echo "cases.sh: outputs in $out"
