@@ -162,6 +162,9 @@ int js_checkpoint_write(js_run *r, const char *name)
 	put_u64(&b, j->blocked == JS_NONE ? UINT64_MAX : j->blocked);
 	put_f64(&b, j->t);
 	put_u64(&b, j->nstep);
+	put_u64(&b, r->nbeads);
+	for (size_t k = 0; k < r->nbeads; k++)
+		put_str(&b, r->beads[k].decl->name);
 	put(&b, j->state, (size_t)j->ncomp * j->n * sizeof(double));
 	put(&b, j->m, j->n * sizeof(double));
 	put(&b, j->q, j->n * sizeof(double));
@@ -305,6 +308,33 @@ int js_checkpoint_load(js_run *r, const char *path, js_diag *d)
 
 static void add_resume(js_run *r, const char *name, long size);
 
+/* The state's columns are those of the plugins' components when the
+ * checkpoint was written: the same names in the same order. */
+static int check_components(js_run *r, buf *b)
+{
+	uint64_t nb = get_u64(b);
+	if (b->bad || nb != r->nbeads)
+		return js_diag_set(r->d, JS_ERR_CONFIG,
+				   "checkpoint: it holds %llu per-bead "
+				   "components of plugins, this run declares "
+				   "%zu; were the plugins rebuilt?",
+				   (unsigned long long)nb, r->nbeads);
+	for (size_t k = 0; k < r->nbeads; k++) {
+		char *name = get_str(b);
+		int same = name && !strcmp(name, r->beads[k].decl->name);
+		int rc = same ? JS_OK
+			      : js_diag_set(r->d, JS_ERR_CONFIG,
+					    "checkpoint: per-bead component %zu "
+					    "is '%s' there and '%s' in this run",
+					    k, name ? name : "?",
+					    r->beads[k].decl->name);
+		free(name);
+		if (rc != JS_OK)
+			return rc;
+	}
+	return JS_OK;
+}
+
 int js_checkpoint_apply(js_run *r)
 {
 	buf *b = r->restart;
@@ -322,6 +352,8 @@ int js_checkpoint_apply(js_run *r)
 	j->blocked = blocked == UINT64_MAX ? JS_NONE : (size_t)blocked;
 	j->t = get_f64(b);
 	j->nstep = get_u64(b);
+	if (check_components(r, b) != JS_OK)
+		return r->d->status;
 	get(b, j->state, (size_t)j->ncomp * n * sizeof(double));
 	get(b, j->m, n * sizeof(double));
 	get(b, j->q, n * sizeof(double));

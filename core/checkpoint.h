@@ -15,7 +15,7 @@
 
 typedef struct js_run js_run;
 
-#define JS_CKPT_VERSION 1u
+#define JS_CKPT_VERSION 2u
 
 typedef struct js_stream {
 	char *name; /* inside output_dir */

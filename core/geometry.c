@@ -194,7 +194,7 @@ static void curvature_at(const double *p1, const double *p2, const double *p3,
 #endif
 
 double js_geom_compute(js_geom_ws *w, const js_geom_in *in,
-		       const js_state_view *s, js_geometry *g)
+		       const js_cstate_view *s, js_geometry *g)
 {
 	const size_t n = in->n;
 	const int d3 = in->dim == 3;

@@ -38,6 +38,6 @@ typedef struct js_geom_in {
  * 1 <= i <= n-2 and is 0 (straight) where the three points are collinear
  * or coincide. Returns the smallest element length seen. */
 double js_geom_compute(js_geom_ws *w, const js_geom_in *in,
-		       const js_state_view *s, js_geometry *g);
+		       const js_cstate_view *s, js_geometry *g);
 
 #endif

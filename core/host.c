@@ -134,6 +134,7 @@ static int h_jet_insert(js_ctx *ctx, js_jet *jet, size_t at)
 	jet->m[at] = 1.0;
 	jet->q[at] = 1.0;
 	jet->vol[at] = r->units.V0s;
+	js_beads_init_row(r, at);
 	r->obs.ins_m += 1.0;
 	r->obs.ins_q += 1.0;
 	return JS_OK;
@@ -206,9 +207,16 @@ static const unsigned char *h_sys_kinds(js_system *s)
 	return s->kinds;
 }
 
+/* Print keys: the core's ids, then JS_OBS_COUNT + k for the plugins'
+ * component k. */
 static int h_obs_find(js_ctx *ctx, const char *key, js_obs_key *k)
 {
 	int id = js_obs_lookup(key);
+	int b = id < 0 ? js_beads_lookup(ctx->run, key) : -1;
+	if (b >= 0) {
+		k->id = JS_OBS_COUNT + b;
+		return JS_OK;
+	}
 	if (id < 0)
 		return h_error(ctx, JS_ERR_CONFIG, "unknown output key '%s'",
 			       key);
@@ -219,6 +227,8 @@ static int h_obs_find(js_ctx *ctx, const char *key, js_obs_key *k)
 
 static double h_obs_value(js_ctx *ctx, js_obs_key k)
 {
+	if (k.id >= JS_OBS_COUNT)
+		return js_beads_observe(ctx->run, (size_t)(k.id - JS_OBS_COUNT));
 	return js_obs_value(ctx->run, k.id);
 }
 
@@ -240,8 +250,66 @@ static int h_gather_rows(js_ctx *ctx, double *a, size_t n)
 
 static const char *h_obs_label(js_ctx *ctx, js_obs_key k)
 {
+	if (k.id >= JS_OBS_COUNT &&
+	    (size_t)(k.id - JS_OBS_COUNT) < ctx->run->nbeads)
+		return ctx->run->beads[k.id - JS_OBS_COUNT].label;
 	return (k.id >= 0 && k.id < JS_OBS_COUNT) ? js_obs_table[k.id].label
 						  : "?";
+}
+
+static int h_bead_find(js_ctx *ctx, const char *name, js_bead_comp *out)
+{
+	js_run *r = ctx->run;
+	int k = js_beads_lookup(r, name);
+	if (k >= 0) {
+		out->column = r->beads[k].column;
+		return JS_OK;
+	}
+	out->column = -1;
+	char have[512] = "";
+	size_t len = 0;
+	for (size_t i = 0; i < r->nbeads && len < sizeof have; i++)
+		len += (size_t)snprintf(have + len, sizeof have - len, "%s%s",
+					i ? ", " : "", r->beads[i].decl->name);
+	return h_error(ctx, JS_ERR_CONFIG,
+		       "needs the per-bead component '%s', which no plugin of "
+		       "this run declares (%s%s)",
+		       name, r->nbeads ? "there are: " : "there are none",
+		       have);
+}
+
+static size_t h_bead_count(js_ctx *ctx)
+{
+	return ctx->run->nbeads;
+}
+
+static void h_bead_info(js_ctx *ctx, size_t index, js_bead_info *out)
+{
+	const js_bead_slot *s = &ctx->run->beads[index];
+	out->name = s->decl->name;
+	out->dim = s->decl->dim;
+	out->flags = s->decl->flags;
+	out->bead.column = s->column;
+	out->owner = s->owner->section;
+}
+
+static int h_bead_set_initial(js_ctx *ctx, js_bead_comp b, double value)
+{
+	js_run *r = ctx->run;
+	for (size_t k = 0; k < r->nbeads; k++)
+		if (r->beads[k].column == b.column && r->beads[k].owner == ctx) {
+			r->beads[k].initial = value;
+			return JS_OK;
+		}
+	return h_error(ctx, JS_ERR_PLUGIN,
+		       "bead_set_initial: column %d is not a component this "
+		       "instance declared",
+		       b.column);
+}
+
+static size_t h_sys_beads(js_system *s)
+{
+	return s->run->jet.n;
 }
 
 static const js_tiles *h_tiles(js_ctx *ctx, size_t n, size_t window)
@@ -307,4 +375,9 @@ const js_host js_host_table = {
 	.gather_rows = h_gather_rows,
 	.tiles = h_tiles,
 	.tiles_reduce = h_tiles_reduce,
+	.bead_find = h_bead_find,
+	.bead_count = h_bead_count,
+	.bead_info = h_bead_info,
+	.bead_set_initial = h_bead_set_initial,
+	.sys_beads = h_sys_beads,
 };

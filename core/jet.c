@@ -10,11 +10,13 @@
 #include <stdlib.h>
 #include <string.h>
 
-int js_jet_alloc(js_jet *j, int dim, size_t cap)
+int js_jet_alloc(js_jet *j, int dim, int extra, size_t cap)
 {
 	memset(j, 0, sizeof *j);
+	j->size = sizeof *j;
 	j->dim = dim;
-	j->ncomp = dim == 1 ? 3 : 7;
+	j->nbase = dim == 1 ? 3 : 7;
+	j->ncomp = j->nbase + extra;
 	j->blocked = JS_NONE;
 	return js_jet_reserve(j, cap < 8 ? 8 : cap);
 }

@@ -5,7 +5,8 @@
 
 #include "jetspin/plugin.h"
 
-int js_jet_alloc(js_jet *j, int dim, size_t cap);
+/* A jet of dimension dim with `extra` plugin components after the core's. */
+int js_jet_alloc(js_jet *j, int dim, int extra, size_t cap);
 void js_jet_free(js_jet *j);
 int js_jet_reserve(js_jet *j, size_t cap);
 int js_jet_set_count(js_jet *j, size_t n);

@@ -18,12 +18,14 @@ static int after_change(js_run *r)
 	return JS_OK;
 }
 
-static const char *comp_name(int dim, size_t c)
+static const char *comp_name(const js_run *r, size_t c)
 {
 	static const char *const n1[] = {"x", "vx", "stress"};
 	static const char *const n3[] = {"x", "y", "z", "vx", "vy", "vz",
 					 "stress"};
-	return dim == 1 ? n1[c] : n3[c];
+	if (c >= (size_t)r->jet.nbase)
+		return r->beads[c - (size_t)r->jet.nbase].decl->name;
+	return r->jet.dim == 1 ? n1[c] : n3[c];
 }
 
 /* A run that went unstable stops here with where, when and what to do. */
@@ -44,7 +46,7 @@ static int check_stable(js_run *r)
 					"s) or choose an adaptive integrator",
 					t_s, j->nstep,
 					r->obs.removed_total + i, n - 1,
-					comp_name(j->dim, c), y[c * n + i],
+					comp_name(r, c), y[c * n + i],
 					r->dt * r->units.t0);
 	js_state_view v = js_jet_view(j);
 	for (size_t i = 0; i + 1 < n; i++) {

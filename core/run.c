@@ -398,7 +398,7 @@ int js_run_setup(js_run *r, const char *argv0, js_diag *d)
 		if (bind_section(r, "nozzle", &r->nozzle) != JS_OK)
 			goto fail;
 	}
-	if (setup_air(r) != JS_OK)
+	if (setup_air(r) != JS_OK || js_beads_collect(r, outs, nouts) != JS_OK)
 		goto fail;
 
 	/* Create in dependency order: forces, nozzle, collector, remesher,
@@ -510,6 +510,7 @@ void js_run_free(js_run *r)
 	free_ctx(r->remesher);
 	js_streams_close_all(r);
 	free(r->y0);
+	js_beads_free(r);
 	js_system_free(&r->sys);
 	js_jet_free(&r->jet);
 	js_params_free(r->run_p);

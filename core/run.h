@@ -6,6 +6,7 @@
 
 #include <stdio.h>
 
+#include "beads.h"
 #include "checkpoint.h"
 #include "comm.h"
 #include "config.h"
@@ -109,6 +110,8 @@ struct js_run {
 	double wall_start;
 	unsigned long long steps_rejected;
 	double h_min, h_max;
+	js_bead_slot *beads; /* the plugins' per-bead components */
+	size_t nbeads;
 };
 
 /* Builds a run from a filled config (INI or legacy): loads plugins, checks

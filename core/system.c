@@ -47,6 +47,17 @@ void js_system_free(js_system *s)
 	memset(s, 0, sizeof *s);
 }
 
+static unsigned char column_kind(const js_run *r, size_t c)
+{
+	size_t nb = (size_t)r->jet.nbase, d = (size_t)r->jet.dim;
+	if (c >= nb)
+		return (r->beads[c - nb].decl->flags & JS_BEAD_INTEGRATED)
+			       ? JS_KIND_BEAD
+			       : JS_KIND_CARRIED;
+	return c < d ? JS_KIND_POSITION
+		     : c < 2 * d ? JS_KIND_VELOCITY : JS_KIND_STRESS;
+}
+
 int js_system_resize(js_system *s)
 {
 	js_run *r = s->run;
@@ -90,12 +101,8 @@ int js_system_resize(js_system *s)
 		s->role[i] = role;
 		s->free_mask[i] = role == JS_ROLE_FREE ? 1.0 : 0.0;
 	}
-	for (size_t c = 0; c < nc; c++) {
-		unsigned char kind = c < nc / 2   ? JS_KIND_POSITION
-				     : c + 1 < nc ? JS_KIND_VELOCITY
-						  : JS_KIND_STRESS;
-		memset(s->kinds + c * n, kind, n);
-	}
+	for (size_t c = 0; c < nc; c++)
+		memset(s->kinds + c * n, column_kind(r, c), n);
 	return JS_OK;
 }
 
@@ -104,10 +111,12 @@ static void make_eval(js_system *s, double t, const double *y, js_eval *ev,
 {
 	js_run *r = s->run;
 	const js_jet *j = &r->jet;
+	ev->size = sizeof *ev;
 	ev->t = t;
 	ev->dim = j->dim;
 	ev->n = j->n;
-	ev->s = js_view_of((double *)y, j->n, j->dim);
+	js_state_view sv = js_view_of((double *)y, j->n, j->dim);
+	ev->s = js_const_view(&sv);
 	ev->m = j->m;
 	ev->q = j->q;
 	ev->vol = j->vol;
@@ -131,6 +140,28 @@ static void make_eval(js_system *s, double t, const double *y, js_eval *ev,
 		if (no->blocked_charge)
 			s->qc[j->blocked] *= no->blocked_charge(r->nozzle->self, ev);
 	}
+}
+
+/* Every rank ends with all rows of what forces computed: accelerations,
+ * stress rates and the plugins' integrated components. */
+static int gather_rates(js_system *s, double *f)
+{
+	js_run *r = s->run;
+	const js_jet *j = &r->jet;
+	size_t n = j->n, d = (size_t)j->dim, nc = (size_t)j->ncomp;
+	double *stack[16], **rows = stack;
+	if (nc - d > sizeof stack / sizeof stack[0] &&
+	    !(rows = malloc((nc - d) * sizeof *rows)))
+		return JS_ERR_NOMEM;
+	size_t na = 0;
+	for (size_t c = d; c < nc; c++)
+		if (n && s->kinds[c * n] != JS_KIND_CARRIED)
+			rows[na++] = f + c * n;
+	int rc = js_comm_gather_rows(&r->comm, rows, na, n) != 0 ? JS_ERR
+								 : JS_OK;
+	if (rows != stack)
+		free(rows);
+	return rc;
 }
 
 int js_system_rhs(js_system *s, double t, const double *y, double *f)
@@ -183,6 +214,10 @@ int js_system_rhs(js_system *s, double t, const double *y, double *f)
 	const double *fm = s->free_mask;
 	for (size_t c = 0; c < (size_t)j->ncomp; c++) {
 		double *fc = f + c * n;
+		if (s->kinds[c * n] == JS_KIND_CARRIED && n) {
+			memset(fc, 0, n * sizeof *fc);
+			continue;
+		}
 		/* a select, not a product: 0 * inf would be NaN */
 		for (size_t i = 0; i < n; i++)
 			fc[i] = fm[i] != 0.0 ? fc[i] : 0.0;
@@ -190,18 +225,8 @@ int js_system_rhs(js_system *s, double t, const double *y, double *f)
 	if (r->nozzle)
 		((const js_nozzle_ops *)r->nozzle->plugin->ops)
 			->motion(r->nozzle->self, &ev, &d);
-	if (r->comm.size > 1) {
-		double *rows[4];
-		size_t na = 0;
-		rows[na++] = d.vx;
-		if (j->dim == 3) {
-			rows[na++] = d.vy;
-			rows[na++] = d.vz;
-		}
-		rows[na++] = d.st;
-		if (js_comm_gather_rows(&r->comm, rows, na, n) != 0)
-			return JS_ERR;
-	}
+	if (r->comm.size > 1 && gather_rates(s, f) != JS_OK)
+		return JS_ERR;
 	if (r->after_accel) {
 		for (size_t k = 0; k < r->nforces; k++) {
 			const js_force_ops *o = r->forces[k]->plugin->ops;

@@ -125,7 +125,7 @@ int js_initial_jet(js_run *r, js_diag *d)
 {
 	const js_units *u = &r->units;
 	js_jet *j = &r->jet;
-	if (js_jet_alloc(j, r->dim, r->n0 + 64) != JS_OK ||
+	if (js_jet_alloc(j, r->dim, (int)r->nbeads, r->n0 + 64) != JS_OK ||
 	    js_jet_set_count(j, r->n0) != JS_OK)
 		return js_diag_set(d, JS_ERR_NOMEM, "out of memory");
 	double L = js_params_get(r->jet_p, "initial_length")->d;
@@ -141,6 +141,7 @@ int js_initial_jet(js_run *r, js_diag *d)
 		j->q[i] = 1.0;
 		j->vol[i] = u->V0s;
 		j->frozen[i] = 0;
+		js_beads_init_row(r, i);
 	}
 	j->t = 0.0;
 	j->nstep = 0;

@@ -439,7 +439,7 @@ static inline void ch_jet_eval(ch_jet *j, const js_units *u, long window,
 	j->ev.t = 0.0;
 	j->ev.dim = j->dim;
 	j->ev.n = j->n;
-	j->ev.s = j->s;
+	j->ev.s = js_const_view(&j->s);
 	j->ev.m = j->m;
 	j->ev.q = j->q;
 	j->ev.vol = j->vol;

@@ -112,6 +112,28 @@ static void mock_note_refinement(js_ctx *ctx)
 	ctx->nref++;
 }
 
+/* The plugins' per-bead components the mock run has (test_components):
+ * columns after the core's 7, as js_jet_alloc lays them out. */
+static size_t mock_ncomps;
+static const unsigned mock_comp_flags[2] = {JS_BEAD_EXTENSIVE, 0};
+
+static size_t mock_bead_count(js_ctx *ctx)
+{
+	(void)ctx;
+	return mock_ncomps;
+}
+
+static void mock_bead_info(js_ctx *ctx, size_t k, js_bead_info *out)
+{
+	static const char *const names[2] = {"load", "field"};
+	memset(out, 0, sizeof *out);
+	out->name = names[k];
+	out->flags = mock_comp_flags[k];
+	out->bead.column = 7 + (int)k;
+	out->owner = "force.mock";
+	(void)ctx;
+}
+
 static const js_host mock_host = {
 	.abi_major = JS_ABI_MAJOR,
 	.abi_minor = JS_ABI_MINOR,
@@ -124,6 +146,8 @@ static const js_host mock_host = {
 	.dim = mock_dim,
 	.jet_resize = mock_resize,
 	.note_refinement = mock_note_refinement,
+	.bead_count = mock_bead_count,
+	.bead_info = mock_bead_info,
 };
 
 /* ---- units: the material of examples 3/4/5 (spec §2.2) ------------------ */
@@ -258,7 +282,7 @@ static int step(remesher *r, js_jet *j)
 
 static void jet_new(js_jet *j, int dim, size_t n)
 {
-	CHECK(js_jet_alloc(j, dim, n) == JS_OK, "alloc");
+	CHECK(js_jet_alloc(j, dim, 0, n) == JS_OK, "alloc");
 	CHECK(js_jet_set_count(j, n) == JS_OK, "count");
 	memset(j->state, 0, (size_t)j->ncomp * n * sizeof(double));
 	const double V0s = case5_units().V0s;
@@ -558,6 +582,66 @@ static void test_straight(void)
 	      "straight: state changed without a remesh");
 	CHECK(r.ctx.nref == 1, "straight: nref %d", r.ctx.nref);
 	free(copy);
+	js_jet_free(&j);
+	rm_free(&r);
+}
+
+/* The plugins' components through a remesh of a bent, non-uniform jet.
+ * Given the values of the mass (extensive) and of the stress (intensive),
+ * they must come out as the mass and the stress do, bit for bit: the
+ * remesher treats them with the same fits and the same conservation. The
+ * sum of the extensive one holds to rounding, and the nozzle row keeps its
+ * values. */
+static void test_components(void)
+{
+	const size_t N = 14;
+	remesher r;
+	rm_init(&r, 3);
+	param_set(&r.par, "threshold", 2.0 * LSTEP_CM);
+	CHECK(rm_create(&r) == JS_OK, "components: create");
+	js_jet j;
+	mock_ncomps = 2;
+	CHECK(js_jet_alloc(&j, 3, 2, N) == JS_OK, "components: alloc");
+	CHECK(js_jet_set_count(&j, N) == JS_OK, "components: count");
+	memset(j.state, 0, (size_t)j.ncomp * N * sizeof(double));
+	js_state_view v = js_jet_view(&j);
+	const js_bead_comp load = {7}, field = {8};
+	double *cl = js_bead_values(&j, load), *cf = js_bead_values(&j, field);
+	const double V0s = case5_units().V0s, el = 3.1 * LS;
+	for (size_t i = 0; i < N; i++) {
+		double d = (double)i;
+		v.x[i] = el * (double)(N - 1 - i); /* nozzle at 0 */
+		v.y[i] = 0.3 * el * sin(0.7 * d);
+		v.vx[i] = 0.1;
+		j.vol[i] = V0s * (1.0 + 0.05 * d);
+		j.q[i] = 1.0;
+		j.m[i] = cl[i] = 0.3 + 0.2 * sin(0.9 * d);
+		v.st[i] = cf[i] = 2.0 + 3.0 * v.x[i] + cos(d);
+	}
+	double sum0 = 0.0, sum1 = 0.0;
+	for (size_t i = 0; i + 1 < N; i++)
+		sum0 += cl[i];
+	const double last_l = cl[N - 1], last_f = cf[N - 1];
+	CHECK(step(&r, &j) == 1, "components: no remesh");
+	v = js_jet_view(&j);
+	cl = js_bead_values(&j, load);
+	cf = js_bead_values(&j, field);
+	size_t differ = 0;
+	for (size_t i = 0; i < j.n; i++) {
+		sum1 += i + 1 < j.n ? cl[i] : 0.0;
+		differ += cl[i] != j.m[i] || cf[i] != v.st[i];
+	}
+	double e_sum = fabs(sum1 - sum0) / sum0;
+	printf("components: %zu -> %zu beads; rows unlike the mass and the "
+	       "stress %zu; extensive sum drift %.1e\n",
+	       N, j.n, differ, e_sum);
+	CHECK(j.n > N, "components: the jet gained no bead");
+	CHECK(differ == 0, "components: %zu rows differ from mass/stress",
+	      differ);
+	CHECK(e_sum < 1e-15, "components: extensive sum moved by %g", e_sum);
+	CHECK(cl[j.n - 1] == last_l && cf[j.n - 1] == last_f,
+	      "components: the nozzle row changed");
+	mock_ncomps = 0;
 	js_jet_free(&j);
 	rm_free(&r);
 }
@@ -1225,6 +1309,7 @@ int main(int argc, char **argv)
 	if (load_plugin() == 0) {
 		test_curves();
 		test_straight();
+		test_components();
 		test_conservation();
 		test_volume_loss();
 		test_kinks();

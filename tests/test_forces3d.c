@@ -387,11 +387,11 @@ static void chain_geom(chain *c, unsigned needs, double air_vx)
 	c->in.air_vx = air_vx;
 	c->in.needs = needs;
 	CHECK(js_geom_reserve(&c->ws, c->n) == JS_OK, "reserve");
-	c->lmin = js_geom_compute(&c->ws, &c->in, &c->s, &c->g);
+	c->ev.s = js_const_view(&c->s);
+	c->lmin = js_geom_compute(&c->ws, &c->in, &c->ev.s, &c->g);
 	c->ev.t = 0.0;
 	c->ev.dim = c->dim;
 	c->ev.n = c->n;
-	c->ev.s = c->s;
 	c->ev.m = c->m;
 	c->ev.q = c->q;
 	c->ev.vol = c->vol;

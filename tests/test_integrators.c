@@ -158,6 +158,11 @@ static size_t mock_size(js_system *s)
 	return s->size;
 }
 
+static size_t mock_beads(js_system *s)
+{
+	return s->nb;
+}
+
 static double *mock_state(js_system *s)
 {
 	return s->y;
@@ -300,6 +305,7 @@ static const js_host mock_host = {
 	.units = mock_units,
 	.dim = mock_dim,
 	.sys_size = mock_size,
+	.sys_beads = mock_beads,
 	.sys_state = mock_state,
 	.sys_kinds = mock_kinds,
 	.sys_rhs = mock_rhs,

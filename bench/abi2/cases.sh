@@ -18,7 +18,7 @@ run() {
 run case1
 run case2 --set run.final_time=0.05
 run case3 --set run.final_time=0.01
-run case4 --set run.final_time=0.005
+run case4 --set run.final_time=0.005 --set run.print_time=1e-3
 run case5 --set run.final_time=0.004
 run case6 --set run.final_time=0.002
 run demo --set run.final_time=0.003

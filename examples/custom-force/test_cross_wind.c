@@ -181,7 +181,7 @@ int main(int argc, char **argv)
 	for (int i = 0; i < N; i++)
 		s.vy[i] = vy[i];
 	js_geometry g = {.len = len, .radius = rad};
-	js_eval ev = {.dim = 3, .n = N, .s = s, .m = m, .g = &g, .u = &ctx.u};
+	js_eval ev = {.dim = 3, .n = N, .s = js_const_view(&s), .m = m, .g = &g, .u = &ctx.u};
 
 	const double vscale = ctx.u.L0 / ctx.u.t0;
 	const double ascale = ctx.u.L0 / (ctx.u.t0 * ctx.u.t0);

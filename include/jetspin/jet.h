@@ -8,8 +8,11 @@
  * is `blocked` = n-2 and element n-3 runs straight to the nozzle.
  *
  * State is stored as a structure of arrays in one packed vector
- * y[c*n + i] with components (1-D) x, vx, st or (3-D) x, y, z, vx, vy, vz, st.
- * All values are dimensionless (see units.h). Plugins read the arrays
+ * y[c*n + i] with components (1-D) x, vx, st or (3-D) x, y, z, vx, vy, vz, st
+ * (the core's nbase components), followed by the per-bead components that
+ * plugins declared (js_bead_decl in plugin.h), one column each. Like the
+ * stress and the volume, a plugin's component of bead i belongs to element
+ * i. All values are dimensionless (see units.h). Plugins read the arrays
  * directly and change the chain only through the js_host functions.
  */
 #ifndef JETSPIN_JET_H
@@ -28,13 +31,26 @@ typedef enum js_comp {
 	JS_C_X = 0, JS_C_Y, JS_C_Z, JS_C_VX, JS_C_VY, JS_C_VZ, JS_C_ST
 } js_comp;
 
-/* What a component measures: selects the tolerance of adaptive integrators. */
+/* What a component measures: selects the tolerance of adaptive integrators
+ * and the treatment of SDE schemes. JS_KIND_BEAD is a plugin's integrated
+ * component (drift only, like the stress); JS_KIND_CARRIED a plugin's
+ * component that is not integrated: its rate is always 0, so every scheme
+ * leaves it unchanged bit for bit and error norms skip it. */
 typedef enum js_comp_kind {
-	JS_KIND_POSITION = 0, JS_KIND_VELOCITY, JS_KIND_STRESS
+	JS_KIND_POSITION = 0, JS_KIND_VELOCITY, JS_KIND_STRESS, JS_KIND_BEAD,
+	JS_KIND_CARRIED
 } js_comp_kind;
 
+/* A plugin's per-bead component: its column in every packed vector laid
+ * out like the state (the stored state, a stage, a derivative). Found once
+ * at set-up with host->bead_find or host->bead_info. */
+typedef struct js_bead_comp {
+	int column;
+} js_bead_comp;
+
 /* Pointers into one packed state vector (a stage or the stored state). In 1-D
- * y, z, vy, vz are NULL. */
+ * y, z, vy, vz are NULL. x is the start of the vector, so a plugin's
+ * component b is x + b.column * n (js_bead_rate). */
 typedef struct js_state_view {
 	size_t n;
 	double *x, *y, *z;
@@ -42,9 +58,18 @@ typedef struct js_state_view {
 	double *st;
 } js_state_view;
 
+/* The same, read only: the stage state forces see. */
+typedef struct js_cstate_view {
+	size_t n;
+	const double *x, *y, *z;
+	const double *vx, *vy, *vz;
+	const double *st;
+} js_cstate_view;
+
 typedef struct js_jet {
+	size_t size;      /* sizeof(js_jet) of the core that filled it */
 	int dim;          /* 1 or 3 */
-	int ncomp;        /* 3 (1-D) or 7 (3-D) */
+	int ncomp;        /* nbase + the plugins' per-bead components */
 	size_t n;         /* beads including the nozzle */
 	size_t cap;       /* allocated beads */
 	size_t blocked;   /* index of the bead held at the nozzle, or JS_NONE */
@@ -53,6 +78,8 @@ typedef struct js_jet {
 	unsigned char *frozen;   /* 1 once a bead reached the collector */
 	double t;                /* dimensionless time of `state` */
 	unsigned long long nstep;/* steps taken */
+	int nbase;               /* the core's components, 3 or 7; columns
+				    nbase..ncomp-1 are plugins' components */
 } js_jet;
 
 /* View of any packed vector laid out like the jet's state. */
@@ -82,6 +109,30 @@ static inline js_state_view js_view_of(double *y, size_t n, int dim)
 static inline js_state_view js_jet_view(const js_jet *j)
 {
 	return js_view_of(j->state, j->n, j->dim);
+}
+
+static inline js_cstate_view js_const_view(const js_state_view *v)
+{
+	js_cstate_view c = {v->n, v->x, v->y, v->z, v->vx, v->vy, v->vz, v->st};
+	return c;
+}
+
+/* Component b of the stored state: n values, one per bead (element). */
+static inline double *js_bead_values(const js_jet *j, js_bead_comp b)
+{
+	return j->state + (size_t)b.column * j->n;
+}
+
+/* Component b of a derivative (a force's accel writes its rates here). */
+static inline double *js_bead_rate(const js_state_view *d, js_bead_comp b)
+{
+	return d->x + (size_t)b.column * d->n;
+}
+
+/* Component b of a read-only stage. */
+static inline const double *js_bead_stage(const js_cstate_view *s, js_bead_comp b)
+{
+	return s->x + (size_t)b.column * s->n;
 }
 
 #ifdef __cplusplus

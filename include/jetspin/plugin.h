@@ -135,10 +135,12 @@ enum {
 };
 
 typedef struct js_eval {
+	size_t size;               /* sizeof(js_eval) of the core that filled it */
 	double t;                  /* stage time */
 	int dim;
 	size_t n;
-	js_state_view s;           /* stage state (read only) */
+	js_cstate_view s;          /* stage state, with the plugins' components
+				      (js_bead_stage) */
 	const double *m, *q, *vol; /* per bead */
 	const double *qc;          /* charge as a Coulomb source: q times the
 	                              nozzle fade, 0 for frozen beads */
@@ -159,9 +161,11 @@ typedef struct js_eval {
 	unsigned long long chain;
 } js_eval;
 
-/* Forces add to d->vx.. (accelerations) and, for a rheology, d->st (stress
- * rate), in rows [lo, hi) only, reading any row of ev. Rows of frozen,
- * blocked and nozzle beads are cleared by the core afterwards. */
+/* Forces add to d->vx.. (accelerations), for a rheology to d->st (stress
+ * rate), and for a plugin's integrated per-bead component to its column
+ * (js_bead_rate(d, b)), in rows [lo, hi) only, reading any row of ev. Rows
+ * of frozen, blocked and nozzle beads are cleared by the core afterwards,
+ * in every column; columns of carried components are cleared everywhere. */
 typedef struct js_force_ops {
 	unsigned needs; /* JS_NEED_* */
 	int (*create)(const js_host *host, js_ctx *ctx, const js_params *p,
@@ -267,6 +271,46 @@ typedef struct js_output_ops {
 	void (*destroy)(void *self);
 } js_output_ops;
 
+/* ---- per-bead components a plugin owns (ABI 2) ------------------------------ */
+
+enum {
+	/* integrated: the owner's accel gives its rate (js_bead_rate), and
+	 * every integrator advances it with the positions; otherwise the
+	 * component is carried: plugins set it between steps and the core
+	 * moves it with its bead */
+	JS_BEAD_INTEGRATED = 1u,
+	/* extensive: a remesher conserves its sums (like mass and charge);
+	 * otherwise intensive: interpolated (like the stress) */
+	JS_BEAD_EXTENSIVE = 2u
+};
+
+/* One per-bead component, declared in a descriptor's `beads`. The core
+ * stores it as a column of the state (jet.h) for every instance of the
+ * plugin in the run, gives it `initial` on the initial and on every
+ * inserted bead (host->bead_set_initial changes that in create), carries
+ * it through insertion, removal, remeshing, MPI gathers and checkpoints,
+ * prints it per bead (extxyz, vtk) and as the print key `name` (the sum
+ * over the jet's beads if extensive, the mean if intensive, nozzle
+ * excluded). Values are internal; dim gives the CGS unit at the edges.
+ * Names are unique in a run; two instances of a plugin with components
+ * cannot be in one run. */
+typedef struct js_bead_decl {
+	const char *name; /* column and print key: [a-z][a-z0-9_]* */
+	js_dim dim;
+	unsigned flags;   /* JS_BEAD_* */
+	double initial;   /* internal units */
+	const char *doc;
+} js_bead_decl;
+
+/* What host->bead_info reports of a component. */
+typedef struct js_bead_info {
+	const char *name;
+	js_dim dim;
+	unsigned flags;
+	js_bead_comp bead;
+	const char *owner; /* the section of the instance that declared it */
+} js_bead_info;
+
 /* ---- the descriptor -------------------------------------------------------- */
 
 typedef struct js_plugin {
@@ -278,6 +322,10 @@ typedef struct js_plugin {
 	const js_param_decl *params;
 	size_t nparams;
 	const void *ops; /* js_force_ops, js_integrator_ops, ... by kind */
+	/* ABI 2: per-bead components of this plugin (integrated ones only
+	 * for forces); NULL and 0 for none */
+	const js_bead_decl *beads;
+	size_t nbeads;
 } js_plugin;
 
 #define JS_PLUGIN_HEADER                                                      \
@@ -380,6 +428,23 @@ struct js_host {
 	const js_tiles *(*tiles)(js_ctx *ctx, size_t n, size_t window);
 	int (*tiles_reduce)(js_ctx *ctx, const js_tiles *t, const double *part,
 			    size_t ncomp, double *sum);
+
+	/* ABI 2: per-bead components (js_bead_decl). bead_find looks up a
+	 * component by name (any plugin's; every component of the run is
+	 * known before the first create) and returns JS_OK, or an error
+	 * naming the components there are; call it once at set-up, never in
+	 * a hot path. bead_count and bead_info list them all, for plugins
+	 * that handle every component without knowing what it means
+	 * (remeshers, outputs); index < bead_count. bead_set_initial, from
+	 * the owner's create() only, sets the value (internal) given to the
+	 * initial and to inserted beads. */
+	int (*bead_find)(js_ctx *ctx, const char *name, js_bead_comp *out);
+	size_t (*bead_count)(js_ctx *ctx);
+	void (*bead_info)(js_ctx *ctx, size_t index, js_bead_info *out);
+	int (*bead_set_initial)(js_ctx *ctx, js_bead_comp b, double value);
+	/* the number of beads behind a system's packed vector (sys_size is
+	 * that times the number of columns) */
+	size_t (*sys_beads)(js_system *sys);
 };
 
 /* Every module exports this. */

@@ -47,7 +47,9 @@ typedef struct erk {
 	js_ctx *ctx;
 	const erk_tableau *tab;
 	double t0;              /* s per internal time unit, for messages */
-	double rtol[3], atol[3];/* by js_comp_kind */
+	/* by js_comp_kind; a plugin's component (JS_KIND_BEAD) takes rtol
+	 * and atol, a carried one is left out of the norm */
+	double rtol[4], atol[4];
 	double h_min, h_max;    /* internal; h_max 0 = none */
 	double alpha, beta;     /* controller exponents */
 	size_t cap, size;
@@ -136,6 +138,8 @@ static inline int erk_create(const js_host *host, js_ctx *ctx,
 		}
 		w->rtol[k] = r->set ? r->s : rt->s;
 		w->atol[k] = a->set ? a->s : at->s;
+		w->rtol[JS_KIND_BEAD] = rt->s;
+		w->atol[JS_KIND_BEAD] = at->s;
 		if (!(w->rtol[k] > 0.0) || !(w->atol[k] > 0.0)) {
 			erk_destroy(w);
 			return host->error(ctx, JS_ERR_CONFIG,
@@ -198,17 +202,21 @@ static inline double erk_error(const erk *w, const unsigned char *kinds,
 {
 	const erk_tableau *tb = w->tab;
 	double sum = 0.0;
+	size_t counted = 0;
 	for (size_t i = 0; i < size; i++) {
+		if (kinds[i] > JS_KIND_BEAD)
+			continue;
 		double err = 0.0;
 		for (int j = 0; j < tb->stages; j++)
 			err += tb->e[j] * w->k[j][i];
-		unsigned kd = kinds[i] <= JS_KIND_STRESS ? kinds[i] : 0;
+		unsigned kd = kinds[i];
 		double sc = w->atol[kd] +
 			    w->rtol[kd] * fmax(fabs(y[i]), fabs(w->ynew[i]));
 		double r = (h * err) / sc;
 		sum += r * r;
+		counted++;
 	}
-	return size ? sqrt(sum / (double)size) : 0.0;
+	return counted ? sqrt(sum / (double)counted) : 0.0;
 }
 
 static inline int erk_step(void *self, js_system *sys, double t, double h_lim,

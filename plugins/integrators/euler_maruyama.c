@@ -44,11 +44,10 @@ static int step(void *self, js_system *sys, double t, double h, double *h_done,
 {
 	sde_work *w = self;
 	const js_host *H = w->host;
-	size_t size = H->sys_size(sys);
-	int rc = sde_work_fit(w, size);
+	size_t size = H->sys_size(sys), n = H->sys_beads(sys);
+	int rc = sde_work_fit(w, size, n);
 	if (rc != JS_OK)
 		return rc;
-	size_t n = size / w->ncomp;
 	double *y = H->sys_state(sys), *a = w->v[V_A], *b = w->v[V_B];
 	const unsigned char *kinds = H->sys_kinds(sys);
 	if ((rc = H->sys_rhs(sys, t, y, a)) != JS_OK ||

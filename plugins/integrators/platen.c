@@ -214,7 +214,7 @@ static int step_original(platen *self, js_system *sys, double t, double h,
 	if ((rc = H->sys_rhs(sys, t + h, ym, am)) != JS_OK)
 		return rc;
 	for (size_t e = 0; e < size; e++)
-		y[e] = kinds[e] == JS_KIND_STRESS ? y[e] + h2 * (a[e] + am[e])
+		y[e] = kinds[e] >= JS_KIND_STRESS ? y[e] + h2 * (a[e] + am[e])
 						  : ym[e];
 	H->sys_constrain(sys, y);
 	return JS_OK;
@@ -226,11 +226,10 @@ static int step(void *self_, js_system *sys, double t, double h,
 	platen *self = self_;
 	sde_work *w = &self->w;
 	const js_host *H = w->host;
-	size_t size = H->sys_size(sys);
-	int rc = sde_work_fit(w, size);
+	size_t size = H->sys_size(sys), n = H->sys_beads(sys);
+	int rc = sde_work_fit(w, size, n);
 	if (rc != JS_OK)
 		return rc;
-	size_t n = size / w->ncomp;
 	double *y = H->sys_state(sys);
 	if ((rc = H->sys_rhs(sys, t, y, w->v[V_A])) != JS_OK ||
 	    (rc = H->sys_noise(sys, t, y, w->v[V_B])) != JS_OK)

@@ -23,7 +23,6 @@ typedef struct sde_work {
 	const js_host *host;
 	js_ctx *ctx;
 	int dim;
-	size_t ncomp;
 	int nvec;
 	size_t cap, gcap;
 	double *v[SDE_MAX_VEC]; /* state-sized work vectors */
@@ -39,19 +38,14 @@ static inline int sde_work_init(sde_work *w, const js_host *host, js_ctx *ctx,
 	if (w->dim != 1 && w->dim != 3)
 		return host->error(ctx, JS_ERR_PLUGIN,
 				   "unsupported dimension %d", w->dim);
-	w->ncomp = (size_t)(2 * w->dim + 1);
 	w->nvec = nvec;
 	return JS_OK;
 }
 
-/* Grows the vectors to the system's size (the jet grows between steps). */
-static inline int sde_work_fit(sde_work *w, size_t size)
+/* Grows the vectors to the system's size, `size` values of n beads (the
+ * jet grows between steps). */
+static inline int sde_work_fit(sde_work *w, size_t size, size_t n)
 {
-	if (size % w->ncomp != 0)
-		return w->host->error(w->ctx, JS_ERR_PLUGIN,
-				      "state size %zu is not a multiple of %zu "
-				      "components",
-				      size, w->ncomp);
 	if (size > w->cap) {
 		size_t cap = size * 2;
 		for (int i = 0; i < w->nvec; i++) {
@@ -63,7 +57,7 @@ static inline int sde_work_fit(sde_work *w, size_t size)
 		}
 		w->cap = cap;
 	}
-	size_t ng = size / w->ncomp * 2 * (size_t)w->dim;
+	size_t ng = n * 2 * (size_t)w->dim;
 	if (ng > w->gcap) {
 		size_t cap = ng * 2;
 		double *p = realloc(w->g, cap * sizeof *p);

@@ -45,7 +45,7 @@ static inline void js_insertion_init(js_insertion *in, const js_host *host,
 }
 
 /* Distance from bead i to the nozzle (last row) in state view v. */
-static inline double js_ins_dist(const js_state_view *v, size_t i, int dim)
+static inline double js_ins_dist(const js_cstate_view *v, size_t i, int dim)
 {
 	size_t z = v->n - 1;
 	double dx = v->x[i] - v->x[z];
@@ -60,7 +60,8 @@ static inline void js_ins_place(js_state_view *v, size_t b, size_t towards,
 				double lstep, int dim)
 {
 	size_t z = v->n - 1;
-	double d = js_ins_dist(v, towards, dim);
+	js_cstate_view cv = js_const_view(v);
+	double d = js_ins_dist(&cv, towards, dim);
 	double f = d > 0.0 ? lstep / d : 0.0;
 	v->x[b] = v->x[z] + f * (v->x[towards] - v->x[z]);
 	if (dim == 3) {
@@ -105,7 +106,8 @@ static inline int js_insertion_after_step(js_insertion *in,
 	js_state_view v = js_jet_view(jet);
 	if (jet->blocked != JS_NONE) {
 		size_t b = jet->blocked;
-		if (js_ins_dist(&v, b - 1, dim) >= 2.0 * in->lstep) {
+		js_cstate_view cv = js_const_view(&v);
+		if (js_ins_dist(&cv, b - 1, dim) >= 2.0 * in->lstep) {
 			js_ins_release(in, host, ctx, jet, b);
 			*changed = 1;
 		}
@@ -113,7 +115,8 @@ static inline int js_insertion_after_step(js_insertion *in,
 	}
 	size_t last = jet->n - 2;
 	double trigger = in->manual ? 2.0 : 1.5;
-	if (js_ins_dist(&v, last, dim) < trigger * in->lstep)
+	js_cstate_view cv = js_const_view(&v);
+	if (js_ins_dist(&cv, last, dim) < trigger * in->lstep)
 		return JS_OK;
 	int rc = host->jet_insert(ctx, jet, jet->n - 1);
 	if (rc != JS_OK)
@@ -139,7 +142,8 @@ static inline double js_insertion_event(const js_insertion *in,
 {
 	if (!in->enabled || jet->n < 2)
 		return -1.0;
-	js_state_view v = js_jet_view(jet);
+	js_state_view sv = js_jet_view(jet);
+	js_cstate_view v = js_const_view(&sv);
 	if (jet->blocked != JS_NONE)
 		return js_ins_dist(&v, jet->blocked - 1, jet->dim) -
 		       2.0 * in->lstep;

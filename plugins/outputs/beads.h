@@ -36,6 +36,7 @@ typedef struct js_bead {
 	double stress;     /* g cm^-1 s^-2, of the element to the upstream bead */
 	double charge;     /* statC */
 	js_bead_kind kind;
+	size_t row;        /* index in the jet */
 } js_bead;
 
 /* Rows of one frame; the buffer is kept between frames. */
@@ -76,6 +77,7 @@ static inline int js_beads_fill(js_beads *s, const js_jet *jet,
 		if (i == blk)
 			continue;
 		js_bead *b = &s->b[k++];
+		b->row = i;
 		b->x = v.x[i] * lu;
 		b->y = d3 ? v.y[i] * lu : 0.0;
 		b->z = d3 ? v.z[i] * lu : 0.0;

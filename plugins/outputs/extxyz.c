@@ -12,13 +12,15 @@
  * properties, so the beads are drawn at the size of the jet.
  * The species tells beads apart with real element symbols, since ASE
  * refuses any other: C a free bead, O a bead collected (frozen on the
- * collector), N the nozzle. In 1-D y, z, vy and vz are 0. */
+ * collector), N the nozzle. In 1-D y, z, vy and vz are 0. The plugins'
+ * per-bead components follow as NAME:R:1, one column each, CGS. */
 #include <stdio.h>
 #include <stdlib.h>
 
 #include <jetspin/jetspin.h>
 
 #include "beads.h"
+#include "comps.h"
 #include "outfile.h"
 
 typedef struct extxyz {
@@ -29,6 +31,7 @@ typedef struct extxyz {
 	char path[JS_PATH_MAX];
 	const char *name; /* inside run.output_dir */
 	js_beads beads;
+	js_out_comps comps;
 } extxyz;
 
 static const js_param_decl params[] = {
@@ -52,6 +55,8 @@ static int create(const js_host *host, js_ctx *ctx, const js_params *p,
 	x->ctx = ctx;
 	x->u = host->units(ctx);
 	x->name = host->param(p, "file")->str;
+	if (js_out_comps_init(&x->comps, host, ctx) != JS_OK)
+		return JS_ERR_NOMEM;
 	return js_out_path(host, ctx, x->path, sizeof x->path, "%s/%s",
 			   host->output_dir(ctx), x->name);
 }
@@ -72,15 +77,23 @@ static int write_frame(void *self, const js_jet *jet)
 	}
 	fprintf(x->f,
 		"%zu\nProperties=species:S:1:pos:R:3:radius:R:1:stress:R:1:"
-		"velo:R:3:charge:R:1 Time=%.10g Step=%llu\n",
-		x->beads.n, jet->t * x->u->t0, jet->nstep);
+		"velo:R:3:charge:R:1",
+		x->beads.n);
+	for (size_t k = 0; k < x->comps.n; k++)
+		fprintf(x->f, ":%s:R:1", x->comps.info[k].name);
+	fprintf(x->f, " Time=%.10g Step=%llu\n", jet->t * x->u->t0,
+		jet->nstep);
 	for (size_t i = 0; i < x->beads.n; i++) {
 		const js_bead *b = &x->beads.b[i];
 		fprintf(x->f,
 			"%c %17.10e %17.10e %17.10e %17.10e %17.10e %17.10e "
-			"%17.10e %17.10e %17.10e\n",
+			"%17.10e %17.10e %17.10e",
 			species[b->kind], b->x, b->y, b->z, b->radius, b->stress,
 			b->vx, b->vy, b->vz, b->charge);
+		for (size_t k = 0; k < x->comps.n; k++)
+			fprintf(x->f, " %17.10e",
+				js_out_comp(&x->comps, jet, k, b->row));
+		fputc('\n', x->f);
 	}
 	return js_out_flush(host, x->ctx, x->f, x->path);
 }
@@ -99,6 +112,7 @@ static void destroy(void *self)
 	if (!x)
 		return;
 	js_beads_free(&x->beads); /* the core closes a stream left open */
+	js_out_comps_free(&x->comps);
 	free(x);
 }
 

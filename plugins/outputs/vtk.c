@@ -8,7 +8,8 @@
  * polyline cell through them (none while the jet is a single bead), with
  * the PointData arrays radius (cm, of the element to the upstream bead),
  * stress (g cm^-1 s^-2), velocity (3 components, cm s^-1) and charge
- * (statC), and the frame's time as the field TimeValue. ASCII, so that any
+ * (statC), one array per per-bead component of a plugin (named as the
+ * component, CGS), and the frame's time as the field TimeValue. ASCII, so that any
  * XML parser reads it. In 1-D y and z are 0.
  *
  * The collection is rewritten after each frame into a temporary file that
@@ -23,6 +24,7 @@
 #include <jetspin/jetspin.h>
 
 #include "beads.h"
+#include "comps.h"
 #include "outfile.h"
 
 typedef struct vtk {
@@ -34,6 +36,7 @@ typedef struct vtk {
 	double *times; /* s, of the frames written */
 	size_t nframes, cap;
 	js_beads beads;
+	js_out_comps comps;
 } vtk;
 
 static const js_param_decl params[] = {
@@ -59,6 +62,8 @@ static int create(const js_host *host, js_ctx *ctx, const js_params *p,
 	v->u = host->units(ctx);
 	v->prefix = host->param(p, "prefix")->str;
 	v->collection = host->param(p, "collection")->str;
+	if (js_out_comps_init(&v->comps, host, ctx) != JS_OK)
+		return JS_ERR_NOMEM;
 	/* both go into XML attributes of the collection unescaped, and the
 	 * frames are named relative to it */
 	if (strpbrk(v->prefix, "\"&<>"))
@@ -108,7 +113,25 @@ static void write_vectors(FILE *f, const char *name, const js_beads *s,
 	fprintf(f, "%s</DataArray>\n", indent);
 }
 
-static void write_piece(vtk *v, FILE *f, double t)
+static void write_components(vtk *v, FILE *f, const js_jet *jet)
+{
+	const js_beads *s = &v->beads;
+	for (size_t k = 0; k < v->comps.n; k++) {
+		fprintf(f,
+			"        <DataArray type=\"Float64\" Name=\"%s\" "
+			"format=\"ascii\">\n",
+			v->comps.info[k].name);
+		for (size_t i = 0; i < s->n; i++) {
+			fprintf(f, "%s%.12g", i % 6 ? " " : "          ",
+				js_out_comp(&v->comps, jet, k, s->b[i].row));
+			if (i % 6 == 5 || i + 1 == s->n)
+				fputc('\n', f);
+		}
+		fprintf(f, "        </DataArray>\n");
+	}
+}
+
+static void write_piece(vtk *v, FILE *f, double t, const js_jet *jet)
 {
 	const js_beads *s = &v->beads;
 	size_t lines = s->n >= 2 ? 1 : 0;
@@ -131,6 +154,7 @@ static void write_piece(vtk *v, FILE *f, double t)
 	write_array(f, "stress", s, offsetof(js_bead, stress));
 	write_vectors(f, "velocity", s, offsetof(js_bead, vx), "        ");
 	write_array(f, "charge", s, offsetof(js_bead, charge));
+	write_components(v, f, jet);
 	fprintf(f, "      </PointData>\n      <Points>\n");
 	write_vectors(f, NULL, s, offsetof(js_bead, x), "        ");
 	fprintf(f, "      </Points>\n      <Lines>\n"
@@ -208,7 +232,7 @@ static int write_frame(void *self, const js_jet *jet)
 		return host->error(v->ctx, JS_ERR_IO, "cannot open %s: %s",
 				   path, strerror(errno));
 	double t = jet->t * v->u->t0;
-	write_piece(v, f, t);
+	write_piece(v, f, t, jet);
 	int bad = fflush(f) != 0 || ferror(f);
 	if (fclose(f) != 0 || bad)
 		return host->error(v->ctx, JS_ERR_IO,
@@ -223,6 +247,7 @@ static void destroy(void *self)
 	if (!v)
 		return;
 	js_beads_free(&v->beads);
+	js_out_comps_free(&v->comps);
 	free(v->times);
 	free(v);
 }

@@ -342,7 +342,11 @@ typedef struct ak_work {
 	double *ts, *tl;      /* arc-length table of one segment */
 	size_t tcap;
 	double *ex, *ey[4];   /* element data: midpoint, st, radius, m/V, q/V */
+	size_t *erow;         /* jet row of each element datum */
 	double *est, *evol, *em, *eq, *elen; /* new elements */
+	size_t ncomps;        /* the plugins' per-bead components */
+	js_bead_info *comps;
+	double *ecomp;        /* their values on the new elements, E each */
 } ak_work;
 
 static void work_free(ak_work *w)
@@ -364,6 +368,9 @@ static void work_free(ak_work *w)
 	}
 	for (int c = 0; c < 4; c++)
 		free(w->ey[c]);
+	free(w->erow);
+	free(w->comps);
+	free(w->ecomp);
 	free(w->est);
 	free(w->evol);
 	free(w->em);
@@ -525,6 +532,51 @@ static int merge_short(ak_work *w, double lim, int dim)
 
 #define ALLOC(p, n) (((p) = calloc((n) ? (n) : 1, sizeof *(p))) == NULL)
 
+/* The plugins' components of the new elements E, from the element data
+ * of the window (rows erow, midpoints ex): intensive ones fitted like the
+ * stress, extensive ones like the mass (per volume, times the new volumes,
+ * their sum over the replaced rows ro..ro+nr-1 conserved). */
+static int remesh_components(const ak_self *s, const js_jet *jet,
+			     ak_work *w, size_t me, size_t E, size_t ro,
+			     size_t nr)
+{
+	const js_host *host = s->host;
+	w->ncomps = host->bead_count(s->ctx);
+	if (!w->ncomps)
+		return JS_OK;
+	const size_t nv = w->ncomps * E;
+	if (ALLOC(w->comps, w->ncomps) || ALLOC(w->ecomp, nv))
+		return JS_ERR_NOMEM;
+	double *ky = w->fx; /* free now: K entries, me <= K */
+	for (size_t c = 0; c < w->ncomps; c++) {
+		host->bead_info(s->ctx, c, &w->comps[c]);
+		const double *val = js_bead_values(jet, w->comps[c].bead);
+		const int ext = (w->comps[c].flags & JS_BEAD_EXTENSIVE) != 0;
+		for (size_t m = 0; m < me; m++) {
+			size_t r = w->erow[m];
+			ky[m] = ext ? val[r] / jet->vol[r] : val[r];
+		}
+		ak_fit f;
+		memset(&f, 0, sizeof f);
+		int rc = fit_init(&f, w->ex, ky, me);
+		if (rc != JS_OK)
+			return rc;
+		double *out = w->ecomp + c * E;
+		for (size_t j = 0; j < E; j++) {
+			out[j] = fit_eval_ext(&f, 0.5 * (w->ps[j] + w->ps[j + 1]));
+			if (ext)
+				out[j] *= w->evol[j];
+		}
+		fit_free(&f);
+		if (ext)
+			conserve(out, w->evol, E, sum_c(val + ro, nr));
+		for (size_t j = 0; j < E; j++)
+			if (!isfinite(out[j]))
+				return JS_ERR;
+	}
+	return JS_OK;
+}
+
 static int ak_remesh(ak_self *s, js_jet *jet, int *changed)
 {
 	const js_host *host = s->host;
@@ -580,7 +632,8 @@ static int ak_remesh(ak_self *s, js_jet *jet, int *changed)
 	const size_t K = w1 - a + 1, ib = b - a;
 	w.K = K;
 	if (ALLOC(w.row, K) || ALLOC(w.S, K) || ALLOC(w.corner, K) ||
-	    ALLOC(w.fixed, K) || ALLOC(w.fx, K) || ALLOC(w.ex, K))
+	    ALLOC(w.fixed, K) || ALLOC(w.fx, K) || ALLOC(w.ex, K) ||
+	    ALLOC(w.erow, K))
 		goto fail;
 	for (int c = 0; c < ncp; c++)
 		if (ALLOC(w.kc[c], K) || ALLOC(w.fy[c], K))
@@ -701,6 +754,7 @@ static int ak_remesh(ak_self *s, js_jet *jet, int *changed)
 		if (!(l > 1e-6 * s->spacing) || !(V > 0.0))
 			continue;
 		w.ex[me] = 0.5 * (w.S[i] + w.S[i + 1]);
+		w.erow[me] = r;
 		w.ey[0][me] = v.st[r];
 		w.ey[1][me] = sqrt(V / (M_PI * l));
 		w.ey[2][me] = jet->m[r] / V;
@@ -751,6 +805,11 @@ static int ak_remesh(ak_self *s, js_jet *jet, int *changed)
 		}
 		conserve(w.em, w.evol, E, Mold);
 		conserve(w.eq, w.evol, E, Qold);
+		int crc = remesh_components(s, jet, &w, me, E, ro, nr);
+		if (crc == JS_ERR_NOMEM)
+			goto fail;
+		if (crc != JS_OK)
+			goto abandon;
 	}
 	for (size_t j = 0; j < E; j++)
 		if (!isfinite(w.est[j]) || !isfinite(w.evol[j]) ||
@@ -802,6 +861,9 @@ static int ak_remesh(ak_self *s, js_jet *jet, int *changed)
 			jet->vol[r] = w.evol[j];
 			jet->m[r] = w.em[j];
 			jet->q[r] = w.eq[j];
+			for (size_t c = 0; c < w.ncomps; c++)
+				js_bead_values(jet, w.comps[c].bead)[r] =
+					w.ecomp[c * E + j];
 		}
 		const size_t r0 = a + P - 1;
 		for (int c = 0; c < ncomp; c++)

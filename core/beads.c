@@ -1,0 +1,128 @@
+/* core/beads.c - per-bead components declared by plugins. */
+#include "beads.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+#include "run.h"
+
+static int valid_name(const char *s)
+{
+	if (!s || !(*s >= 'a' && *s <= 'z'))
+		return 0;
+	for (; *s; s++)
+		if (!((*s >= 'a' && *s <= 'z') || (*s >= '0' && *s <= '9') ||
+		      *s == '_'))
+			return 0;
+	return 1;
+}
+
+static int add_slot(js_run *r, js_ctx *c, const js_bead_decl *dcl)
+{
+	const char *where = c->section;
+	if (!valid_name(dcl->name))
+		return js_diag_set(r->d, JS_ERR_PLUGIN,
+				   "[%s] %s: per-bead component name '%s' is "
+				   "not [a-z][a-z0-9_]*",
+				   where, c->plugin->name,
+				   dcl->name ? dcl->name : "(null)");
+	if ((dcl->flags & JS_BEAD_INTEGRATED) &&
+	    c->plugin->kind != JS_PLUGIN_FORCE)
+		return js_diag_set(r->d, JS_ERR_PLUGIN,
+				   "[%s] %s: only force plugins can declare an "
+				   "integrated per-bead component ('%s'): its "
+				   "rate comes from accel",
+				   where, c->plugin->name, dcl->name);
+	int k = js_beads_lookup(r, dcl->name);
+	if (k >= 0)
+		return js_diag_set(r->d, JS_ERR_CONFIG,
+				   "[%s] %s: per-bead component '%s' is "
+				   "declared by [%s] too; a run holds one "
+				   "instance of a plugin with components",
+				   where, c->plugin->name, dcl->name,
+				   r->beads[k].owner->section);
+	if (js_obs_lookup(dcl->name) >= 0)
+		return js_diag_set(r->d, JS_ERR_PLUGIN,
+				   "[%s] %s: per-bead component '%s' has the "
+				   "name of a core print key",
+				   where, c->plugin->name, dcl->name);
+	js_bead_slot *s = realloc(r->beads, (r->nbeads + 1) * sizeof *s);
+	if (!s)
+		return js_diag_set(r->d, JS_ERR_NOMEM, "out of memory");
+	r->beads = s;
+	s += r->nbeads;
+	memset(s, 0, sizeof *s);
+	s->decl = dcl;
+	s->owner = c;
+	s->column = (r->dim == 1 ? 3 : 7) + (int)r->nbeads;
+	s->initial = dcl->initial;
+	const char *unit = js_dim_unit(dcl->dim);
+	if (*unit)
+		snprintf(s->label, sizeof s->label, "%s(%s)", dcl->name, unit);
+	else
+		snprintf(s->label, sizeof s->label, "%s", dcl->name);
+	r->nbeads++;
+	return JS_OK;
+}
+
+static int collect_ctx(js_run *r, js_ctx *c)
+{
+	if (!c)
+		return JS_OK;
+	for (size_t k = 0; k < c->plugin->nbeads; k++)
+		if (add_slot(r, c, &c->plugin->beads[k]) != JS_OK)
+			return r->d->status;
+	return JS_OK;
+}
+
+int js_beads_collect(js_run *r, js_ctx *const *extra, size_t nextra)
+{
+	for (size_t k = 0; k < r->nforces; k++)
+		if (collect_ctx(r, r->forces[k]) != JS_OK)
+			return r->d->status;
+	js_ctx *one[] = {r->nozzle, r->collector, r->remesher, r->integrator};
+	for (size_t k = 0; k < sizeof one / sizeof one[0]; k++)
+		if (collect_ctx(r, one[k]) != JS_OK)
+			return r->d->status;
+	for (size_t k = 0; k < nextra; k++)
+		if (collect_ctx(r, extra[k]) != JS_OK)
+			return r->d->status;
+	return JS_OK;
+}
+
+void js_beads_free(js_run *r)
+{
+	free(r->beads);
+	r->beads = NULL;
+	r->nbeads = 0;
+}
+
+int js_beads_lookup(const js_run *r, const char *name)
+{
+	for (size_t k = 0; k < r->nbeads; k++)
+		if (!strcmp(r->beads[k].decl->name, name))
+			return (int)k;
+	return -1;
+}
+
+void js_beads_init_row(js_run *r, size_t at)
+{
+	js_jet *j = &r->jet;
+	for (size_t k = 0; k < r->nbeads; k++)
+		j->state[(size_t)r->beads[k].column * j->n + at] =
+			r->beads[k].initial;
+}
+
+double js_beads_observe(const js_run *r, size_t k)
+{
+	const js_jet *j = &r->jet;
+	const js_bead_slot *s = &r->beads[k];
+	const double *v = j->state + (size_t)s->column * j->n;
+	size_t m = j->n > 0 ? j->n - 1 : 0;
+	double sum = 0.0;
+	for (size_t i = 0; i < m; i++)
+		sum += v[i];
+	if (!(s->decl->flags & JS_BEAD_EXTENSIVE))
+		sum = m ? sum / (double)m : 0.0;
+	return sum * js_units_scale(&r->units, s->decl->dim);
+}

@@ -1,0 +1,37 @@
+/* core/beads.h - the per-bead components plugins declare (js_bead_decl):
+ * which exist in a run, their columns in the state, their initial values,
+ * and the print keys they give. Internal to the core.
+ */
+#ifndef JS_CORE_BEADS_H
+#define JS_CORE_BEADS_H
+
+#include <stddef.h>
+
+#include "jetspin/plugin.h"
+
+typedef struct js_run js_run;
+
+typedef struct js_bead_slot {
+	const js_bead_decl *decl;
+	js_ctx *owner;
+	int column;     /* nbase + index */
+	double initial; /* internal units */
+	char label[64]; /* column header: "name (unit)" */
+} js_bead_slot;
+
+/* Collects the components of the run's bound instances (before any
+ * create): checks names, uniqueness and kinds. Errors: JS_ERR_CONFIG. */
+int js_beads_collect(js_run *r, js_ctx *const *extra, size_t nextra);
+void js_beads_free(js_run *r);
+
+/* Index of the component named `name`, or -1. */
+int js_beads_lookup(const js_run *r, const char *name);
+
+/* Sets the plugins' components of bead `at` to their initial values. */
+void js_beads_init_row(js_run *r, size_t at);
+
+/* The print key of component k: the sum over the jet's beads (extensive)
+ * or their mean (intensive), nozzle excluded, CGS. */
+double js_beads_observe(const js_run *r, size_t k);
+
+#endif
