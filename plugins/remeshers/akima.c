@@ -328,6 +328,15 @@ static double fit_eval_ext(const ak_fit *f, double s)
 
 /* Work arrays of one remesh, all freed by work_free. */
 typedef struct ak_work {
+	int dim, npos;        /* 1 or 3, and the position components */
+	size_t n, ne;         /* beads; elements of the chain */
+	int blocked;          /* a bead is blocked at the nozzle */
+	size_t a, b, ib;      /* the stretch: elements a..b-1; ib = b - a */
+	js_state_view v;      /* the jet's state before the remesh */
+	double *src[6];       /* its bead components */
+	double eps;           /* arc lengths closer than this coincide */
+	size_t me;            /* element data of the window */
+	double vold;          /* volume of the replaced elements */
 	int ncp;              /* bead components: x[,y,z], vx[,vy,vz] */
 	size_t K;             /* knots of the fit window */
 	size_t *row;          /* jet row of each knot */
@@ -376,6 +385,12 @@ static void work_free(ak_work *w)
 	free(w->em);
 	free(w->eq);
 	free(w->elen);
+}
+
+/* The jet row of chain position k: k up to ne-1, then the nozzle. */
+static size_t ak_row(const ak_work *w, size_t k)
+{
+	return k < w->ne ? k : w->n - 1;
 }
 
 static double pt_dist(const ak_work *w, size_t i, size_t j, int dim)
@@ -577,334 +592,386 @@ static int remesh_components(const ak_self *s, const js_jet *jet,
 	return JS_OK;
 }
 
-static int ak_remesh(ak_self *s, js_jet *jet, int *changed)
+/* Outcomes of the steps of a remesh besides JS_OK and the errors. */
+enum { AK_SKIP = 1, /* nothing to remesh */
+       AK_ABANDON = 2 /* the new mesh would be bad: keep the old one */ };
+
+/* The stretch to remesh: elements a..b-1, from the first bead after the
+ * frozen ones to the last element longer than the threshold. */
+static int find_stretch(const ak_self *s, const js_jet *jet, ak_work *w)
 {
-	const js_host *host = s->host;
-	const int dim = jet->dim;
 	const size_t n = jet->n;
-	const int blocked = jet->blocked != JS_NONE && jet->blocked < n - 1;
+	w->dim = jet->dim;
+	w->n = n;
+	w->blocked = jet->blocked != JS_NONE && jet->blocked < n - 1;
 	/* Chain positions 0..ne-1 are rows 0..ne-1; position ne is the nozzle
 	 * (a blocked bead sits off the chain, between ne-1 and the nozzle). */
-	const size_t ne = blocked ? jet->blocked : n - 1;
-	if (n < 2 || ne < 1)
-		return JS_OK;
-	js_state_view v = js_jet_view(jet);
-	double *src[6] = {v.x, v.y, v.z, v.vx, v.vy, v.vz};
-	if (dim == 1) {
-		src[1] = v.vx;
+	w->ne = w->blocked ? jet->blocked : n - 1;
+	if (n < 2 || w->ne < 1)
+		return AK_SKIP;
+	w->v = js_jet_view(jet);
+	double *src[6] = {w->v.x, w->v.y, w->v.z, w->v.vx, w->v.vy, w->v.vz};
+	if (w->dim == 1) {
+		src[1] = w->v.vx;
 		src[2] = src[3] = src[4] = src[5] = NULL;
 	}
-	const int ncp = dim == 1 ? 2 : 6, npos = dim == 1 ? 1 : 3;
-#define ROW(k) ((k) < ne ? (k) : n - 1)
-
+	memcpy(w->src, src, sizeof src);
+	w->ncp = w->dim == 1 ? 2 : 6;
+	w->npos = w->dim == 1 ? 1 : 3;
 	size_t a = 0;
-	for (size_t k = 0; k < ne; k++)
+	for (size_t k = 0; k < w->ne; k++)
 		if (jet->frozen[k])
 			a = k + 1;
 	/* elements [a, iend) may trigger; the one into the nozzle not while a
 	 * bead is blocked on it */
-	const size_t iend = blocked ? ne - 1 : ne;
+	const size_t iend = w->blocked ? w->ne - 1 : w->ne;
 	if (a >= iend)
-		return JS_OK;
+		return AK_SKIP;
 	const double thr2 = s->threshold * s->threshold;
 	size_t last = AK_NEW;
 	for (size_t k = a; k < iend; k++) {
-		size_t r = k, u = ROW(k + 1);
+		size_t r = k, u = ak_row(w, k + 1);
 		double l2 = 0.0;
-		for (int c = 0; c < npos; c++) {
-			double d = src[c][r] - src[c][u];
+		for (int c = 0; c < w->npos; c++) {
+			double d = w->src[c][r] - w->src[c][u];
 			l2 += d * d;
 		}
 		if (l2 > thr2)
 			last = k;
 	}
 	if (last == AK_NEW)
-		return JS_OK;
-	const size_t b = last + 1; /* chain position of the upstream end */
+		return AK_SKIP;
+	w->a = a;
+	w->b = last + 1; /* chain position of the upstream end */
+	return JS_OK;
+}
 
-	ak_work w;
-	memset(&w, 0, sizeof w);
-	w.ncp = ncp;
-	int rc = JS_ERR_NOMEM;
-	/* two more knots upstream so the last intervals see real neighbours
-	 * (none downstream: those are frozen, with stale velocities) */
-	const size_t w1 = b + 2 < ne ? b + 2 : ne;
-	const size_t K = w1 - a + 1, ib = b - a;
-	w.K = K;
-	if (ALLOC(w.row, K) || ALLOC(w.S, K) || ALLOC(w.corner, K) ||
-	    ALLOC(w.fixed, K) || ALLOC(w.fx, K) || ALLOC(w.ex, K) ||
-	    ALLOC(w.erow, K))
-		goto fail;
-	for (int c = 0; c < ncp; c++)
-		if (ALLOC(w.kc[c], K) || ALLOC(w.fy[c], K))
-			goto fail;
+/* The knots of the fit window a..w1 and their arc lengths S from bead a;
+ * two more knots upstream so that the last intervals see real neighbours
+ * (none downstream: those are frozen, with stale velocities). */
+static int load_knots(ak_work *w)
+{
+	const size_t w1 = w->b + 2 < w->ne ? w->b + 2 : w->ne;
+	const size_t K = w1 - w->a + 1;
+	w->K = K;
+	w->ib = w->b - w->a;
+	if (ALLOC(w->row, K) || ALLOC(w->S, K) || ALLOC(w->corner, K) ||
+	    ALLOC(w->fixed, K) || ALLOC(w->fx, K) || ALLOC(w->ex, K) ||
+	    ALLOC(w->erow, K))
+		return JS_ERR_NOMEM;
+	for (int c = 0; c < w->ncp; c++)
+		if (ALLOC(w->kc[c], K) || ALLOC(w->fy[c], K))
+			return JS_ERR_NOMEM;
 	for (int c = 0; c < 4; c++)
-		if (ALLOC(w.ey[c], K))
-			goto fail;
+		if (ALLOC(w->ey[c], K))
+			return JS_ERR_NOMEM;
 	for (size_t i = 0; i < K; i++) {
-		w.row[i] = ROW(a + i);
-		for (int c = 0; c < ncp; c++)
-			w.kc[c][i] = src[c][w.row[i]];
+		w->row[i] = ak_row(w, w->a + i);
+		for (int c = 0; c < w->ncp; c++)
+			w->kc[c][i] = w->src[c][w->row[i]];
 		double l2 = 0.0;
 		if (i > 0)
-			for (int c = 0; c < npos; c++) {
-				double d = w.kc[c][i] - w.kc[c][i - 1];
+			for (int c = 0; c < w->npos; c++) {
+				double d = w->kc[c][i] - w->kc[c][i - 1];
 				l2 += d * d;
 			}
-		w.S[i] = i > 0 ? w.S[i - 1] + sqrt(l2) : 0.0;
+		w->S[i] = i > 0 ? w->S[i - 1] + sqrt(l2) : 0.0;
 	}
-	const double eps = 1e-10 * s->spacing;
+	return JS_OK;
+}
 
-	/* corners: turning angle above the limit */
+/* Kept beads: the ends, the corners (turning angle above the limit) and
+ * one bead about every `anchor` of arc length. */
+static void mark_fixed(const ak_self *s, ak_work *w)
+{
+	const size_t K = w->K, ib = w->ib;
 	for (size_t i = 1; i + 1 < K; i++) {
-		double d1 = w.S[i] - w.S[i - 1], d2 = w.S[i + 1] - w.S[i];
-		if (!(d1 > eps && d2 > eps))
+		double d1 = w->S[i] - w->S[i - 1], d2 = w->S[i + 1] - w->S[i];
+		if (!(d1 > w->eps && d2 > w->eps))
 			continue;
 		double dot = 0.0;
-		for (int c = 0; c < npos; c++)
-			dot += (w.kc[c][i] - w.kc[c][i - 1]) *
-			       (w.kc[c][i + 1] - w.kc[c][i]);
-		w.corner[i] = dot / (d1 * d2) < s->corner_cos;
+		for (int c = 0; c < w->npos; c++)
+			dot += (w->kc[c][i] - w->kc[c][i - 1]) *
+			       (w->kc[c][i + 1] - w->kc[c][i]);
+		w->corner[i] = dot / (d1 * d2) < s->corner_cos;
 	}
-	w.fixed[0] = w.fixed[ib] = 1;
+	w->fixed[0] = w->fixed[ib] = 1;
 	double last_anchor = 0.0;
 	for (size_t i = 1; i < ib; i++) {
-		if (w.corner[i])
-			w.fixed[i] = 1;
-		else if (s->anchor > 0.0 && w.S[i] - last_anchor >= s->anchor)
-			w.fixed[i] = 1;
-		if (w.fixed[i])
-			last_anchor = w.S[i];
+		if (w->corner[i])
+			w->fixed[i] = 1;
+		else if (s->anchor > 0.0 && w->S[i] - last_anchor >= s->anchor)
+			w->fixed[i] = 1;
+		if (w->fixed[i])
+			last_anchor = w->S[i];
 	}
+}
 
-	/* refine only: the stretch must gain elements */
-	{
-		size_t est = 0;
-		for (size_t i = 0; i < ib;) {
-			size_t j = i + 1;
-			while (!w.fixed[j])
-				j++;
-			est += seg_points(w.S[j] - w.S[i], s->spacing);
-			i = j;
-		}
-		if (est <= ib) {
-			work_free(&w);
-			return JS_OK;
-		}
+/* Refine only: whether the stretch would gain elements. */
+static int gains_elements(const ak_self *s, const ak_work *w)
+{
+	size_t est = 0;
+	for (size_t i = 0; i < w->ib;) {
+		size_t j = i + 1;
+		while (!w->fixed[j])
+			j++;
+		est += seg_points(w->S[j] - w->S[i], s->spacing);
+		i = j;
 	}
+	return est > w->ib;
+}
 
-	/* new points: bead a, then for each segment between kept beads its
-	 * interior points and its upstream end */
-	if (pts_push(&w, 0.0, 0, NULL) != JS_OK)
-		goto fail;
-	/* pieces of the bead fit: between corners (and the window ends) */
-	for (size_t p0 = 0; p0 < ib;) {
+/* The knots of the piece p0..p1 into fx, fy (m of them): coincident ones
+ * merged, since GSL needs x strictly increasing, kept beads preferred. */
+static size_t piece_knots(ak_work *w, size_t p0, size_t p1)
+{
+	size_t m = 0;
+	for (size_t i = p0; i <= p1; i++) {
+		int fx = i <= w->ib && w->fixed[i];
+		if (m > 0 && w->S[i] - w->fx[m - 1] <= w->eps) {
+			if (!fx)
+				continue;
+			m--; /* a kept bead replaces the knot before */
+		}
+		w->fx[m] = w->S[i];
+		for (int c = 0; c < w->ncp; c++)
+			w->fy[c][m] = w->kc[c][i];
+		m++;
+	}
+	return m;
+}
+
+/* One piece of the bead fit (between corners or the window's ends): its
+ * segments between kept beads get their new points. */
+static int place_piece(const ak_self *s, ak_work *w, size_t p0, size_t p1)
+{
+	size_t m = piece_knots(w, p0, p1);
+	ak_fit fit[6];
+	memset(fit, 0, sizeof fit);
+	int rc = JS_OK;
+	for (int c = 0; c < w->ncp && rc == JS_OK; c++)
+		rc = fit_init(&fit[c], w->fx, w->fy[c], m);
+	for (size_t i = p0; i < w->ib && i < p1 && rc == JS_OK;) {
+		size_t j = i + 1;
+		while (!w->fixed[j])
+			j++;
+		rc = place_segment(w, fit, i, j, s->spacing, w->dim);
+		i = j;
+	}
+	for (int c = 0; c < w->ncp; c++)
+		fit_free(&fit[c]);
+	return rc == JS_OK || rc == JS_ERR_NOMEM ? rc : AK_ABANDON;
+}
+
+/* The new points: bead a, then for each segment between kept beads its
+ * interior points and its upstream end; short elements merged. */
+static int place_points(const ak_self *s, ak_work *w)
+{
+	if (pts_push(w, 0.0, 0, NULL) != JS_OK)
+		return JS_ERR_NOMEM;
+	for (size_t p0 = 0; p0 < w->ib;) {
 		size_t p1 = p0 + 1;
-		while (p1 < K - 1 && !w.corner[p1])
+		while (p1 < w->K - 1 && !w->corner[p1])
 			p1++;
-		/* knots of the piece, coincident ones merged (GSL needs x
-		 * strictly increasing), kept beads preferred */
-		size_t m = 0;
-		for (size_t i = p0; i <= p1; i++) {
-			int fx = i <= ib && w.fixed[i];
-			if (m > 0 && w.S[i] - w.fx[m - 1] <= eps) {
-				if (!fx)
-					continue;
-				m--; /* a kept bead replaces the knot before */
-			}
-			w.fx[m] = w.S[i];
-			for (int c = 0; c < ncp; c++)
-				w.fy[c][m] = w.kc[c][i];
-			m++;
-		}
-		ak_fit fit[6];
-		memset(fit, 0, sizeof fit);
-		int frc = JS_OK;
-		for (int c = 0; c < ncp && frc == JS_OK; c++)
-			frc = fit_init(&fit[c], w.fx, w.fy[c], m);
-		for (size_t i = p0; i < ib && i < p1 && frc == JS_OK;) {
-			size_t j = i + 1;
-			while (!w.fixed[j])
-				j++;
-			frc = place_segment(&w, fit, i, j, s->spacing, dim);
-			i = j;
-		}
-		for (int c = 0; c < ncp; c++)
-			fit_free(&fit[c]);
-		if (frc == JS_ERR_NOMEM)
-			goto fail;
-		if (frc != JS_OK)
-			goto abandon;
+		int rc = place_piece(s, w, p0, p1);
+		if (rc != JS_OK)
+			return rc;
 		p0 = p1;
 	}
-	for (size_t j = 0; j < w.P; j++)
-		for (int c = 0; c < ncp; c++)
-			if (!isfinite(w.pc[c][j]))
-				goto abandon;
-	if (!merge_short(&w, s->min_frac * s->spacing, dim))
-		goto abandon;
-	const size_t P = w.P;
+	for (size_t j = 0; j < w->P; j++)
+		for (int c = 0; c < w->ncp; c++)
+			if (!isfinite(w->pc[c][j]))
+				return AK_ABANDON;
+	if (!merge_short(w, s->min_frac * s->spacing, w->dim))
+		return AK_ABANDON;
+	return JS_OK;
+}
 
-	/* element data of the window at element midpoints */
+/* Element data of the window at the old elements' midpoints: stress,
+ * radius, mass and charge per volume (me of them). */
+static void element_data(const ak_self *s, const js_jet *jet, ak_work *w)
+{
 	size_t me = 0;
-	for (size_t i = 0; i + 1 < K; i++) {
-		double l = w.S[i + 1] - w.S[i];
-		size_t r = w.row[i];
+	for (size_t i = 0; i + 1 < w->K; i++) {
+		double l = w->S[i + 1] - w->S[i];
+		size_t r = w->row[i];
 		double V = jet->vol[r];
 		if (!(l > 1e-6 * s->spacing) || !(V > 0.0))
 			continue;
-		w.ex[me] = 0.5 * (w.S[i] + w.S[i + 1]);
-		w.erow[me] = r;
-		w.ey[0][me] = v.st[r];
-		w.ey[1][me] = sqrt(V / (M_PI * l));
-		w.ey[2][me] = jet->m[r] / V;
-		w.ey[3][me] = jet->q[r] / V;
+		w->ex[me] = 0.5 * (w->S[i] + w->S[i + 1]);
+		w->erow[me] = r;
+		w->ey[0][me] = w->v.st[r];
+		w->ey[1][me] = sqrt(V / (M_PI * l));
+		w->ey[2][me] = jet->m[r] / V;
+		w->ey[3][me] = jet->q[r] / V;
 		me++;
 	}
-	const size_t E = P - 1; /* new elements */
-	if (ALLOC(w.est, E) || ALLOC(w.evol, E) || ALLOC(w.em, E) ||
-	    ALLOC(w.eq, E) || ALLOC(w.elen, E))
-		goto fail;
-	{
-		ak_fit ef[4];
-		memset(ef, 0, sizeof ef);
-		int frc = JS_OK;
-		for (int c = 0; c < 4 && frc == JS_OK; c++)
-			frc = me ? fit_init(&ef[c], w.ex, w.ey[c], me) : JS_ERR;
-		for (size_t j = 0; j < E && frc == JS_OK; j++) {
-			double mid = 0.5 * (w.ps[j] + w.ps[j + 1]);
-			double l = pt_dist(&w, j, j + 1, dim);
-			double rad = fabs(fit_eval_ext(&ef[1], mid));
-			w.elen[j] = l;
-			w.est[j] = fit_eval_ext(&ef[0], mid);
-			w.evol[j] = (M_PI * (rad * rad)) * l;
-			w.em[j] = fit_eval_ext(&ef[2], mid);
-			w.eq[j] = fit_eval_ext(&ef[3], mid);
-		}
-		for (int c = 0; c < 4; c++)
-			fit_free(&ef[c]);
-		if (frc == JS_ERR_NOMEM) {
-			rc = frc;
-			goto fail;
-		}
-		if (frc != JS_OK)
-			goto abandon;
-	}
-	/* totals of the replaced elements a..b-1 */
-	double Vold_all;
-	{
-		const size_t ro = ROW(a), nr = b - a; /* rows a..b-1 */
-		double Vold = sum_c(jet->vol + ro, nr),
-		       Mold = sum_c(jet->m + ro, nr),
-		       Qold = sum_c(jet->q + ro, nr);
-		Vold_all = Vold;
-		conserve(w.evol, w.elen, E, Vold);
-		for (size_t j = 0; j < E; j++) {
-			w.em[j] *= w.evol[j];
-			w.eq[j] *= w.evol[j];
-		}
-		conserve(w.em, w.evol, E, Mold);
-		conserve(w.eq, w.evol, E, Qold);
-		int crc = remesh_components(s, jet, &w, me, E, ro, nr);
-		if (crc == JS_ERR_NOMEM)
-			goto fail;
-		if (crc != JS_OK)
-			goto abandon;
-	}
-	for (size_t j = 0; j < E; j++)
-		if (!isfinite(w.est[j]) || !isfinite(w.evol[j]) ||
-		    !isfinite(w.em[j]) || !isfinite(w.eq[j]))
-			goto abandon;
+	w->me = me;
+}
 
-	/* write the new chain: rows 0..a as they were (bead a gets its new
-	 * element), the new beads, then old rows b..n-1 shifted */
-	{
-		const size_t tail = n - b, nn = n - (b - a - 1) + (P - 2);
-		const int ncomp = jet->ncomp;
-		double *save = malloc((size_t)(ncomp + 3) * tail * sizeof *save);
-		unsigned char *sfr = malloc(tail ? tail : 1);
-		if (!save || !sfr) {
-			free(save);
-			free(sfr);
-			goto fail;
-		}
-		for (int c = 0; c < ncomp; c++)
-			memcpy(save + (size_t)c * tail,
-			       jet->state + (size_t)c * n + b,
-			       tail * sizeof *save);
-		memcpy(save + (size_t)ncomp * tail, jet->m + b,
-		       tail * sizeof *save);
-		memcpy(save + (size_t)(ncomp + 1) * tail, jet->q + b,
-		       tail * sizeof *save);
-		memcpy(save + (size_t)(ncomp + 2) * tail, jet->vol + b,
-		       tail * sizeof *save);
-		memcpy(sfr, jet->frozen + b, tail);
-		rc = host->jet_resize(s->ctx, jet, nn);
-		if (rc != JS_OK) {
-			free(save);
-			free(sfr);
-			work_free(&w);
-			return rc;
-		}
-		v = js_jet_view(jet);
+/* Stress, volume, mass and charge of the E = P - 1 new elements, fitted
+ * at their midpoints; the volume from the fitted radius. */
+static int new_elements(ak_work *w)
+{
+	const size_t E = w->P - 1;
+	if (ALLOC(w->est, E) || ALLOC(w->evol, E) || ALLOC(w->em, E) ||
+	    ALLOC(w->eq, E) || ALLOC(w->elen, E))
+		return JS_ERR_NOMEM;
+	ak_fit ef[4];
+	memset(ef, 0, sizeof ef);
+	int rc = JS_OK;
+	for (int c = 0; c < 4 && rc == JS_OK; c++)
+		rc = w->me ? fit_init(&ef[c], w->ex, w->ey[c], w->me) : JS_ERR;
+	for (size_t j = 0; j < E && rc == JS_OK; j++) {
+		double mid = 0.5 * (w->ps[j] + w->ps[j + 1]);
+		double l = pt_dist(w, j, j + 1, w->dim);
+		double rad = fabs(fit_eval_ext(&ef[1], mid));
+		w->elen[j] = l;
+		w->est[j] = fit_eval_ext(&ef[0], mid);
+		w->evol[j] = (M_PI * (rad * rad)) * l;
+		w->em[j] = fit_eval_ext(&ef[2], mid);
+		w->eq[j] = fit_eval_ext(&ef[3], mid);
+	}
+	for (int c = 0; c < 4; c++)
+		fit_free(&ef[c]);
+	return rc == JS_OK || rc == JS_ERR_NOMEM ? rc : AK_ABANDON;
+}
+
+/* The totals of the replaced elements a..b-1 hold on the new ones:
+ * volume, mass, charge and the plugins' extensive components. */
+static int conserve_totals(const ak_self *s, const js_jet *jet, ak_work *w)
+{
+	const size_t E = w->P - 1, ro = ak_row(w, w->a), nr = w->b - w->a;
+	double Vold = sum_c(jet->vol + ro, nr), Mold = sum_c(jet->m + ro, nr),
+	       Qold = sum_c(jet->q + ro, nr);
+	w->vold = Vold;
+	conserve(w->evol, w->elen, E, Vold);
+	for (size_t j = 0; j < E; j++) {
+		w->em[j] *= w->evol[j];
+		w->eq[j] *= w->evol[j];
+	}
+	conserve(w->em, w->evol, E, Mold);
+	conserve(w->eq, w->evol, E, Qold);
+	int rc = remesh_components(s, jet, w, w->me, E, ro, nr);
+	if (rc != JS_OK)
+		return rc == JS_ERR_NOMEM ? rc : AK_ABANDON;
+	for (size_t j = 0; j < E; j++)
+		if (!isfinite(w->est[j]) || !isfinite(w->evol[j]) ||
+		    !isfinite(w->em[j]) || !isfinite(w->eq[j]))
+			return AK_ABANDON;
+	return JS_OK;
+}
+
+/* Rows r..r+tail-1 of every column and of m, q, vol into save (ncomp + 3
+ * blocks of tail), or back from it with `back`. */
+static void tail_copy(js_jet *jet, double *save, size_t tail, size_t r,
+		      size_t n, int back)
+{
+	const size_t nc = (size_t)jet->ncomp;
+	double *cols[3] = {jet->m, jet->q, jet->vol};
+	for (size_t c = 0; c < nc + 3; c++) {
+		double *row = c < nc ? jet->state + c * n + r : cols[c - nc] + r;
+		double *keep = save + c * tail;
+		if (back)
+			memcpy(row, keep, tail * sizeof *save);
+		else
+			memcpy(keep, row, tail * sizeof *save);
+	}
+}
+
+/* The new chain: rows 0..a as they were (bead a gets its new element), the
+ * new beads, then the old rows b..n-1 shifted. */
+static int write_chain(ak_self *s, js_jet *jet, ak_work *w)
+{
+	const size_t n = w->n, a = w->a, P = w->P, E = P - 1;
+	const size_t tail = n - w->b, nn = n - (w->b - a - 1) + (P - 2);
+	double *save = malloc(((size_t)jet->ncomp + 3) * (tail ? tail : 1) *
+			      sizeof *save);
+	unsigned char *sfr = malloc(tail ? tail : 1);
+	int rc = save && sfr ? JS_OK
+			     : s->host->error(s->ctx, JS_ERR_NOMEM,
+					      "out of memory");
+	if (rc == JS_OK) {
+		tail_copy(jet, save, tail, w->b, n, 0);
+		memcpy(sfr, jet->frozen + w->b, tail);
+		rc = s->host->jet_resize(s->ctx, jet, nn);
+	}
+	if (rc == JS_OK) {
+		js_state_view v = js_jet_view(jet);
 		double *dst[6] = {v.x, v.y, v.z, v.vx, v.vy, v.vz};
-		if (dim == 1)
+		if (w->dim == 1)
 			dst[1] = v.vx;
-		for (size_t j = 0; j + 1 < P; j++) {
+		for (size_t j = 0; j < E; j++) {
 			size_t r = a + j;
 			if (j > 0) {
-				for (int c = 0; c < ncp; c++)
-					dst[c][r] = w.pc[c][j];
+				for (int c = 0; c < w->ncp; c++)
+					dst[c][r] = w->pc[c][j];
 				jet->frozen[r] = 0;
 			}
-			v.st[r] = w.est[j];
-			jet->vol[r] = w.evol[j];
-			jet->m[r] = w.em[j];
-			jet->q[r] = w.eq[j];
-			for (size_t c = 0; c < w.ncomps; c++)
-				js_bead_values(jet, w.comps[c].bead)[r] =
-					w.ecomp[c * E + j];
+			v.st[r] = w->est[j];
+			jet->vol[r] = w->evol[j];
+			jet->m[r] = w->em[j];
+			jet->q[r] = w->eq[j];
+			for (size_t c = 0; c < w->ncomps; c++)
+				js_bead_values(jet, w->comps[c].bead)[r] =
+					w->ecomp[c * E + j];
 		}
-		const size_t r0 = a + P - 1;
-		for (int c = 0; c < ncomp; c++)
-			memcpy(jet->state + (size_t)c * nn + r0,
-			       save + (size_t)c * tail, tail * sizeof *save);
-		memcpy(jet->m + r0, save + (size_t)ncomp * tail,
-		       tail * sizeof *save);
-		memcpy(jet->q + r0, save + (size_t)(ncomp + 1) * tail,
-		       tail * sizeof *save);
-		memcpy(jet->vol + r0, save + (size_t)(ncomp + 2) * tail,
-		       tail * sizeof *save);
+		const size_t r0 = a + E;
+		tail_copy(jet, save, tail, r0, nn, 1);
 		memcpy(jet->frozen + r0, sfr, tail);
 		if (s->lose_volume)
-			lose_volume_as_original(jet, a, r0, nn, Vold_all);
-		free(save);
-		free(sfr);
-		if (blocked)
+			lose_volume_as_original(jet, a, r0, nn, w->vold);
+		if (w->blocked)
 			jet->blocked = jet->blocked + nn - n;
 	}
-	work_free(&w);
-	*changed = 1;
-	return JS_OK;
-
-abandon:
-	if (!s->warned)
-		host->warn(s->ctx,
-			   "remesh at t = %g s skipped: the new mesh would have "
-			   "an element shorter than %g spacing or a non-finite "
-			   "value; retried after 100 steps (warned once)",
-			   jet->t * s->t0, s->min_frac);
-	s->warned = 1;
-	/* the same jet would fail again at the next step: give it time */
-	s->retry = jet->nstep + 100;
-	work_free(&w);
-	return JS_OK;
-fail:
-	work_free(&w);
-	if (rc == JS_ERR_NOMEM)
-		return host->error(s->ctx, JS_ERR_NOMEM, "out of memory");
+	free(save);
+	free(sfr);
 	return rc;
-#undef ROW
+}
+
+static int ak_remesh(ak_self *s, js_jet *jet, int *changed)
+{
+	ak_work w;
+	memset(&w, 0, sizeof w);
+	int rc = find_stretch(s, jet, &w);
+	if (rc == JS_OK)
+		rc = load_knots(&w);
+	w.eps = 1e-10 * s->spacing;
+	if (rc == JS_OK) {
+		mark_fixed(s, &w);
+		rc = gains_elements(s, &w) ? JS_OK : AK_SKIP;
+	}
+	if (rc == JS_OK)
+		rc = place_points(s, &w);
+	if (rc == JS_OK) {
+		element_data(s, jet, &w);
+		rc = new_elements(&w);
+	}
+	if (rc == JS_OK)
+		rc = conserve_totals(s, jet, &w);
+	if (rc == JS_OK) {
+		rc = write_chain(s, jet, &w); /* reports its own errors */
+		work_free(&w);
+		*changed = rc == JS_OK;
+		return rc;
+	}
+	work_free(&w);
+	if (rc == AK_ABANDON) {
+		if (!s->warned)
+			s->host->warn(s->ctx,
+				      "remesh at t = %g s skipped: the new mesh "
+				      "would have an element shorter than %g "
+				      "spacing or a non-finite value; retried "
+				      "after 100 steps (warned once)",
+				      jet->t * s->t0, s->min_frac);
+		s->warned = 1;
+		/* the same jet would fail again at the next step: give it
+		 * time */
+		s->retry = jet->nstep + 100;
+	}
+	if (rc == JS_ERR_NOMEM)
+		return s->host->error(s->ctx, JS_ERR_NOMEM, "out of memory");
+	return rc == AK_SKIP || rc == AK_ABANDON ? JS_OK : rc;
 }
 
 static int ak_before_step(void *self, js_jet *jet, int *changed)
