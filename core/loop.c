@@ -298,27 +298,33 @@ static int step_located(js_run *r, double t, double h, double *h_done,
 	return JS_OK;
 }
 
-/* Fixed steps land exactly on t = k dt; adaptive steps are clipped so that
- * every print time is reached exactly, and outputs compare like with like. */
-int js_run_loop(js_run *r)
+/* Where the loop stands between steps. */
+typedef struct loop_state {
+	int adaptive;
+	long long next_print_step;  /* fixed steps: step of the next print */
+	unsigned long long nprint;  /* adaptive: index of the next print */
+	double h_next;              /* the integrator's proposal */
+	double eps;                 /* time tolerance of the end */
+	double wall0, wall_progress;
+} loop_state;
+
+/* The schedule of a fresh run (and its t = 0 outputs), or the one that
+ * follows from a restored time and step. */
+static int loop_start(js_run *r, loop_state *ls)
 {
 	js_jet *j = &r->jet;
 	const js_integrator_ops *io = r->integrator->plugin->ops;
-	void *integ = r->integrator->self;
-	int adaptive = (io->flags & JS_INT_ADAPTIVE) != 0;
-	double wall0 = js_wall_seconds();
-	r->obs.wall_start = r->obs.wall_last = wall0;
+	ls->adaptive = (io->flags & JS_INT_ADAPTIVE) != 0;
+	ls->wall0 = ls->wall_progress = js_wall_seconds();
+	ls->eps = 1e-12 * r->t_end;
+	r->obs.wall_start = r->obs.wall_last = ls->wall0;
 	int rc = JS_OK;
-	long long next_print_step;
-	unsigned long long nprint; /* adaptive: index of the next print */
 	if (r->restarted) {
-		/* the schedule follows from the restored time and step */
-		next_print_step =
+		ls->next_print_step =
 			((long long)j->nstep / r->print_every + 1) * r->print_every;
-		nprint = (unsigned long long)floor(j->t / r->print_time +
-						   1e-9) + 1;
-		((const js_integrator_ops *)r->integrator->plugin->ops)
-			->reset(integ);
+		ls->nprint = (unsigned long long)floor(j->t / r->print_time +
+						       1e-9) + 1;
+		io->reset(r->integrator->self);
 	} else {
 		js_obs_reset_interval(r);
 		js_obs_start(r);
@@ -326,130 +332,186 @@ int js_run_loop(js_run *r)
 		rc = write_due(r, 1);
 		for (size_t k = 0; k < r->noutputs; k++)
 			r->outputs[k]->next_write = r->outputs[k]->every;
-		next_print_step = r->print_every;
-		nprint = 1;
+		ls->next_print_step = r->print_every;
+		ls->nprint = 1;
 		r->h_next = r->dt;
 	}
-	double h_next = r->h_next;
-	const double eps = 1e-12 * r->t_end;
+	ls->h_next = r->h_next;
+	return rc;
+}
+
+/* A signal asked to stop: every rank must stop at the same step. */
+static int stop_requested(js_run *r)
+{
+	if (r->comm.size > 1)
+		return (r->jet.nstep & 255u) == 0 &&
+		       js_comm_any(&r->comm, js_stop_signal != 0);
+	return js_stop_signal != 0;
+}
+
+static int loop_done(const js_run *r, const loop_state *ls)
+{
+	return ls->adaptive ? r->jet.t >= r->t_end - ls->eps
+			    : r->jet.nstep >= (unsigned long long)r->nsteps;
+}
+
+static int remesh_before_step(js_run *r)
+{
+	if (!r->remesher)
+		return JS_OK;
+	int changed = 0;
+	int rc = ((const js_remesher_ops *)r->remesher->plugin->ops)
+			 ->before_step(r->remesher->self, &r->jet, &changed);
+	return rc == JS_OK && changed ? after_change(r) : rc;
+}
+
+/* The next time something is written: a print or an output's own time. */
+static double next_write_time(const js_run *r, double t_print)
+{
+	double t_stop = t_print;
+	for (size_t k = 0; k < r->noutputs; k++)
+		if (r->outputs[k]->every > 0.0)
+			t_stop = fmin(t_stop, r->outputs[k]->next_write);
+	return t_stop;
+}
+
+/* One step to the next target time: fixed steps land exactly on t = k dt,
+ * adaptive ones are clipped at the next write so that every print time is
+ * reached exactly. Sets the new time and whether it is a print time. */
+static int advance(js_run *r, loop_state *ls, double *h_done, int *at_print)
+{
+	js_jet *j = &r->jet;
+	const js_integrator_ops *io = r->integrator->plugin->ops;
+	double t_print = fmin((double)ls->nprint * r->print_time, r->t_end);
+	double t_target = ls->adaptive
+				  ? next_write_time(r, t_print)
+				  : fmin((double)(j->nstep + 1) * r->dt, r->t_end);
+	double h = ls->adaptive ? fmin(ls->h_next, t_target - j->t)
+				: t_target - j->t;
+	*h_done = h;
+	int rc = ls->adaptive
+			 ? step_located(r, j->t, h, h_done, &ls->h_next)
+			 : io->step(r->integrator->self, &r->sys, j->t, h, h_done,
+				    &ls->h_next);
+	r->h_next = ls->h_next;
+	if (rc != JS_OK) {
+		if (r->d->status == JS_OK)
+			js_diag_set(r->d, rc,
+				    "[integrator] %s: step failed at t = %g s",
+				    r->integrator->plugin->name,
+				    j->t * r->units.t0);
+		return rc;
+	}
+	j->nstep++;
+	if (ls->adaptive) {
+		/* a full clipped step lands on the print time */
+		int landed = *h_done >= h && t_target - j->t == h;
+		j->t = landed ? t_target : j->t + *h_done;
+		*at_print = landed && t_target == t_print;
+	} else {
+		j->t = t_target;
+		/* the final state is always printed */
+		*at_print = (long long)j->nstep == ls->next_print_step ||
+			    j->nstep == (unsigned long long)r->nsteps;
+	}
+	if (r->h_min == 0.0 || *h_done < r->h_min)
+		r->h_min = *h_done;
+	if (*h_done > r->h_max)
+		r->h_max = *h_done;
+	return JS_OK;
+}
+
+/* The stability checks, and with run.check_ranks the ranks' agreement. */
+static int check_step(js_run *r)
+{
+	const js_jet *j = &r->jet;
+	int rc = check_stable(r);
+	if (rc != JS_OK || !r->check_ranks || j->nstep % r->check_ranks)
+		return rc;
+	if (js_comm_same_everywhere(&r->comm, j->state,
+				    (size_t)j->ncomp * j->n * sizeof(double)))
+		return JS_OK;
+	return js_diag_set(r->d, JS_ERR,
+			   "ranks disagree at step %llu (t = %g s): the "
+			   "replicated state differs between MPI ranks",
+			   j->nstep, j->t * r->units.t0);
+}
+
+/* After a step: insertion and release at the nozzle, collection. */
+static int chain_events(js_run *r)
+{
+	int rc = JS_OK, changed = 0;
+	if (r->nozzle) {
+		const js_nozzle_ops *no = r->nozzle->plugin->ops;
+		if (no->after_step)
+			rc = no->after_step(r->nozzle->self, &r->jet, &changed);
+	}
+	if (rc == JS_OK && r->collector)
+		rc = ((const js_collector_ops *)r->collector->plugin->ops)
+			     ->after_step(r->collector->self, &r->jet, &changed);
+	return rc == JS_OK && changed ? after_change(r) : rc;
+}
+
+/* The statistics of the step, then the outputs that are due and a
+ * checkpoint some output asked for. */
+static int record_step(js_run *r, loop_state *ls, double h_done,
+		       int at_print)
+{
+	js_obs_accumulate(r, ls->adaptive ? h_done : 1.0);
+	if (at_print) {
+		ls->next_print_step += r->print_every;
+		ls->nprint++;
+	}
+	int rc = write_due(r, at_print);
+	if (at_print)
+		js_obs_reset_interval(r);
+	if (rc == JS_OK && r->checkpoint_due) {
+		r->checkpoint_due = 0;
+		rc = js_checkpoint_write(r, r->checkpoint_name);
+	}
+	return rc;
+}
+
+/* One step with its events and outputs. */
+static int loop_step(js_run *r, loop_state *ls)
+{
+	double h_done;
+	int at_print = 0;
+	int rc = remesh_before_step(r);
+	if (rc == JS_OK)
+		rc = advance(r, ls, &h_done, &at_print);
+	if (rc == JS_OK)
+		rc = check_step(r);
+	if (rc == JS_OK)
+		rc = chain_events(r);
+	if (rc == JS_OK)
+		rc = record_step(r, ls, h_done, at_print);
+	return rc;
+}
+
+int js_run_loop(js_run *r)
+{
+	loop_state ls;
+	int rc = loop_start(r, &ls);
 	r->in_loop = 1;
-	double wall_progress = wall0;
-	for (;;) {
-		if (rc != JS_OK)
-			break;
-		/* every rank must stop at the same step */
-		int stop = r->comm.size > 1
-				   ? ((j->nstep & 255u) == 0 &&
-				      js_comm_any(&r->comm, js_stop_signal != 0))
-				   : js_stop_signal != 0;
-		if (stop) {
+	while (rc == JS_OK) {
+		if (stop_requested(r)) {
 			if (!js_stop_signal)
 				js_stop_signal = SIGTERM;
 			rc = stop_on_signal(r);
 			break;
 		}
-		if (r->progress && (j->nstep & 255u) == 0)
-			progress(r, &wall_progress, wall0);
-		if (adaptive ? j->t >= r->t_end - eps
-			     : j->nstep >= (unsigned long long)r->nsteps)
+		if (r->progress && (r->jet.nstep & 255u) == 0)
+			progress(r, &ls.wall_progress, ls.wall0);
+		if (loop_done(r, &ls))
 			break;
-		if (r->remesher) {
-			int changed = 0;
-			rc = ((const js_remesher_ops *)r->remesher->plugin->ops)
-				     ->before_step(r->remesher->self, j,
-						   &changed);
-			if (rc == JS_OK && changed)
-				rc = after_change(r);
-			if (rc != JS_OK)
-				break;
-		}
-		double t_print = fmin((double)nprint * r->print_time, r->t_end);
-		double t_stop = t_print; /* the next time something is written */
-		for (size_t k = 0; k < r->noutputs; k++)
-			if (r->outputs[k]->every > 0.0)
-				t_stop = fmin(t_stop, r->outputs[k]->next_write);
-		double t_target = adaptive ? t_stop
-					   : fmin((double)(j->nstep + 1) * r->dt,
-						  r->t_end);
-		double h = adaptive ? fmin(h_next, t_target - j->t)
-				    : t_target - j->t;
-		double h_done = h;
-		rc = adaptive ? step_located(r, j->t, h, &h_done, &h_next)
-			      : io->step(integ, &r->sys, j->t, h, &h_done,
-					 &h_next);
-		r->h_next = h_next;
-		if (rc != JS_OK) {
-			if (r->d->status == JS_OK)
-				js_diag_set(r->d, rc,
-					    "[integrator] %s: step failed at "
-					    "t = %g s",
-					    r->integrator->plugin->name,
-					    j->t * r->units.t0);
-			break;
-		}
-		j->nstep++;
-		int at_print;
-		if (adaptive) {
-			/* a full clipped step lands on the print time */
-			int landed = h_done >= h && t_target - j->t == h;
-			j->t = landed ? t_target : j->t + h_done;
-			at_print = landed && t_target == t_print;
-		} else {
-			j->t = t_target;
-			/* the final state is always printed */
-			at_print = (long long)j->nstep == next_print_step ||
-				   j->nstep == (unsigned long long)r->nsteps;
-		}
-		if (r->h_min == 0.0 || h_done < r->h_min)
-			r->h_min = h_done;
-		if (h_done > r->h_max)
-			r->h_max = h_done;
-		if ((rc = check_stable(r)) != JS_OK)
-			break;
-		if (r->check_ranks && j->nstep % r->check_ranks == 0 &&
-		    !js_comm_same_everywhere(&r->comm, j->state,
-					     (size_t)j->ncomp * j->n *
-						     sizeof(double))) {
-			rc = js_diag_set(r->d, JS_ERR,
-					 "ranks disagree at step %llu (t = %g "
-					 "s): the replicated state differs "
-					 "between MPI ranks",
-					 j->nstep, j->t * r->units.t0);
-			break;
-		}
-		int changed = 0;
-		if (r->nozzle) {
-			const js_nozzle_ops *no = r->nozzle->plugin->ops;
-			if (no->after_step)
-				rc = no->after_step(r->nozzle->self, j, &changed);
-		}
-		if (rc == JS_OK && r->collector)
-			rc = ((const js_collector_ops *)
-				      r->collector->plugin->ops)
-				     ->after_step(r->collector->self, j,
-						  &changed);
-		if (rc == JS_OK && changed)
-			rc = after_change(r);
-		if (rc != JS_OK)
-			break;
-		js_obs_accumulate(r, adaptive ? h_done : 1.0);
-		if (at_print) {
-			next_print_step += r->print_every;
-			nprint++;
-		}
-		rc = write_due(r, at_print);
-		if (at_print)
-			js_obs_reset_interval(r);
-		if (rc == JS_OK && r->checkpoint_due) {
-			r->checkpoint_due = 0;
-			rc = js_checkpoint_write(r, r->checkpoint_name);
-		}
+		rc = loop_step(r, &ls);
 	}
 	r->in_loop = 0;
 	/* Files written so far stay valid whatever stopped the run. */
 	int rc_close = close_outputs(r);
 	if (r->progress)
 		fputs("\r\033[K", stderr);
-	summary(r, js_wall_seconds() - wall0);
+	summary(r, js_wall_seconds() - ls.wall0);
 	return rc != JS_OK ? rc : rc_close;
 }
