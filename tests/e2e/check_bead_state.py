@@ -101,12 +101,19 @@ if mpirun and "MPI" in subprocess.run([JETSPIN, "--version"], capture_output=Tru
     for np in (1, 2, 3):
         out = os.path.join(work, "mpi%d" % np)
         p = subprocess.run([mpirun, "-np", str(np), JETSPIN] + BASE + REMESH +
-                           ["--set", "run.output_dir=" + out, "--set", "run.final_time=6e-4"],
+                           ["--set", "run.output_dir=" + out, "--set", "run.final_time=6e-4",
+                            # 6000 steps (13 remeshes): ranks on two cores
+                            # pay a context switch per collective
+                            "--set", "integrator.plugin=rk4", "--set", "run.timestep=1e-7",
+                            "--set", "output.statdat.keys=t n nref tracer age tag"],
                            env=env, capture_output=True, text=True)
         t.check(p.returncode == 0, "%d ranks: %s" % (np, p.stderr[-800:]))
         for f in ("statout.dat", "traj.extxyz"):
             path = os.path.join(out, f)
             blobs.setdefault(f, []).append(open(path, "rb").read() if os.path.exists(path) else None)
+        if np == 1:
+            rows = [l.split() for l in open(os.path.join(out, "statout.dat")) if not l.startswith("#")]
+            t.check(rows and float(rows[-1][3]) > 0, "the remesher ran (nref %s)" % (rows[-1][3] if rows else "?"))
     for f, b in blobs.items():
         t.check(b[0] is not None and all(x == b[0] for x in b), "%s identical on 1, 2 and 3 ranks" % f)
 else:
