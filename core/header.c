@@ -43,9 +43,9 @@ void js_run_print_header(js_run *r)
 	fprintf(out, "  bead volume       = %.10g = %.10g cm^3\n\n", u->V0s,
 		u->V0);
 	fprintf(out, "Dimensionless groups:\n");
-	fprintf(out, "  Q     = %.10g\n", u->Q);
-	fprintf(out, "  Fve   = %.10g = %.10g in Reneker model\n", u->Fve,
-		u->Fve * u->V0s / u->Lstep);
+	fprintf(out, "  Q     = %.10g\n", r->grp.Q);
+	fprintf(out, "  Fve   = %.10g = %.10g in Reneker model\n", r->grp.Fve,
+		r->grp.Fve * u->V0s / u->Lstep);
 	fprintf(out, "  H     = %.10g\n", u->H);
 	fprintf(out, "  Lstep = %.10g\n", u->Lstep);
 	for (size_t k = 0; k < r->ngroups; k++) {

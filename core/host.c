@@ -63,6 +63,16 @@ static const js_units *h_units(js_ctx *ctx)
 	return &ctx->run->units;
 }
 
+static const js_groups *h_groups(js_ctx *ctx)
+{
+	return &ctx->run->grp;
+}
+
+static const js_air *h_air(js_ctx *ctx)
+{
+	return &ctx->run->air;
+}
+
 static int h_dim(js_ctx *ctx)
 {
 	return ctx->run->dim;
@@ -272,6 +282,7 @@ static int h_tiles_reduce(js_ctx *ctx, const js_tiles *t, const double *part,
 const js_host js_host_table = {
 	.abi_major = JS_ABI_MAJOR,
 	.abi_minor = JS_ABI_MINOR,
+	.size = sizeof(js_host),
 	.register_plugin = h_register,
 	.error = h_error,
 	.warn = h_warn,
@@ -307,4 +318,252 @@ const js_host js_host_table = {
 	.gather_rows = h_gather_rows,
 	.tiles = h_tiles,
 	.tiles_reduce = h_tiles_reduce,
+	.groups = h_groups,
+	.air = h_air,
 };
+
+/* ---- one table per plugin kind ------------------------------------------- */
+
+/* A function a kind may not call: the refusal names the instance, the
+ * function and the kind, sets the run's message and marks the run, so that
+ * a misuse through a function without a status (void, or a pointer) still
+ * stops the run at the core's next check (js_host_misuse). */
+static int refuse(js_ctx *ctx, const char *fn)
+{
+	ctx->run->host_misuse = 1;
+	return h_error(ctx, JS_ERR_PLUGIN,
+		       "%s is not available to %s plugins (jetspin/plugin.h "
+		       "lists what each kind may call)",
+		       fn, js_kind_name(ctx->plugin->kind));
+}
+
+/* The sys_* functions have no instance: they are the integrator's. */
+static int refuse_sys(js_system *s, const char *fn)
+{
+	s->run->host_misuse = 1;
+	return js_diag_set(s->run->d, JS_ERR_PLUGIN,
+			   "%s is only available to integrator plugins "
+			   "(jetspin/plugin.h lists what each kind may call)",
+			   fn);
+}
+
+static int x_open_output(js_ctx *ctx, const char *name, FILE **f, int *res)
+{
+	(void)name;
+	(void)res;
+	if (f)
+		*f = NULL;
+	return refuse(ctx, "open_output");
+}
+
+static int x_close_output(js_ctx *ctx, FILE *f)
+{
+	(void)f;
+	return refuse(ctx, "close_output");
+}
+
+static int x_write_checkpoint(js_ctx *ctx, const char *name)
+{
+	(void)name;
+	return refuse(ctx, "write_checkpoint");
+}
+
+static int x_jet_insert(js_ctx *ctx, js_jet *jet, size_t at)
+{
+	(void)jet;
+	(void)at;
+	return refuse(ctx, "jet_insert");
+}
+
+static int x_jet_remove_leading(js_ctx *ctx, js_jet *jet)
+{
+	(void)jet;
+	return refuse(ctx, "jet_remove_leading");
+}
+
+static int x_jet_resize(js_ctx *ctx, js_jet *jet, size_t n)
+{
+	(void)jet;
+	(void)n;
+	return refuse(ctx, "jet_resize");
+}
+
+static void x_note_release(js_ctx *ctx, double vx, double vy, double vz)
+{
+	(void)vx;
+	(void)vy;
+	(void)vz;
+	refuse(ctx, "note_release");
+}
+
+static void x_note_refinement(js_ctx *ctx)
+{
+	refuse(ctx, "note_refinement");
+}
+
+static void x_note_rejected(js_ctx *ctx)
+{
+	refuse(ctx, "note_rejected");
+}
+
+static size_t x_sys_size(js_system *s)
+{
+	refuse_sys(s, "sys_size");
+	return 0;
+}
+
+static double *x_sys_state(js_system *s)
+{
+	refuse_sys(s, "sys_state");
+	return NULL;
+}
+
+static const unsigned char *x_sys_kinds(js_system *s)
+{
+	refuse_sys(s, "sys_kinds");
+	return NULL;
+}
+
+static int x_sys_rhs(js_system *s, double t, const double *y, double *f)
+{
+	(void)t;
+	(void)y;
+	(void)f;
+	return refuse_sys(s, "sys_rhs");
+}
+
+static int x_sys_noise(js_system *s, double t, const double *y, double *b)
+{
+	(void)t;
+	(void)y;
+	(void)b;
+	return refuse_sys(s, "sys_noise");
+}
+
+static void x_sys_constrain(js_system *s, double *y)
+{
+	(void)y;
+	refuse_sys(s, "sys_constrain");
+}
+
+static void x_sys_normals(js_system *s, unsigned long long draw, double *out,
+			  size_t per_bead)
+{
+	(void)draw;
+	(void)out;
+	(void)per_bead;
+	refuse_sys(s, "sys_normals");
+}
+
+static int x_obs_find(js_ctx *ctx, const char *key, js_obs_key *k)
+{
+	(void)key;
+	if (k)
+		k->id = -1;
+	return refuse(ctx, "obs_find");
+}
+
+static double x_obs_value(js_ctx *ctx, js_obs_key k)
+{
+	(void)k;
+	refuse(ctx, "obs_value");
+	return NAN;
+}
+
+static const char *x_obs_label(js_ctx *ctx, js_obs_key k)
+{
+	(void)k;
+	refuse(ctx, "obs_label");
+	return "?";
+}
+
+static int x_obs_wanted(js_ctx *ctx, const char *key)
+{
+	(void)key;
+	refuse(ctx, "obs_wanted");
+	return 0;
+}
+
+static int x_gather_rows(js_ctx *ctx, double *a, size_t n)
+{
+	(void)a;
+	(void)n;
+	return refuse(ctx, "gather_rows");
+}
+
+static const js_tiles *x_tiles(js_ctx *ctx, size_t n, size_t window)
+{
+	(void)n;
+	(void)window;
+	refuse(ctx, "tiles");
+	return NULL;
+}
+
+static int x_tiles_reduce(js_ctx *ctx, const js_tiles *t, const double *part,
+			  size_t ncomp, double *sum)
+{
+	(void)t;
+	(void)part;
+	(void)ncomp;
+	(void)sum;
+	return refuse(ctx, "tiles_reduce");
+}
+
+/* The matrix of plugin.h ("what each kind may call"): everything not named
+ * here is for every kind. */
+static void restrict_table(js_host *h, js_plugin_kind k)
+{
+	const int output = k == JS_PLUGIN_OUTPUT;
+	const int event = k == JS_PLUGIN_NOZZLE || k == JS_PLUGIN_COLLECTOR ||
+			  k == JS_PLUGIN_REMESHER;
+	const int integ = k == JS_PLUGIN_INTEGRATOR;
+	const int force = k == JS_PLUGIN_FORCE;
+	if (!output) {
+		h->open_output = x_open_output;
+		h->close_output = x_close_output;
+		h->write_checkpoint = x_write_checkpoint;
+		h->obs_find = x_obs_find;
+		h->obs_value = x_obs_value;
+		h->obs_label = x_obs_label;
+	}
+	if (!event) {
+		h->jet_insert = x_jet_insert;
+		h->jet_remove_leading = x_jet_remove_leading;
+		h->jet_resize = x_jet_resize;
+		h->note_release = x_note_release;
+		h->note_refinement = x_note_refinement;
+	}
+	if (!integ) {
+		h->sys_size = x_sys_size;
+		h->sys_state = x_sys_state;
+		h->sys_kinds = x_sys_kinds;
+		h->sys_rhs = x_sys_rhs;
+		h->sys_noise = x_sys_noise;
+		h->sys_constrain = x_sys_constrain;
+		h->sys_normals = x_sys_normals;
+		h->note_rejected = x_note_rejected;
+	}
+	if (!force && !output)
+		h->obs_wanted = x_obs_wanted;
+	if (!force) {
+		h->gather_rows = x_gather_rows;
+		h->tiles = x_tiles;
+		h->tiles_reduce = x_tiles_reduce;
+	}
+}
+
+const js_host *js_host_for_kind(js_plugin_kind k)
+{
+	static js_host table[JS_PLUGIN_KIND_COUNT];
+	static int ready;
+	if (k <= 0 || k >= JS_PLUGIN_KIND_COUNT)
+		return &js_host_table;
+	if (!ready) {
+		for (int i = 1; i < JS_PLUGIN_KIND_COUNT; i++) {
+			table[i] = js_host_table;
+			restrict_table(&table[i], (js_plugin_kind)i);
+		}
+		ready = 1;
+	}
+	return &table[k];
+}

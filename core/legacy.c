@@ -1173,6 +1173,17 @@ static void put_section(emitter *e, const char *sec, int line)
 				      e->r->d);
 }
 
+/* Section sec at the line of the first given slot of the list (ending
+ * in -1), if one is given. */
+static void put_section_of(emitter *e, const char *sec, const int *slots)
+{
+	for (; *slots >= 0; slots++)
+		if (given(e->r, *slots)) {
+			put_section(e, sec, e->r->v[*slots].line);
+			return;
+		}
+}
+
 /* Line of slot s, or of fallback when s was not given (implied values are
  * attributed to the directive that brought them in). */
 static int line_of(const reader *r, int s, int fallback)
@@ -1269,15 +1280,22 @@ static void emit(reader *r, emitter *e)
 		put_section(e, "force.gravity", r->v[S_GRAVITY].line);
 
 	if (on(r, S_AIRDRAG)) {
-		put_slot(e, "force.airdrag", "air_density", S_AIRDRAG_DENSITY);
-		put_slot(e, "force.airdrag", "air_viscosity",
-			 S_AIRDRAG_VISCOSITY);
-		put_slot(e, "force.airdrag", "air_velocity", S_AIRDRAG_VELOCITY);
-		put_slot(e, "force.lift", "air_density", S_AIRDRAG_DENSITY);
-		put_slot(e, "force.lift", "air_velocity", S_AIRDRAG_VELOCITY);
+		/* the forces in the order and with the lines their keys gave
+		 * them before the air moved to [air] (ABI 2) */
+		static const int drag[] = {S_AIRDRAG_DENSITY,
+					   S_AIRDRAG_VISCOSITY,
+					   S_AIRDRAG_VELOCITY, -1};
+		static const int lift[] = {S_AIRDRAG_DENSITY,
+					   S_AIRDRAG_VELOCITY, -1};
+		static const int noise[] = {S_AIRDRAG_DENSITY,
+					    S_AIRDRAG_VISCOSITY, -1};
+		put_section_of(e, "force.airdrag", drag);
+		put_section_of(e, "force.lift", lift);
 		put_slot(e, "force.noise", "amplitude", S_AIRDRAG_AMPL);
-		put_slot(e, "force.noise", "air_density", S_AIRDRAG_DENSITY);
-		put_slot(e, "force.noise", "air_viscosity", S_AIRDRAG_VISCOSITY);
+		put_section_of(e, "force.noise", noise);
+		put_slot(e, "air", "density", S_AIRDRAG_DENSITY);
+		put_slot(e, "air", "viscosity", S_AIRDRAG_VISCOSITY);
+		put_slot(e, "air", "velocity", S_AIRDRAG_VELOCITY);
 	}
 
 	int rotating = three_d && on(r, S_PERTURB);

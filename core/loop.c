@@ -333,6 +333,8 @@ int js_run_loop(js_run *r)
 	r->in_loop = 1;
 	double wall_progress = wall0;
 	for (;;) {
+		if (rc == JS_OK && r->host_misuse)
+			rc = r->d->status; /* a refused host call (host.c) */
 		if (rc != JS_OK)
 			break;
 		/* every rank must stop at the same step */
@@ -449,5 +451,7 @@ int js_run_loop(js_run *r)
 	if (r->progress)
 		fputs("\r\033[K", stderr);
 	summary(r, js_wall_seconds() - wall0);
+	if (rc == JS_OK && rc_close == JS_OK && r->host_misuse)
+		rc = r->d->status;
 	return rc != JS_OK ? rc : rc_close;
 }

@@ -154,7 +154,8 @@ static int choice_ok(const char *choices, const char *v)
 
 static void range_text(const js_param_decl *dc, char *buf, size_t n)
 {
-	const char *u = js_dim_unit(dc->dim);
+	char ubuf[96];
+	const char *u = js_dim_text(dc->dim, ubuf, sizeof ubuf);
 	if ((dc->flags & JS_PF_MIN) && (dc->flags & JS_PF_MAX))
 		snprintf(buf, n, "%s%g, %g%s%s%s",
 			 dc->flags & JS_PF_MIN_OPEN ? "(" : "[", dc->min,
@@ -261,11 +262,12 @@ static int convert(js_params *p, js_value *v, const js_param_decl *dc,
 					     "double (4.9e-324) and would "
 					     "read as 0",
 		};
+		char ubuf[96];
+		const char *ut = js_dim_text(dc->dim, ubuf, sizeof ubuf);
 		return js_diag_set(d, JS_ERR_CONFIG,
 				   "%s: %s.%s: '%s' %s; expected a number in %s",
 				   where, sec, dc->key, text, what[why],
-				   *js_dim_unit(dc->dim) ? js_dim_unit(dc->dim)
-							 : "(dimensionless)");
+				   *ut ? ut : "(dimensionless)");
 	}
 	case JS_PT_INT:
 		if (!parse_long(text, &v->i))
@@ -309,6 +311,32 @@ static int convert(js_params *p, js_value *v, const js_param_decl *dc,
 	return JS_OK;
 }
 
+/* Keys that ABI 2 moved out of the plugins' sections into a core section:
+ * the air is described once, in [air]. */
+static const struct {
+	const char *old_key, *section, *key;
+} moved[] = {
+	{"air_density", "air", "density"},
+	{"air_viscosity", "air", "viscosity"},
+	{"air_velocity", "air", "velocity"},
+};
+
+static int moved_key(const js_cfg_entry *e, const char *section, js_diag *d)
+{
+	for (size_t k = 0; k < sizeof moved / sizeof moved[0]; k++)
+		if (!strcmp(e->key, moved[k].old_key) &&
+		    strcmp(section, moved[k].section))
+			return js_diag_set(d, JS_ERR_CONFIG,
+					   "%s:%d: %s.%s: unknown key; the air "
+					   "is described once for every force "
+					   "since jetspin's plugin ABI 2: use "
+					   "[%s] %s = %s",
+					   e->file, e->line, section, e->key,
+					   moved[k].section, moved[k].key,
+					   e->value);
+	return JS_OK;
+}
+
 static int skipped(const char *key, const char *const *skip)
 {
 	for (; skip && *skip; skip++)
@@ -342,6 +370,10 @@ int js_params_build(js_params **out, const js_config *cfg, const char *section,
 		while (k < n && strcmp(decl[k].key, e->key) != 0)
 			k++;
 		if (k == n && !skipped(e->key, skip)) {
+			if (moved_key(e, section, d) != JS_OK) {
+				js_params_free(p);
+				return d->status;
+			}
 			size_t best = (size_t)-1, bi = 0;
 			for (size_t j = 0; j < n; j++) {
 				size_t dist = js_edit_distance(e->key,
@@ -385,7 +417,9 @@ int js_params_build(js_params **out, const js_config *cfg, const char *section,
 		if (p->v[k].set)
 			continue;
 		if (!decl[k].def) {
-			const char *u_txt = js_dim_unit(decl[k].dim);
+			char ubuf[96];
+			const char *u_txt =
+				js_dim_text(decl[k].dim, ubuf, sizeof ubuf);
 			/* no such section in a file: name the file that
 			 * lacks it, not a line 0 */
 			char where[512];

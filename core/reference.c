@@ -59,7 +59,8 @@ static void table(const js_param_decl *p, size_t n, FILE *out, int md)
 	}
 	for (size_t i = 0; i < n; i++) {
 		range(&p[i], rg, sizeof rg);
-		const char *u = js_dim_unit(p[i].dim);
+		char ubuf[96];
+		const char *u = js_dim_text(p[i].dim, ubuf, sizeof ubuf);
 		if (md) {
 			/* a '|' inside a cell would end it */
 			char cell[256];
@@ -127,13 +128,19 @@ int js_print_describe(const js_registry *r, const char *name, FILE *out,
 {
 	const js_plugin *p = js_registry_find_any(r, name);
 	if (!p) {
-		if (!strcmp(name, "run") || !strcmp(name, "jet")) {
-			int run = !strcmp(name, "run");
-			fprintf(out, "[%s] (core section)\n", name);
-			table(run ? js_run_decl : js_jet_decl,
-			      run ? js_run_ndecl : js_jet_ndecl, out, 0);
-			return JS_OK;
-		}
+		static const struct {
+			const char *name;
+			const js_param_decl *decl;
+			const size_t *n;
+		} core[] = {{"run", js_run_decl, &js_run_ndecl},
+			    {"jet", js_jet_decl, &js_jet_ndecl},
+			    {"air", js_air_decl, &js_air_ndecl}};
+		for (size_t k = 0; k < sizeof core / sizeof core[0]; k++)
+			if (!strcmp(name, core[k].name)) {
+				fprintf(out, "[%s] (core section)\n", name);
+				table(core[k].decl, *core[k].n, out, 0);
+				return JS_OK;
+			}
 		js_diag_set(d, JS_ERR_CONFIG, "--describe: no plugin named '%s'",
 			    name);
 		size_t best = (size_t)-1;
@@ -171,6 +178,8 @@ int js_print_config_reference(const js_registry *r, FILE *out)
 	table(js_run_decl, js_run_ndecl, out, 1);
 	fprintf(out, "## [jet] (core)\n\n");
 	table(js_jet_decl, js_jet_ndecl, out, 1);
+	fprintf(out, "## [air] (core)\n\n");
+	table(js_air_decl, js_air_ndecl, out, 1);
 	int kind = 0;
 	for (size_t i = 0; i < r->nent; i++) {
 		const js_plugin *p = e[i].plugin;

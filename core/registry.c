@@ -6,6 +6,7 @@
 #include <limits.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "params.h"
@@ -160,20 +161,27 @@ static int push_module(js_registry *r, const char *path)
 		r->mod = m;
 		r->capmod = cap;
 	}
-	r->mod[r->nmod] = (js_module){dup_str(path), NULL, NULL};
+	r->mod[r->nmod] = (js_module){.path = dup_str(path)};
 	return (int)r->nmod++;
 }
 
 int js_registry_load_file(js_registry *r, const char *path, int strict,
 			  js_diag *d)
 {
+	struct stat st;
+	int have_id = stat(path, &st) == 0;
 	for (size_t i = 0; i < r->nmod; i++)
-		if (strcmp(r->mod[i].path, path) == 0)
+		if (strcmp(r->mod[i].path, path) == 0 ||
+		    (have_id && r->mod[i].have_id && r->mod[i].dev == st.st_dev &&
+		     r->mod[i].ino == st.st_ino))
 			return JS_OK; /* the same file twice: once is enough */
 	int idx = push_module(r, path);
 	if (idx < 0)
 		return js_diag_set(d, JS_ERR_NOMEM, "out of memory");
 	js_module *m = &r->mod[idx];
+	m->have_id = have_id;
+	m->dev = have_id ? st.st_dev : 0;
+	m->ino = have_id ? st.st_ino : 0;
 	js_diag local;
 	js_diag_clear(&local);
 	void *h = dlopen(path, RTLD_NOW | RTLD_LOCAL);

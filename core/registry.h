@@ -9,6 +9,8 @@
 #ifndef JS_CORE_REGISTRY_H
 #define JS_CORE_REGISTRY_H
 
+#include <sys/types.h>
+
 #include "diag.h"
 #include "jetspin/plugin.h"
 
@@ -16,6 +18,9 @@ typedef struct js_module {
 	char *path;
 	void *handle;
 	char *failure; /* why it did not load, or NULL */
+	int have_id;   /* dev and ino identify the file */
+	dev_t dev;
+	ino_t ino;
 } js_module;
 
 typedef struct js_entry {
@@ -36,7 +41,10 @@ struct js_registry {
 void js_registry_init(js_registry *r, const js_host *host);
 void js_registry_free(js_registry *r);
 
-/* Loads one module file; a failure is recorded, and returned if `strict`. */
+/* Loads one module file; a failure is recorded, and returned if `strict`.
+ * A file already loaded (the same path, or the same file by device and
+ * inode: a symbolic link, another spelling of the path, a module found on
+ * JETSPIN_PLUGIN_PATH and named again by `load =`) is not loaded again. */
 int js_registry_load_file(js_registry *r, const char *path, int strict,
 			  js_diag *d);
 

@@ -157,7 +157,11 @@ static int create_ctx(js_run *r, js_ctx *c)
 		break;
 	default: break;
 	}
-	int rc = fn ? fn(&js_host_table, c, c->params, &c->self) : JS_ERR;
+	int rc = fn ? fn(js_host_for_kind(c->plugin->kind), c, c->params,
+			 &c->self)
+		    : JS_ERR;
+	if (rc == JS_OK && r->host_misuse)
+		rc = r->d->status; /* a refused call without a status */
 	if (rc != JS_OK && r->d->status == JS_OK)
 		js_diag_set(r->d, rc, "[%s] %s: could not be created (status %d)",
 			    c->section, c->plugin->name, rc);
@@ -244,27 +248,29 @@ static int setup_output_dir(js_run *r)
 	return JS_OK;
 }
 
-/* The air velocity along x enters the shared geometry (tangential speed
- * against the air), so the forces that declare it must agree. */
+/* [air]: the surrounding air, once for every force (host->air). Its
+ * velocity along x enters the shared geometry (tangential speed against
+ * the air, JS_NEED_AIR_VELOCITY). */
 static int setup_air(js_run *r)
 {
-	int have = 0;
-	for (size_t k = 0; k < r->nforces; k++) {
-		const js_value *v =
-			js_params_get(r->forces[k]->params, "air_velocity");
-		if (!v || !v->set || v->line == 0)
-			continue; /* defaults defer to a value someone gave */
-		double s = v->d / js_units_scale(&r->units, JS_DIM_VELOCITY);
-		if (have && s != r->air_vx)
-			return js_diag_set(r->d, JS_ERR_CONFIG,
-					   "%s:%d: %s.air_velocity: differs "
-					   "from another force's air_velocity; "
-					   "the air has one velocity",
-					   v->file, v->line,
-					   r->forces[k]->section);
-		r->air_vx = s;
-		have = 1;
-	}
+	if (js_params_build(&r->air_p, &r->cfg, "air", js_air_decl,
+			    js_air_ndecl, NULL, &r->units, r->d) != JS_OK)
+		return r->d->status;
+	const js_value *rho = js_params_get(r->air_p, "density");
+	const js_value *nu = js_params_get(r->air_p, "viscosity");
+	const js_value *vel = js_params_get(r->air_p, "velocity");
+	js_air *a = &r->air;
+	memset(a, 0, sizeof *a);
+	a->size = sizeof *a;
+	a->has_density = rho->set;
+	a->has_viscosity = nu->set;
+	a->density_cgs = rho->set ? rho->d : 0.0;
+	a->viscosity_cgs = nu->set ? nu->d : 0.0;
+	a->velocity_cgs = vel->d;
+	a->density = rho->set ? rho->s : 0.0;
+	a->viscosity = nu->set ? nu->s : 0.0;
+	a->velocity = vel->s;
+	r->air_vx = a->velocity;
 	return JS_OK;
 }
 
@@ -283,10 +289,10 @@ static int interrupted(js_run *r)
 	return 1;
 }
 
-int js_run_setup(js_run *r, const char *argv0, js_diag *d)
+/* [run] and [jet]: the model, the units, the time grid; then [air]. */
+static int setup_core_sections(js_run *r)
 {
-	r->d = d;
-	js_registry_init(&r->reg, &js_host_table);
+	js_diag *d = r->d;
 	if (js_params_build(&r->run_p, &r->cfg, "run", js_run_decl,
 			    js_run_ndecl, NULL, NULL, d) != JS_OK ||
 	    js_params_build(&r->jet_p, &r->cfg, "jet", js_jet_decl,
@@ -301,41 +307,84 @@ int js_run_setup(js_run *r, const char *argv0, js_diag *d)
 		return d->status;
 	js_params_rescale(r->run_p, &r->units);
 	js_params_rescale(r->jet_p, &r->units);
-	if (setup_time(r) != JS_OK)
+	if (setup_time(r) != JS_OK || setup_air(r) != JS_OK)
 		return d->status;
+	return JS_OK;
+}
 
+/* One module of a `load =` list: a relative path is relative to the folder
+ * of the config file that gave it (file, line > 0), or to the working
+ * folder (--set, line 0, or a file without a folder part). */
+static int load_listed(js_registry *reg, const char *item, const char *file,
+		       int line, js_diag *d)
+{
+	char path[4096];
+	const char *slash = file ? strrchr(file, '/') : NULL;
+	if (item[0] != '/' && line > 0 && slash)
+		snprintf(path, sizeof path, "%.*s/%s", (int)(slash - file),
+			 file, item);
+	else
+		snprintf(path, sizeof path, "%s", item);
+	if (js_registry_load_file(reg, path, 1, d) == JS_OK)
+		return JS_OK;
+	/* say which config line asked for the module */
+	char why[sizeof d->msg];
+	snprintf(why, sizeof why, "%s", d->msg);
+	js_diag_clear(d);
+	return js_diag_set(d, JS_ERR_CONFIG, "%s:%d: run.load: %s",
+			   file ? file : "(config)", line, why);
+}
+
+int js_run_load_modules(js_registry *reg, const js_config *cfg, js_diag *d)
+{
+	const js_cfg_entry *e = js_config_find(cfg, "run", "load");
+	if (!e)
+		return JS_OK;
+	char word[4096];
+	for (const char *p = e->value; *p;) {
+		while (*p == ' ' || *p == '\t')
+			p++;
+		size_t len = strcspn(p, " \t");
+		if (!len)
+			break;
+		snprintf(word, sizeof word, "%.*s", (int)len, p);
+		if (load_listed(reg, word, e->file, e->line, d) != JS_OK)
+			return d->status;
+		p += len;
+	}
+	return JS_OK;
+}
+
+/* The built-in folder, JETSPIN_PLUGIN_PATH, then run.load. */
+static int load_plugins(js_run *r, const char *argv0)
+{
+	js_diag *d = r->d;
 	if (interrupted(r) || js_registry_discover(&r->reg, argv0, d) != JS_OK)
 		return d->status;
 	const js_value *load = js_params_get(r->run_p, "load");
-	for (size_t i = 0; load->set && i < load->nitems; i++) {
-		/* a relative path is relative to the config file that gave it */
-		char path[4096];
-		const char *item = load->items[i], *slash = strrchr(load->file, '/');
-		if (item[0] != '/' && load->line > 0 && slash)
-			snprintf(path, sizeof path, "%.*s/%s",
-				 (int)(slash - load->file), load->file, item);
-		else
-			snprintf(path, sizeof path, "%s", item);
-		if (js_registry_load_file(&r->reg, path, 1, d) != JS_OK) {
-			/* say which config line asked for the module */
-			char why[sizeof d->msg];
-			snprintf(why, sizeof why, "%s", d->msg);
-			js_diag_clear(d);
-			return js_diag_set(d, JS_ERR_CONFIG, "%s:%d: run.load: %s",
-					   load->file, load->line, why);
-		}
-	}
+	for (size_t i = 0; load->set && i < load->nitems; i++)
+		if (load_listed(&r->reg, load->items[i], load->file, load->line,
+				d) != JS_OK)
+			return d->status;
+	return JS_OK;
+}
 
-	/* Every section must belong to someone. */
+/* Every section must belong to someone. */
+static int check_section_names(js_run *r)
+{
+	js_diag *d = r->d;
+	static const char *const core[] = {"run", "jet", "air", "sweep"};
 	for (size_t s = 0; s < r->cfg.nsec; s++) {
 		const char *name = r->cfg.sec[s].name;
-		if (!strcmp(name, "run") || !strcmp(name, "jet") ||
-		    !strcmp(name, "sweep") || js_section_kind(name))
+		int known_core = 0;
+		for (size_t k = 0; k < sizeof core / sizeof core[0]; k++)
+			known_core |= !strcmp(name, core[k]);
+		if (known_core || js_section_kind(name))
 			continue;
 		static const char *const known[] = {
-			"run",	     "jet",	  "field",   "force.NAME",
-			"integrator", "nozzle",	  "collector", "remesh",
-			"output.NAME"};
+			"run",	      "jet",	   "air",	"field",
+			"force.NAME", "integrator", "nozzle",	"collector",
+			"remesh",     "output.NAME"};
 		size_t best = (size_t)-1, bi = 0;
 		for (size_t k = 0; k < sizeof known / sizeof known[0]; k++) {
 			size_t dist = js_edit_distance(name, known[k]);
@@ -346,18 +395,22 @@ int js_run_setup(js_run *r, const char *argv0, js_diag *d)
 		}
 		js_diag_set(d, JS_ERR_CONFIG,
 			    "%s:%d: [%s]: unknown section; expected [run], "
-			    "[jet], [field], [force.NAME], [integrator], "
-			    "[nozzle], [collector], [remesh] or [output.NAME]",
+			    "[jet], [air], [field], [force.NAME], "
+			    "[integrator], [nozzle], [collector], [remesh] or "
+			    "[output.NAME]",
 			    r->cfg.sec[s].file, r->cfg.sec[s].line, name);
 		if (best <= 3)
 			js_diag_append(d, "; did you mean [%s]?", known[bi]);
 		return d->status;
 	}
+	return JS_OK;
+}
 
-	/* Bind and validate every section before creating anything. */
-	js_ctx **outs = NULL;
-	size_t nouts = 0;
-	int have_nozzle = 0;
+/* Binds and validates every plugin section before creating anything; the
+ * outputs go to *outs, created last. */
+static int bind_all(js_run *r, js_ctx ***outs, size_t *nouts)
+{
+	js_diag *d = r->d;
 	for (size_t s = 0; s < r->cfg.nsec; s++) {
 		const char *name = r->cfg.sec[s].name;
 		const js_section_kind_t *sk = js_section_kind(name);
@@ -365,49 +418,62 @@ int js_run_setup(js_run *r, const char *argv0, js_diag *d)
 			continue;
 		js_ctx *c = NULL;
 		if (bind_section(r, name, &c) != JS_OK)
-			goto fail;
+			return d->status;
 		int rc = JS_OK;
 		switch (sk->kind) {
 		case JS_PLUGIN_FORCE:
 			rc = push_ctx(&r->forces, &r->nforces, c);
 			break;
 		case JS_PLUGIN_INTEGRATOR: r->integrator = c; break;
-		case JS_PLUGIN_NOZZLE:
-			r->nozzle = c;
-			have_nozzle = 1;
-			break;
+		case JS_PLUGIN_NOZZLE: r->nozzle = c; break;
 		case JS_PLUGIN_COLLECTOR: r->collector = c; break;
 		case JS_PLUGIN_REMESHER: r->remesher = c; break;
-		case JS_PLUGIN_OUTPUT: rc = push_ctx(&outs, &nouts, c); break;
+		case JS_PLUGIN_OUTPUT: rc = push_ctx(outs, nouts, c); break;
 		default: break;
 		}
 		if (rc != JS_OK) {
 			free_ctx(c);
-			js_diag_set(d, JS_ERR_NOMEM, "out of memory");
-			goto fail;
+			return js_diag_set(d, JS_ERR_NOMEM, "out of memory");
 		}
 	}
-	if (!r->integrator) {
-		js_diag_set(d, JS_ERR_CONFIG,
-			    "%s: missing mandatory section [integrator] with "
-			    "plugin = euler, heun, rk4, ...",
-			    r->cfg.nfiles ? r->cfg.files[0] : "(config)");
-		goto fail;
-	}
-	if (!have_nozzle) {
-		if (bind_section(r, "nozzle", &r->nozzle) != JS_OK)
-			goto fail;
-	}
-	if (setup_air(r) != JS_OK)
-		goto fail;
+	if (!r->integrator)
+		return js_diag_set(d, JS_ERR_CONFIG,
+				   "%s: missing mandatory section [integrator] "
+				   "with plugin = euler, heun, rk4, ...",
+				   r->cfg.nfiles ? r->cfg.files[0] : "(config)");
+	if (!r->nozzle && bind_section(r, "nozzle", &r->nozzle) != JS_OK)
+		return d->status;
+	return JS_OK;
+}
 
-	/* Create in dependency order: forces, nozzle, collector, remesher,
-	 * integrator; then the jet; outputs last. */
+/* A random force needs a stochastic integrator. */
+static int check_noise_integrator(js_run *r)
+{
+	const js_integrator_ops *io = r->integrator->plugin->ops;
+	for (size_t k = 0; k < r->nforces; k++) {
+		const js_force_ops *fo = r->forces[k]->plugin->ops;
+		if (fo->noise && !(io->flags & JS_INT_STOCHASTIC))
+			return js_diag_set(
+				r->d, JS_ERR_CONFIG,
+				"[%s]: %s adds a random force, but integrator "
+				"'%s' is deterministic; choose a stochastic "
+				"integrator (platen, euler_maruyama)",
+				r->forces[k]->section,
+				r->forces[k]->plugin->name,
+				r->integrator->plugin->name);
+	}
+	return JS_OK;
+}
+
+/* Creates in dependency order: forces, nozzle, collector, remesher,
+ * integrator. */
+static int create_plugins(js_run *r)
+{
 	if (interrupted(r))
-		goto fail;
+		return r->d->status;
 	for (size_t k = 0; k < r->nforces; k++) {
 		if (create_ctx(r, r->forces[k]) != JS_OK || interrupted(r))
-			goto fail;
+			return r->d->status;
 		const js_force_ops *fo = r->forces[k]->plugin->ops;
 		r->needs |= fo->needs;
 		if (fo->after_accel)
@@ -416,84 +482,97 @@ int js_run_setup(js_run *r, const char *argv0, js_diag *d)
 	js_ctx *seq[] = {r->nozzle, r->collector, r->remesher, r->integrator};
 	for (size_t k = 0; k < 4; k++)
 		if ((seq[k] && create_ctx(r, seq[k]) != JS_OK) || interrupted(r))
-			goto fail;
-	const js_integrator_ops *io = r->integrator->plugin->ops;
-	for (size_t k = 0; k < r->nforces; k++) {
-		const js_force_ops *fo = r->forces[k]->plugin->ops;
-		if (fo->noise && !(io->flags & JS_INT_STOCHASTIC)) {
-			js_diag_set(d, JS_ERR_CONFIG,
-				    "[%s]: %s adds a random force, but "
-				    "integrator '%s' is deterministic; choose "
-				    "a stochastic integrator (platen, "
-				    "euler_maruyama)",
-				    r->forces[k]->section,
-				    r->forces[k]->plugin->name,
-				    r->integrator->plugin->name);
-			goto fail;
-		}
-	}
-	if (js_initial_jet(r, d) != JS_OK || interrupted(r))
-		goto fail;
+			return r->d->status;
+	return check_noise_integrator(r);
+}
+
+/* The straight jet of t = 0, the nozzle's initial phase, the system. */
+static int setup_jet(js_run *r)
+{
+	if (js_initial_jet(r, r->d) != JS_OK || interrupted(r))
+		return r->d->status;
 	const js_nozzle_ops *no = r->nozzle->plugin->ops;
 	if (no->init && no->init(r->nozzle->self, &r->jet) != JS_OK)
-		goto fail;
-	if (js_system_init(&r->sys, r) != JS_OK) {
-		js_diag_set(d, JS_ERR_NOMEM, "out of memory");
-		goto fail;
-	}
+		return r->d->status ? r->d->status : JS_ERR;
+	if (r->host_misuse)
+		return r->d->status;
+	if (js_system_init(&r->sys, r) != JS_OK)
+		return js_diag_set(r->d, JS_ERR_NOMEM, "out of memory");
+	return JS_OK;
+}
+
+/* output.*.every: a period of at least one step. */
+static int check_output_periods(js_run *r, js_ctx **outs, size_t nouts)
+{
 	for (size_t k = 0; k < nouts; k++) {
 		const js_value *every = js_params_get(outs[k]->params, "every");
-		if (every && every->set) {
-			outs[k]->every = every->d / r->units.t0;
-			if (outs[k]->every < r->dt * (1.0 - 1e-9)) {
-				js_diag_set(d, JS_ERR_CONFIG,
-					    "%s:%d: %s.every: %g s is shorter "
-					    "than the timestep; expected a "
-					    "period >= run.timestep",
-					    every->file, every->line,
-					    outs[k]->section, every->d);
-				goto fail;
-			}
-		}
+		if (!every || !every->set)
+			continue;
+		outs[k]->every = every->d / r->units.t0;
+		if (outs[k]->every < r->dt * (1.0 - 1e-9))
+			return js_diag_set(r->d, JS_ERR_CONFIG,
+					   "%s:%d: %s.every: %g s is shorter "
+					   "than the timestep; expected a "
+					   "period >= run.timestep",
+					   every->file, every->line,
+					   outs[k]->section, every->d);
 	}
-	/* two outputs writing one file would interleave their rows */
+	return JS_OK;
+}
+
+/* Two outputs writing one file would interleave their rows. */
+static int check_output_files(js_run *r, js_ctx **outs, size_t nouts)
+{
 	for (size_t a = 0; a < nouts; a++)
 		for (size_t b = a + 1; b < nouts; b++) {
 			const js_value *fa = js_params_get(outs[a]->params, "file");
 			const js_value *fb = js_params_get(outs[b]->params, "file");
-			if (fa && fb && fa->set && fb->set && fa->str && fb->str &&
-			    !strcmp(fa->str, fb->str)) {
-				/* point at a line the user wrote */
-				const js_value *v = fb->line ? fb : fa;
-				const js_ctx *o = fb->line ? outs[b] : outs[a];
-				const js_cfg_section *cs =
-					js_config_find_section(&r->cfg, o->section);
-				js_diag_set(d, JS_ERR_CONFIG,
-					    "%s:%d: %s.file: '%s' is also the "
-					    "file of [%s]; give each output its "
-					    "own file",
-					    v->line ? v->file : cs ? cs->file : "(config)",
-					    v->line ? v->line : cs ? cs->line : 0,
-					    o->section, v->str,
-					    o == outs[b] ? outs[a]->section
-							 : outs[b]->section);
-				goto fail;
-			}
+			if (!fa || !fb || !fa->set || !fb->set || !fa->str ||
+			    !fb->str || strcmp(fa->str, fb->str))
+				continue;
+			/* point at a line the user wrote */
+			const js_value *v = fb->line ? fb : fa;
+			const js_ctx *o = fb->line ? outs[b] : outs[a];
+			const js_cfg_section *cs =
+				js_config_find_section(&r->cfg, o->section);
+			return js_diag_set(
+				r->d, JS_ERR_CONFIG,
+				"%s:%d: %s.file: '%s' is also the file of "
+				"[%s]; give each output its own file",
+				v->line ? v->file : cs ? cs->file : "(config)",
+				v->line ? v->line : cs ? cs->line : 0,
+				o->section, v->str,
+				o == outs[b] ? outs[a]->section
+					     : outs[b]->section);
 		}
-	if (interrupted(r) || setup_output_dir(r) != JS_OK)
-		goto fail;
+	return JS_OK;
+}
+
+int js_run_setup(js_run *r, const char *argv0, js_diag *d)
+{
+	r->d = d;
+	js_registry_init(&r->reg, &js_host_table);
+	if (setup_core_sections(r) != JS_OK || load_plugins(r, argv0) != JS_OK ||
+	    check_section_names(r) != JS_OK)
+		return d->status;
+	js_ctx **outs = NULL;
+	size_t nouts = 0;
+	if (bind_all(r, &outs, &nouts) != JS_OK || create_plugins(r) != JS_OK ||
+	    setup_jet(r) != JS_OK ||
+	    check_output_periods(r, outs, nouts) != JS_OK ||
+	    check_output_files(r, outs, nouts) != JS_OK || interrupted(r) ||
+	    setup_output_dir(r) != JS_OK) {
+		for (size_t k = 0; k < nouts; k++)
+			free_ctx(outs[k]);
+		free(outs);
+		return d->status ? d->status : JS_ERR;
+	}
 	r->outputs = outs;
 	r->noutputs = nouts;
-	outs = NULL;
 	for (size_t k = 0; k < r->noutputs; k++)
 		if (create_ctx(r, r->outputs[k]) != JS_OK || interrupted(r))
 			return d->status;
 	return JS_OK;
-fail:
-	for (size_t k = 0; k < nouts; k++)
-		free_ctx(outs[k]);
-	free(outs);
-	return d->status ? d->status : JS_ERR;
 }
 
 void js_run_free(js_run *r)
@@ -514,6 +593,7 @@ void js_run_free(js_run *r)
 	js_jet_free(&r->jet);
 	js_params_free(r->run_p);
 	js_params_free(r->jet_p);
+	js_params_free(r->air_p);
 	free(r->output_dir);
 	js_registry_free(&r->reg);
 	js_config_free(&r->cfg);

@@ -76,6 +76,8 @@ struct js_run {
 	int quiet;
 
 	js_units units;
+	js_groups grp; /* host->groups */
+	js_air air;    /* [air], host->air */
 	size_t n0; /* initial number of beads including the nozzle */
 	double v_s, sigma_s; /* nozzle velocity and stress (internal) */
 
@@ -90,6 +92,8 @@ struct js_run {
 	unsigned needs;
 	int after_accel; /* some force has an after_accel op */
 	double air_vx;
+	js_params *air_p;     /* [air] */
+	int host_misuse;      /* a plugin called a function not for its kind */
 
 	js_obs obs;
 	js_group groups[32];
@@ -116,6 +120,10 @@ struct js_run {
  * before this succeeds. */
 int js_run_setup(js_run *r, const char *argv0, js_diag *d);
 
+/* Loads the modules of cfg's run.load (relative paths as for a run), for
+ * --describe and --list-plugins with --config. */
+int js_run_load_modules(js_registry *reg, const js_config *cfg, js_diag *d);
+
 /* The time loop: integrates to final_time, running events and outputs. */
 int js_run_loop(js_run *r);
 /* Wall time of a plugin instance, the sampled calls extrapolated. */
@@ -131,6 +139,9 @@ int js_initial_jet(js_run *r, js_diag *d);
 void js_run_print_header(js_run *r);
 
 extern const js_host js_host_table;
+/* The table handed to the plugins of kind k: js_host_table with the
+ * functions k may not call replaced by refusals (host.c). */
+const js_host *js_host_for_kind(js_plugin_kind k);
 
 /* System entry points used by the host table. */
 int js_system_init(js_system *s, js_run *r);

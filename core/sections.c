@@ -1,5 +1,5 @@
-/* core/sections.c - the declared tables of the core's own sections, [run]
- * and [jet]. They drive validation and the config reference exactly like a
+/* core/sections.c - the declared tables of the core's own sections, [run],
+ * [jet] and [air]. They drive validation and the config reference exactly like a
  * plugin's table does.
  */
 #include "sections.h"
@@ -56,6 +56,21 @@ const js_param_decl js_jet_decl[] = {
 	 NULL, "distance h of the collector plane from the nozzle along x"},
 };
 const size_t js_jet_ndecl = sizeof js_jet_decl / sizeof js_jet_decl[0];
+
+/* The air around the jet, shared by airdrag, lift and noise (host->air).
+ * density and viscosity have no default: the forces that need them say so
+ * when [air] lacks them. */
+const js_param_decl js_air_decl[] = {
+	{"density", JS_PT_DOUBLE, "", JS_DIM_MASS_DENSITY, POS, 0, 0, NULL,
+	 "mass density rho_a of the surrounding air (airdrag, lift, noise)"},
+	{"viscosity", JS_PT_DOUBLE, "", JS_DIM_KINEMATIC_VISCOSITY, POS, 0, 0,
+	 NULL, "kinematic viscosity nu_a of the air (airdrag, noise)"},
+	{"velocity", JS_PT_DOUBLE, "0", JS_DIM_VELOCITY, 0, 0, 0, NULL,
+	 "air velocity U along the x axis (nozzle to collector), subtracted "
+	 "from vx before projecting on the tangent, as the original does; the "
+	 "manual says \"with respect to the z axis\" (airdrag, lift)"},
+};
+const size_t js_air_ndecl = sizeof js_air_decl / sizeof js_air_decl[0];
 
 static const js_section_kind_t kinds[] = {
 	{"field", JS_PLUGIN_FORCE, "static_field", 0},

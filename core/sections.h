@@ -1,4 +1,4 @@
-/* core/sections.h - declared tables of the core sections [run] and [jet]. */
+/* core/sections.h - declared tables of the core sections [run], [jet], [air]. */
 #ifndef JS_CORE_SECTIONS_H
 #define JS_CORE_SECTIONS_H
 
@@ -8,6 +8,8 @@ extern const js_param_decl js_run_decl[];
 extern const size_t js_run_ndecl;
 extern const js_param_decl js_jet_decl[];
 extern const size_t js_jet_ndecl;
+extern const js_param_decl js_air_decl[];
+extern const size_t js_air_ndecl;
 
 /* The sections that bind a plugin: an exact name, or a prefix ending in
  * '.' (force.NAME, output.NAME); def is the default plugin (NULL: the part

@@ -21,6 +21,7 @@ int js_units_from_jet(js_run *r, js_diag *d)
 	const js_params *p = r->jet_p;
 	js_units *u = &r->units;
 	memset(u, 0, sizeof *u);
+	u->size = sizeof *u;
 	const js_value *res = js_params_get(p, "resolution");
 	const js_value *pts = js_params_get(p, "points");
 	const js_value *len = js_params_get(p, "initial_length");
@@ -97,11 +98,14 @@ int js_units_from_jet(js_run *r, js_diag *d)
 	u->Lstep = u->lstep / u->L0;
 	u->a0s = a0 / u->L0;
 	u->V0s = u->V0 / pow(u->L0, 3.0);
+	js_groups *gr = &r->grp;
+	memset(gr, 0, sizeof *gr);
+	gr->size = sizeof *gr;
 	const double s = u->q0 * mu;
-	u->Q = (s * s) / ((pow(u->L0, 3.0) * u->m0) * (G * G));
-	u->Fve = (u->L0 * (mu * mu)) / (u->m0 * G);
+	gr->Q = (s * s) / ((pow(u->L0, 3.0) * u->m0) * (G * G));
+	gr->Fve = (u->L0 * (mu * mu)) / (u->m0 * G);
 	const double scales[] = {u->V0, u->m0, u->q0, u->L0, u->t0, u->H,
-				 u->Lstep, u->a0s, u->V0s, u->Q, u->Fve};
+				 u->Lstep, u->a0s, u->V0s, gr->Q, gr->Fve};
 	for (size_t k = 0; k < sizeof scales / sizeof scales[0]; k++)
 		if (!isfinite(scales[k]) || !(scales[k] > 0.0))
 			return js_diag_set(
@@ -112,12 +116,12 @@ int js_units_from_jet(js_run *r, js_diag *d)
 				"%g); check the orders of magnitude of "
 				"nozzle_radius, densities, viscosity and modulus",
 				len->file, u->V0, u->m0, u->q0, u->L0, u->t0,
-				u->Q);
+				gr->Q);
 	r->n0 = (size_t)npoints + 1;
 	r->v_s = get(p, "nozzle_velocity") / js_units_scale(u, JS_DIM_VELOCITY);
 	r->sigma_s = get(p, "nozzle_stress") / u->G;
-	u->vs = r->v_s;
-	u->sts = r->sigma_s;
+	gr->vs = r->v_s;
+	gr->sts = r->sigma_s;
 	return JS_OK;
 }
 

@@ -153,6 +153,7 @@ struct js_registry {
 
 struct js_ctx {
 	js_units u;
+	js_groups gr;
 	int dim;
 	int nerrors;
 	int quiet;	/* do not print plugin errors (expected ones) */
@@ -226,6 +227,24 @@ static const js_units *ch_units(js_ctx *ctx)
 	return &ctx->u;
 }
 
+/* The groups of the units, as the core's units.c. */
+static inline js_groups ch_groups_of(const js_units *u)
+{
+	js_groups g;
+	memset(&g, 0, sizeof g);
+	g.size = sizeof g;
+	double s = u->q0 * u->mu;
+	g.Q = (s * s) / ((pow(u->L0, 3.0) * u->m0) * (u->G * u->G));
+	g.Fve = (u->L0 * (u->mu * u->mu)) / (u->m0 * u->G);
+	return g;
+}
+
+static const js_groups *ch_groups(js_ctx *ctx)
+{
+	ctx->gr = ch_groups_of(&ctx->u);
+	return &ctx->gr;
+}
+
 static int ch_dim(js_ctx *ctx)
 {
 	return ctx->dim;
@@ -251,6 +270,7 @@ static const js_host ch_host = {
     .units = ch_units,
     .dim = ch_dim,
     .report_group = ch_group,
+    .groups = ch_groups,
 };
 
 /* The groups of a run from its [jet] values (CGS), as the core's units.c. */
@@ -275,9 +295,6 @@ static inline js_units ch_units_of(double lstep, double a0, double rho,
 	u.Lstep = lstep / u.L0;
 	u.a0s = a0 / u.L0;
 	u.V0s = u.V0 / pow(u.L0, 3.0);
-	double s = u.q0 * mu;
-	u.Q = (s * s) / ((pow(u.L0, 3.0) * u.m0) * (G * G));
-	u.Fve = (u.L0 * (mu * mu)) / (u.m0 * G);
 	return u;
 }
 
@@ -450,7 +467,7 @@ static inline void ch_jet_eval(ch_jet *j, const js_units *u, long window,
 	j->ev.u = u;
 	j->ev.blocked = JS_NONE;
 	coulomb_input in = {j->dim, j->n, j->s.x, j->s.y, j->s.z, j->qc,
-			    j->q,   j->m, j->rad, u->Q,	  window, soften, 0};
+			    j->q,   j->m, j->rad, ch_groups_of(u).Q, window, soften, 0};
 	j->in = in;
 }
 

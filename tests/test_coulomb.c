@@ -337,7 +337,7 @@ static void test_two_beads(void)
 		double dx = 0.4, dy = dim == 3 ? 0.3 : 0.0,
 		       dz = dim == 3 ? -0.2 : 0.0;
 		double r = sqrt(dx * dx + dy * dy + dz * dz);
-		double a = units.Q * 1.5 * 0.5 / (2.0 * r * r);
+		double a = ch_groups_of(&units).Q * 1.5 * 0.5 / (2.0 * r * r);
 		CHECK(fabs(j.d.vx[0] - a * dx / r) <= 1e-14 * a,
 		      "two beads %dD: ax %.17g vs %.17g", dim, j.d.vx[0],
 		      a * dx / r);

@@ -255,7 +255,7 @@ static void test_rigid_bound(void)
 				for (int c = 0; c < 3; c++)
 					s[c] += j.qc[q] * d[c] / (r * r * r);
 			}
-			eo[i] = fabs(units.Q * j.q[i] / j.m[i]) *
+			eo[i] = fabs(ch_groups_of(&units).Q * j.q[i] / j.m[i]) *
 				sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);
 		}
 		int ok = 1;

@@ -45,6 +45,8 @@ struct js_registry {
 #define MAX_GROUPS 8
 struct js_ctx {
 	js_units u;
+	js_groups gr;
+	js_air air;
 	int dim;
 	int ngroups;
 	char gname[MAX_GROUPS][16];
@@ -102,6 +104,43 @@ static const js_units *mock_units(js_ctx *ctx)
 	return &ctx->u;
 }
 
+static js_groups groups_of(const js_units *u)
+{
+	js_groups g;
+	memset(&g, 0, sizeof g);
+	g.size = sizeof g;
+	double s = u->q0 * u->mu;
+	g.Q = (s * s) / ((pow(u->L0, 3.0) * u->m0) * (u->G * u->G));
+	g.Fve = (u->L0 * (u->mu * u->mu)) / (u->m0 * u->G);
+	return g;
+}
+
+static const js_groups *mock_groups(js_ctx *ctx)
+{
+	ctx->gr = groups_of(&ctx->u);
+	return &ctx->gr;
+}
+
+static const js_air *mock_air(js_ctx *ctx)
+{
+	return &ctx->air;
+}
+
+/* the air of cases 3/4 */
+static js_air case4_air(const js_units *u)
+{
+	js_air a;
+	memset(&a, 0, sizeof a);
+	a.size = sizeof a;
+	a.has_density = a.has_viscosity = 1;
+	a.density_cgs = 0.00121;
+	a.viscosity_cgs = 0.1511;
+	a.density = a.density_cgs / js_units_scale(u, JS_DIM_MASS_DENSITY);
+	a.viscosity =
+		a.viscosity_cgs / js_units_scale(u, JS_DIM_KINEMATIC_VISCOSITY);
+	return a;
+}
+
 static int mock_dim(js_ctx *ctx)
 {
 	return ctx->dim;
@@ -129,6 +168,8 @@ static const js_host mock_host = {
 	.units = mock_units,
 	.dim = mock_dim,
 	.report_group = mock_group,
+	.groups = mock_groups,
+	.air = mock_air,
 };
 
 /* Defaults from the declaration table, as the core's validation would. */
@@ -203,9 +244,6 @@ static js_units make_units(double lstep, double a0, double rho, double rho_q,
 	u.Lstep = lstep / u.L0;
 	u.a0s = a0 / u.L0;
 	u.V0s = u.V0 / pow(u.L0, 3.0);
-	double s = u.q0 * mu;
-	u.Q = (s * s) / ((pow(u.L0, 3.0) * u.m0) * (G * G));
-	u.Fve = (u.L0 * (mu * mu)) / (u.m0 * G);
 	return u;
 }
 
@@ -261,6 +299,7 @@ static int force_load(force *f, const char *name, js_units u)
 		return -1;
 	f->ops = f->pl->ops;
 	f->ctx.u = u;
+	f->ctx.air = case4_air(&u);
 	f->ctx.dim = 3;
 	params_init(&f->par, f->pl, &f->ctx.u);
 	return 0;
@@ -857,8 +896,8 @@ static void test_groups(void)
 	CHECK_REL(u.L0, 0.03487728022, 1e-9, "L0 of case 3");
 	CHECK_REL(u.t0, 4e-4, 1e-15, "t0 of case 3");
 	CHECK_REL(u.Lstep, 0.5734392096, 1e-9, "Lstep of case 3");
-	CHECK_REL(u.Q, 13.66545847, 1e-9, "Q of case 3");
-	CHECK_REL(u.Fve, 211.6506208, 1e-9, "Fve of case 3");
+	CHECK_REL(groups_of(&u).Q, 13.66545847, 1e-9, "Q of case 3");
+	CHECK_REL(groups_of(&u).Fve, 211.6506208, 1e-9, "Fve of case 3");
 
 	force f;
 	double ren;
@@ -879,15 +918,12 @@ static void test_groups(void)
 		force_free(&f);
 	}
 	if (force_load(&f, "airdrag", u) == 0) {
-		param_set(&f.par, "air_density", 0.00121);
-		param_set(&f.par, "air_viscosity", 0.1511);
 		if (force_create(&f) == 0)
 			CHECK_REL(group(&f, "Gamma", NULL), 0.002614329782,
 				  1e-9, "Gamma");
 		force_free(&f);
 	}
 	if (force_load(&f, "lift", u) == 0) {
-		param_set(&f.par, "air_density", 0.00121);
 		if (force_create(&f) == 0) {
 			CHECK_REL(group(&f, "Lambda", &ren), 1.116496949, 1e-9,
 				  "Lambda v120");
@@ -896,7 +932,6 @@ static void test_groups(void)
 		force_free(&f);
 	}
 	if (force_load(&f, "lift", u) == 0) {
-		param_set(&f.par, "air_density", 0.00121);
 		param_set_str(&f.par, "form", "v121");
 		if (force_create(&f) == 0) {
 			/* delta §13: HEAD prints 0.03894037695 */
@@ -908,8 +943,6 @@ static void test_groups(void)
 	}
 	if (force_load(&f, "noise", u) == 0) {
 		param_set(&f.par, "amplitude", 1.0);
-		param_set(&f.par, "air_density", 0.00121);
-		param_set(&f.par, "air_viscosity", 0.1511);
 		if (force_create(&f) == 0)
 			CHECK_REL(group(&f, "Theta", NULL), 3.066919461e-06,
 				  1e-9, "Theta");
@@ -1104,8 +1137,6 @@ static void test_airdrag(void)
 	force f;
 	if (force_load(&f, "airdrag", case3_units()) != 0)
 		return;
-	param_set(&f.par, "air_density", 0.00121);
-	param_set(&f.par, "air_viscosity", 0.1511);
 	if (force_create(&f) != 0) {
 		force_free(&f);
 		return;
@@ -1184,7 +1215,6 @@ static void test_lift(void)
 		force f;
 		if (force_load(&f, "lift", case3_units()) != 0)
 			return;
-		param_set(&f.par, "air_density", 0.00121);
 		if (form)
 			param_set_str(&f.par, "form", "v121");
 		if (force_create(&f) != 0) {
@@ -1244,8 +1274,6 @@ static void test_noise(void)
 	if (force_load(&f, "noise", case3_units()) != 0)
 		return;
 	param_set(&f.par, "amplitude", 2.5);
-	param_set(&f.par, "air_density", 0.00121);
-	param_set(&f.par, "air_viscosity", 0.1511);
 	if (force_create(&f) != 0) {
 		force_free(&f);
 		return;
@@ -1282,11 +1310,10 @@ static double case4_value(const char *key)
 {
 	if (strcmp(key, "tension") == 0)
 		return 21.133;
-	if (strcmp(key, "air_viscosity") == 0)
-		return 0.1511;
 	if (strcmp(key, "amplitude") == 0)
 		return 1.0;
-	return 0.00121; /* air_density */
+	CHECK(0, "case4_value: no value for %s", key);
+	return 0.0;
 }
 
 /* Rows: the sum of [0,h) and [h,n) equals [0,n) bit for bit, and [lo,hi)
@@ -1455,8 +1482,8 @@ static void test_viscoelastic(void)
 	int ok = 1;
 	for (size_t i = 0; i + 1 < n; i++) {
 		double l_up = x[i] - x[i + 1];
-		double t_up = u.Fve * c.vol[i] * c.s.st[i] / l_up;
-		double t_dn = i ? u.Fve * c.vol[i - 1] * c.s.st[i - 1] /
+		double t_up = groups_of(&u).Fve * c.vol[i] * c.s.st[i] / l_up;
+		double t_dn = i ? groups_of(&u).Fve * c.vol[i - 1] * c.s.st[i - 1] /
 					  (x[i - 1] - x[i])
 				: 0.0;
 		double want = (-t_up + t_dn) / c.m[i];
@@ -1470,7 +1497,7 @@ static void test_viscoelastic(void)
 	double sum = 0.0;
 	for (size_t i = 0; i + 1 < n; i++)
 		sum += d.v.vx[i] * c.m[i];
-	double t_last = u.Fve * c.vol[n - 2] * c.s.st[n - 2] / (x[n - 2] - x[n - 1]);
+	double t_last = groups_of(&u).Fve * c.vol[n - 2] * c.s.st[n - 2] / (x[n - 2] - x[n - 1]);
 	CHECK(near(sum, -t_last, 1e-12, 1e-12),
 	      "viscoelastic: the forces telescope to the pull of the nozzle");
 	free(d.y);

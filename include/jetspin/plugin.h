@@ -71,7 +71,9 @@ enum {
 /* One configurable key of a plugin (or of a core section). `def` is the
  * default written as in a config file; NULL makes the key mandatory and ""
  * makes it optional without a default (js_value.set is 0 when absent). The
- * value in a config file is CGS in the unit of `dim`. */
+ * value in a config file is CGS in the unit of `dim`: one of the js_dim
+ * names, or any unit by its CGS dimensions, JS_DIM_CGS(g, cm, s, statC)
+ * (units.h; a magnetic field in gauss is JS_DIM_CGS(0, -2, 0, 1)). */
 typedef struct js_param_decl {
 	const char *key;
 	js_param_type type;
@@ -84,7 +86,9 @@ typedef struct js_param_decl {
 } js_param_decl;
 
 /* A validated value. d is the number as written (CGS), s the same value in
- * internal units (d / js_units_scale(dim)); i and b for ints and bools;
+ * internal units, always: s = d / js_units_scale(u, dim), for every
+ * dimension (the potential and the surface tension included, and a
+ * JS_DIM_CGS unit; a pure number has s = d); i and b for ints and bools;
  * str for strings, choices and lists; items/nitems split a list. */
 typedef struct js_value {
 	int set;
@@ -291,8 +295,35 @@ typedef struct js_obs_key {
 	int id;
 } js_obs_key;
 
+/* The dimensionless groups of the manual and the inflow state, derived from
+ * [jet] with the units (host->groups). `size` as in js_units. */
+typedef struct js_groups {
+	size_t size;
+	double Q;   /* Coulomb group q0^2 mu^2 / (L0^3 m0 G^2) */
+	double Fve; /* viscoelastic group L0 mu^2 / (m0 G) */
+	double vs;  /* nozzle (syringe) velocity v_s, internal */
+	double sts; /* stress of initial and inserted elements, internal */
+} js_groups;
+
+/* The surrounding air, declared once in the core section [air] and read by
+ * every force that needs it (host->air). The *_cgs fields are the values as
+ * written; the others the same in internal units. density and viscosity
+ * have no default: has_density / has_viscosity say whether [air] gives
+ * them (a force that needs one refuses to run without it). The velocity,
+ * along x (nozzle to collector), enters the shared geometry
+ * (js_geometry.ut, JS_NEED_AIR_VELOCITY). */
+typedef struct js_air {
+	size_t size;
+	int has_density, has_viscosity;
+	double density_cgs;   /* g cm^-3 */
+	double viscosity_cgs; /* kinematic, cm^2 s^-1 */
+	double velocity_cgs;  /* cm s^-1 */
+	double density, viscosity, velocity; /* internal */
+} js_air;
+
 struct js_host {
 	unsigned abi_major, abi_minor;
+	size_t size; /* sizeof(js_host) of the core: entries only grow at the end */
 	int (*register_plugin)(js_registry *reg, const js_plugin *plugin);
 
 	/* messages, prefixed with the instance's section */
@@ -380,6 +411,11 @@ struct js_host {
 	const js_tiles *(*tiles)(js_ctx *ctx, size_t n, size_t window);
 	int (*tiles_reduce)(js_ctx *ctx, const js_tiles *t, const double *part,
 			    size_t ncomp, double *sum);
+
+	/* ABI 2: the run's dimensionless groups and inflow state, and the
+	 * air of the [air] section */
+	const js_groups *(*groups)(js_ctx *ctx);
+	const js_air *(*air)(js_ctx *ctx);
 };
 
 /* Every module exports this. */

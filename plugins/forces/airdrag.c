@@ -12,8 +12,8 @@
  * case). The manual's t_{i-1} is the same vector as our t_i (element i joins
  * bead i to its upstream neighbour).
  *
- * The air velocity enters through the shared geometry (js_geometry.ut): the
- * core computes ut with the air_velocity of this section.
+ * The air (density, viscosity, velocity) is the [air] section's (host->air);
+ * its velocity enters through the shared geometry (js_geometry.ut).
  */
 #include <math.h>
 #include <stdlib.h>
@@ -35,18 +35,6 @@ typedef struct drag_self {
 } drag_self;
 
 static const js_param_decl drag_params[] = {
-	{"air_density", JS_PT_DOUBLE, NULL, JS_DIM_MASS_DENSITY,
-	 JS_PF_MIN | JS_PF_MIN_OPEN, 0.0, 0.0, NULL,
-	 "mass density rho_a of the surrounding air"},
-	{"air_viscosity", JS_PT_DOUBLE, NULL, JS_DIM_KINEMATIC_VISCOSITY,
-	 JS_PF_MIN | JS_PF_MIN_OPEN, 0.0, 0.0, NULL,
-	 "kinematic viscosity nu_a of the air"},
-	{"air_velocity", JS_PT_DOUBLE, "0", JS_DIM_VELOCITY, 0, 0.0, 0.0, NULL,
-	 "air velocity U along the x axis (nozzle to collector), subtracted "
-	 "from vx before projecting on the tangent, as the original does; the "
-	 "manual says \"with respect to the z axis\". The drag opposes the "
-	 "relative tangential speed u (the original pushed towards the nozzle "
-	 "whatever the sign of u)"},
 	{"direction", JS_PT_CHOICE, "opposed", JS_DIM_NONE, 0, 0.0, 0.0,
 	 "opposed|original",
 	 "opposed: the drag opposes the relative tangential speed u; original: "
@@ -58,14 +46,15 @@ static int drag_create(const js_host *host, js_ctx *ctx, const js_params *p,
 		       void **out)
 {
 	const js_units *u = host->units(ctx);
-	const js_value *rho = host->param(p, "air_density");
-	const js_value *nu = host->param(p, "air_viscosity");
+	const js_air *air = host->air(ctx);
 	const js_value *dir = host->param(p, "direction");
-	if (!rho || !nu || !dir)
+	if (!dir)
 		return JS_ERR_PLUGIN;
-	if (!(rho->d > 0.0) || !(nu->d > 0.0))
+	if (!air->has_density || !air->has_viscosity)
 		return host->error(ctx, JS_ERR_CONFIG,
-				   "air_density and air_viscosity must be > 0");
+				   "the air drag needs the air's density and "
+				   "kinematic viscosity: give [air] density "
+				   "(g cm^-3) and viscosity (cm^2 s^-1)");
 	drag_self *self = calloc(1, sizeof *self);
 	if (!self)
 		return host->error(ctx, JS_ERR_NOMEM, "out of memory");
@@ -73,7 +62,7 @@ static int drag_create(const js_host *host, js_ctx *ctx, const js_params *p,
 	self->ctx = ctx;
 	self->opposed = strcmp(dir->str, "opposed") == 0;
 	/* Gamma in the original's evaluation order (spec Appendix A) */
-	const double tf = js_ziabicki_tf(u, rho->d, nu->d);
+	const double tf = js_ziabicki_tf(u, air->density_cgs, air->viscosity_cgs);
 	self->gamma = (((tf * u->t0) * pow(u->L0, 0.905)) *
 		       pow(u->L0 / u->t0, 0.19)) /
 		      u->m0;

@@ -181,7 +181,7 @@ static int create(const js_host *host, js_ctx *ctx, const js_params *p,
 	if (!c)
 		return host->error(ctx, JS_ERR_NOMEM, "out of memory");
 	const js_units *u = host->units(ctx);
-	c->Q = u->Q;
+	c->Q = host->groups(ctx)->Q;
 	c->host = host;
 	c->ctx = ctx;
 	const js_value *cut = host->param(p, "cutoff");

@@ -149,7 +149,7 @@ static int create(const js_host *host, js_ctx *ctx, const js_params *p,
 	c->host = host;
 	c->ctx = ctx;
 	const js_units *u = host->units(ctx);
-	c->Q = u->Q;
+	c->Q = host->groups(ctx)->Q;
 	c->q0 = u->q0;
 	c->L0 = u->L0;
 	const js_value *cut = host->param(p, "cutoff");

@@ -171,7 +171,7 @@ static int create(const js_host *host, js_ctx *ctx, const js_params *p,
 	tree *t = calloc(1, sizeof *t);
 	if (!t)
 		return host->error(ctx, JS_ERR_NOMEM, "out of memory");
-	t->Q = host->units(ctx)->Q;
+	t->Q = host->groups(ctx)->Q;
 	t->order = (int)host->param(p, "order")->i;
 	const js_value *th = host->param(p, "theta");
 	t->theta = th->set ? th->d : 0.0;

@@ -11,7 +11,8 @@
  * element length l_i, which makes it dimensionally right; v121 = v120 x l_i
  * in centimetres. The Reneker value rho_a pi a0^2/m0 is the same for both.
  *
- * The air velocity enters through the shared geometry (js_geometry.ut).
+ * The air is the [air] section's (host->air); its velocity enters through
+ * the shared geometry (js_geometry.ut).
  */
 #include <math.h>
 #include <stdlib.h>
@@ -31,14 +32,6 @@ typedef struct lift_self {
 } lift_self;
 
 static const js_param_decl lift_params[] = {
-	{"air_density", JS_PT_DOUBLE, NULL, JS_DIM_MASS_DENSITY,
-	 JS_PF_MIN | JS_PF_MIN_OPEN, 0.0, 0.0, NULL,
-	 "mass density rho_a of the surrounding air"},
-	{"air_velocity", JS_PT_DOUBLE, "0", JS_DIM_VELOCITY, 0, 0.0, 0.0, NULL,
-	 "air velocity U along the x axis (nozzle to collector), subtracted "
-	 "from vx before projecting on the tangent, as the original does; the "
-	 "manual says \"with respect to the z axis\". Must equal the airdrag "
-	 "section's value when both are used"},
 	{"form", JS_PT_CHOICE, "v120", JS_DIM_NONE, 0, 0.0, 0.0, "v120|v121",
 	 "v120: the manual's -Lambda k S u^2 c with Lambda = rho_a L0^2/m0 "
 	 "(JETSPIN 1.20); v121: Lambda = rho_a L0^3/m0 times the element "
@@ -49,13 +42,15 @@ static int lift_create(const js_host *host, js_ctx *ctx, const js_params *p,
 		       void **out)
 {
 	const js_units *u = host->units(ctx);
-	const js_value *rho = host->param(p, "air_density");
+	const js_air *air = host->air(ctx);
 	const js_value *form = host->param(p, "form");
-	if (!rho || !form)
+	if (!form)
 		return JS_ERR_PLUGIN;
-	if (!(rho->d > 0.0))
+	if (!air->has_density)
 		return host->error(ctx, JS_ERR_CONFIG,
-				   "air_density must be > 0");
+				   "the lift needs the air's density: give "
+				   "[air] density (g cm^-3)");
+	const double rho_a = air->density_cgs;
 	int with_len;
 	if (form->str && strcmp(form->str, "v121") == 0)
 		with_len = 1;
@@ -72,9 +67,9 @@ static int lift_create(const js_host *host, js_ctx *ctx, const js_params *p,
 	self->ctx = ctx;
 	self->with_len = with_len;
 	/* evaluation order of spec Appendix A; L0^2 as L0*L0 (Fortran **2) */
-	self->lambda = with_len ? (rho->d * pow(u->L0, 3.0)) / u->m0
-				: (rho->d * (u->L0 * u->L0)) / u->m0;
-	const double ren = ((rho->d * M_PI) * (u->a0 * u->a0)) / u->m0;
+	self->lambda = with_len ? (rho_a * pow(u->L0, 3.0)) / u->m0
+				: (rho_a * (u->L0 * u->L0)) / u->m0;
+	const double ren = ((rho_a * M_PI) * (u->a0 * u->a0)) / u->m0;
 	host->report_group(ctx, "Lambda", self->lambda, ren);
 	*out = self;
 	return JS_OK;

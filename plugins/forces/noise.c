@@ -6,6 +6,7 @@
  * (spec §2.2-2.4; the manual's D_v = amplitude T_f/m0). The amplitude is 0 for
  * frozen, blocked and nozzle beads, as in the original. Only integrators
  * with JS_INT_STOCHASTIC use it; there is no deterministic acceleration.
+ * The air (density, viscosity) is the [air] section's (host->air).
  */
 #include <math.h>
 #include <stdlib.h>
@@ -29,34 +30,31 @@ static const js_param_decl noise_params[] = {
 	 NULL,
 	 "factor on the velocity diffusion coefficient D_v = amplitude T_f/m0 "
 	 "(0 switches the noise off)"},
-	{"air_density", JS_PT_DOUBLE, NULL, JS_DIM_MASS_DENSITY,
-	 JS_PF_MIN | JS_PF_MIN_OPEN, 0.0, 0.0, NULL,
-	 "mass density rho_a of the surrounding air"},
-	{"air_viscosity", JS_PT_DOUBLE, NULL, JS_DIM_KINEMATIC_VISCOSITY,
-	 JS_PF_MIN | JS_PF_MIN_OPEN, 0.0, 0.0, NULL,
-	 "kinematic viscosity nu_a of the air"},
 };
 
 static int noise_create(const js_host *host, js_ctx *ctx, const js_params *p,
 			void **out)
 {
 	const js_units *u = host->units(ctx);
+	const js_air *air = host->air(ctx);
 	const js_value *amp = host->param(p, "amplitude");
-	const js_value *rho = host->param(p, "air_density");
-	const js_value *nu = host->param(p, "air_viscosity");
-	if (!amp || !rho || !nu)
+	if (!amp)
 		return JS_ERR_PLUGIN;
-	if (!(rho->d > 0.0) || !(nu->d > 0.0) || !(amp->d >= 0.0))
+	if (!air->has_density || !air->has_viscosity)
 		return host->error(ctx, JS_ERR_CONFIG,
-				   "air_density and air_viscosity must be > 0 "
-				   "and amplitude >= 0");
+				   "the random air force needs the air's "
+				   "density and kinematic viscosity: give "
+				   "[air] density (g cm^-3) and viscosity "
+				   "(cm^2 s^-1)");
+	if (!(amp->d >= 0.0))
+		return host->error(ctx, JS_ERR_CONFIG, "amplitude must be >= 0");
 	noise_self *self = calloc(1, sizeof *self);
 	if (!self)
 		return host->error(ctx, JS_ERR_NOMEM, "out of memory");
 	self->host = host;
 	self->ctx = ctx;
 	/* Theta in the original's evaluation order (spec Appendix A) */
-	const double tf = js_ziabicki_tf(u, rho->d, nu->d);
+	const double tf = js_ziabicki_tf(u, air->density_cgs, air->viscosity_cgs);
 	const double theta_cgs = (amp->d * tf) / u->m0;
 	self->theta = (theta_cgs * pow(u->t0, 3.0)) / (u->L0 * u->L0);
 	host->report_group(ctx, "Theta", self->theta, NAN);

@@ -49,7 +49,7 @@ static int create(const js_host *host, js_ctx *ctx, const js_params *p,
 	if (!v)
 		return host->error(ctx, JS_ERR_NOMEM, "out of memory");
 	const js_units *u = host->units(ctx);
-	v->Fve = u->Fve;
+	v->Fve = host->groups(ctx)->Fve;
 	v->Y = host->param(p, "yield_stress")->d / u->G;
 	const char *rheo = host->param(p, "rheology")->str;
 	v->hb = strcmp(rheo, "herschel_bulkley") == 0;

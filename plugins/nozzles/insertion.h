@@ -40,8 +40,8 @@ static inline void js_insertion_init(js_insertion *in, const js_host *host,
 	in->manual = host->param(p, "insertion")->str[0] == 'm';
 	in->drag = host->param(p, "drag_velocity")->b;
 	in->lstep = u->Lstep;
-	in->vs = u->vs;
-	in->sts = u->sts;
+	in->vs = host->groups(ctx)->vs;
+	in->sts = host->groups(ctx)->sts;
 }
 
 /* Distance from bead i to the nozzle (last row) in state view v. */

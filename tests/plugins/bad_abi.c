@@ -24,7 +24,7 @@ static void destroy(void *self)
 static const js_force_ops ops = {0, create, accel, NULL, destroy};
 
 static const js_plugin plugin = {
-	JS_ABI_MAJOR + 98, 0, JS_ABI_FLAGS, JS_PLUGIN_FORCE, "future_force",
+	99, 0, JS_ABI_FLAGS, JS_PLUGIN_FORCE, "future_force",
 	"1.0", "built for ABI 99", NULL, 0, &ops,
 };
 
