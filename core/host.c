@@ -340,6 +340,8 @@ static int refuse(js_ctx *ctx, const char *fn)
 /* The sys_* functions have no instance: they are the integrator's. */
 static int refuse_sys(js_system *s, const char *fn)
 {
+	if (!s)
+		return JS_ERR_PLUGIN; /* no run to tell: the status must do */
 	s->run->host_misuse = 1;
 	return js_diag_set(s->run->d, JS_ERR_PLUGIN,
 			   "%s is only available to integrator plugins "

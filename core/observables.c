@@ -126,9 +126,9 @@ void js_obs_start(js_run *r)
 			     : 0.0;
 }
 
-/* A key some force computes (nms, erms of coulomb_mts): the first force
- * that provides it, 0 when none does (the key then means nothing in this
- * run, as in the original without multiple step). */
+/* A key some force computes (nms, erms of coulomb_mts, v of static_field):
+ * the first force that provides it, 0 when none does (the key then means
+ * nothing in this run, as in the original without multiple step). */
 static double force_value(js_run *r, const char *key)
 {
 	for (size_t k = 0; k < r->nforces; k++) {
@@ -227,15 +227,7 @@ double js_obs_value(js_run *r, int id)
 	case JS_OBS_MXSX: return o->mxsx * L0;
 	case JS_OBS_NMS: return force_value(r, "nms");
 	case JS_OBS_ERMS: return force_value(r, "erms");
-	case JS_OBS_V: {
-		for (size_t k = 0; k < r->nforces; k++) {
-			const js_value *p =
-				js_params_get(r->forces[k]->params, "potential");
-			if (p && p->set)
-				return p->d;
-		}
-		return 0.0;
-	}
+	case JS_OBS_V: return force_value(r, "v");
 	case JS_OBS_COUNT: break;
 	}
 	return NAN;

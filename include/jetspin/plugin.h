@@ -185,7 +185,8 @@ typedef struct js_force_ops {
 			   size_t lo, size_t hi);
 	/* ABI 1.1, optional (the core reads these two only from plugins
 	 * built for minor >= 1, whose ops table has them). observe: the value
-	 * of a print key this force computes (nms, erms), in the key's unit;
+	 * of a print key this force computes (nms, erms of coulomb_mts, v of
+	 * static_field), in the key's unit;
 	 * returns 1 and sets *value if it provides `key`, 0 otherwise. It must
 	 * give the same value on every rank. interval_end: a print interval
 	 * ended (every output has written), interval sums restart. */
@@ -289,7 +290,28 @@ typedef struct js_plugin {
 
 #define JS_NPARAMS(a) (sizeof(a) / sizeof((a)[0]))
 
-/* ---- the host: every core service a plugin may use ------------------------ */
+/* ---- the host: every core service a plugin may use ------------------------ *
+ *
+ * Each kind gets its own table (the same struct) in which the functions it
+ * may not call are replaced by refusals: they report "[section] name: F is
+ * not available to KIND plugins", return JS_ERR_PLUGIN (or 0, NULL, NaN, "?"
+ * where there is no status) and mark the run, which stops with that message
+ * (exit 2) at the core's next check. What each kind may call:
+ *
+ *   every kind      register_plugin, error, warn, info, param, units,
+ *                   groups, air, dim, output_dir, is_root, log_stream,
+ *                   seed, report_group (and what later minors add)
+ *   force           + obs_wanted, gather_rows, tiles, tiles_reduce
+ *   integrator      + sys_size, sys_state, sys_kinds, sys_rhs, sys_noise,
+ *                     sys_constrain, sys_normals, note_rejected
+ *   nozzle, collector, remesher
+ *                   + jet_insert, jet_remove_leading, jet_resize,
+ *                     note_release, note_refinement
+ *   output          + open_output, close_output, write_checkpoint,
+ *                     obs_find, obs_value, obs_label, obs_wanted
+ *
+ * So a force cannot change the chain or write a file in the middle of an
+ * evaluation, and only outputs write files. */
 
 typedef struct js_obs_key {
 	int id;

@@ -5,6 +5,7 @@
  * filtered by an RC circuit of time constant tau (type 2). */
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include <jetspin/jetspin.h>
 
@@ -13,6 +14,7 @@ typedef struct field {
 	int type;
 	double freq; /* internal */
 	double tau;  /* internal */
+	double V;    /* the potential as given, statV (print key v) */
 } field;
 
 static const js_param_decl params[] = {
@@ -35,6 +37,7 @@ static int create(const js_host *host, js_ctx *ctx, const js_params *p,
 		return host->error(ctx, JS_ERR_NOMEM, "out of memory");
 	const js_units *u = host->units(ctx);
 	double V = host->param(p, "potential")->d;
+	f->V = V;
 	/* evaluation order of the original, so the logs agree digit for digit */
 	f->phi = ((u->q0 * V) * (u->mu * u->mu)) /
 		 (((u->h * u->L0) * u->m0) * (u->G * u->G));
@@ -86,7 +89,24 @@ static void destroy(void *self)
 	free(self);
 }
 
-static const js_force_ops ops = {0, create, accel, NULL, destroy};
+/* print key v: the applied potential V0 (its amplitude for types 1, 2) */
+static int observe(void *self, const char *key, double *value)
+{
+	const field *f = self;
+	if (strcmp(key, "v") != 0)
+		return 0;
+	*value = f->V;
+	return 1;
+}
+
+static const js_force_ops ops = {
+	.needs = 0,
+	.create = create,
+	.accel = accel,
+	.noise = NULL,
+	.destroy = destroy,
+	.observe = observe,
+};
 
 static const js_plugin plugin = {
 	JS_PLUGIN_HEADER,

@@ -1,5 +1,6 @@
 """The loader's error classes: another ABI major, a module without the entry
-point, a missing symbol, two plugins with one name, an incomplete ops table.
+point, a missing symbol, two plugins with one name, an incomplete ops table;
+and a plugin calling a host function its kind may not call.
 Each is a clear message and exit status 2 when the config loads it; a broken
 module found on JETSPIN_PLUGIN_PATH does not stop a run that does not need
 it, and is listed with its reason."""
@@ -34,4 +35,19 @@ t.check(code == 0 and "not loaded:" in so and "tp_bad_abi.so" in so, "--list-plu
 code, so, err = run(["--config", CASE, "--set", "force.x.plugin=future_force"] + SHORT, env=env)
 t.check(code == 2 and "no force plugin named 'future_force'" in err and "not loaded:" in err
         and "ABI 99.0" in err, "asking for a plugin whose module failed says why: %r" % err)
+
+# The host table of a kind refuses what that kind may not call: a force
+# inserting a bead, opening a file, or noting a release (a function without
+# a status: the run stops at the core's next check), from create or accel.
+MIS = os.path.join(BAD, "tp_forbidden.so")
+for call in ("jet_insert", "open_output", "note_release"):
+    for when in ("create", "accel"):
+        code, so, err = run(["--config", CASE, "--set", "run.load=" + MIS,
+                             "--set", "force.x.plugin=misbehave",
+                             "--set", "force.x.call=" + call,
+                             "--set", "force.x.when=" + when] + SHORT)
+        want = "[force.x] misbehave: %s is not available to force plugins" % call
+        t.check(code == 2 and want in err,
+                "forbidden %s from %s: exit %d, %r" % (call, when, code, err.strip()))
+        t.check("Traceback" not in err and "Segmentation" not in err, "no crash")
 t.finish()
