@@ -123,6 +123,14 @@ int main(int argc, char **argv)
 	if (list || describe || reference) {
 		js_registry_init(&run.reg, &js_host_table);
 		rc = js_registry_discover(&run.reg, argv[0], &d);
+		/* --config case.ini --describe NAME: the modules its run.load
+		 * (and --set run.load) names are loaded first */
+		if (rc == JS_OK && config)
+			rc = js_config_read_ini(&run.cfg, config, &d);
+		for (size_t k = 0; rc == JS_OK && config && k < nsets; k++)
+			rc = apply_set(&run.cfg, sets[k], &d);
+		if (rc == JS_OK && config)
+			rc = js_run_load_modules(&run.reg, &run.cfg, &d);
 		if (rc == JS_OK && run.comm.rank == 0)
 			rc = list	? js_print_plugin_list(&run.reg, stdout)
 			     : describe ? js_print_describe(&run.reg, describe,
