@@ -95,8 +95,8 @@ def pkg(*args):
     return out.strip()
 
 
-t.check(pkg("--cflags") == "-I" + os.path.join(prefix, "include"),
-        "pkg-config --cflags gives the installed include dir")
+t.check(pkg("--cflags") == "-std=gnu11 -I" + os.path.join(prefix, "include"),
+        "pkg-config --cflags gives the dialect (gnu11) and the installed include dir")
 t.check(pkg("--libs") == "", "pkg-config --libs is empty (plugins link nothing)")
 t.check(pkg("--variable=plugindir") == plugindir,
         "pkg-config plugindir = %s" % plugindir)
@@ -166,12 +166,58 @@ t.check(code == 0 and "100% tests passed" in out,
 pcbuild = os.path.join(work, "pc")
 os.makedirs(pcbuild)
 so_pc = os.path.join(pcbuild, "cross_wind.so")
-line = ('%s $(pkg-config --cflags jetspin) -std=c11 -O2 -Wall -Wextra -Werror '
+line = ('%s $(pkg-config --cflags jetspin) -O2 -Wall -Wextra -Werror '
         '-fPIC -shared -fvisibility=hidden %s -o %s -lm'
         % (cc, os.path.join(example, "cross_wind.c"), so_pc))
 code, out, err = sh(line, cwd=pcbuild, extra_env=pkenv, shell=True)
 t.check(code == 0 and os.path.isfile(so_pc),
         "pkg-config build: %s\n%s%s" % (line, out, err))
+
+# one C dialect: a plugin using M_PI builds with the CMake package and with
+# the pkg-config flags alike
+pi = os.path.join(work, "pi")
+os.makedirs(pi)
+with open(os.path.join(pi, "pi_force.c"), "w") as f:
+    f.write('''#include <math.h>
+#include <jetspin/jetspin.h>
+static int create(const js_host *h, js_ctx *c, const js_params *p, void **s)
+{
+	static double two_pi;
+	two_pi = 2.0 * M_PI;
+	*s = &two_pi;
+	return JS_OK;
+}
+static int accel(void *s, const js_eval *ev, js_state_view *d, size_t lo,
+		 size_t hi)
+{
+	return JS_OK;
+}
+static void destroy(void *s)
+{
+}
+static const js_force_ops ops = {.create = create, .accel = accel,
+				 .destroy = destroy};
+static const js_plugin plugin = {JS_PLUGIN_HEADER, JS_PLUGIN_FORCE, "pi_force",
+				 "1.0", "uses M_PI", NULL, 0, &ops};
+JS_PLUGIN_MODULE(&plugin)
+''')
+with open(os.path.join(pi, "CMakeLists.txt"), "w") as f:
+    f.write('''cmake_minimum_required(VERSION 3.18)
+project(pi_force C)
+find_package(jetspin REQUIRED)
+jetspin_add_plugin(pi_force pi_force.c)
+''')
+code, out, err = sh([cmake, "-S", pi, "-B", os.path.join(pi, "b"), "-DCMAKE_PREFIX_PATH=" + prefix,
+                     "-DCMAKE_C_COMPILER=" + cc, "-DCMAKE_C_FLAGS=-Wall -Wextra -Werror "
+                     "-Wno-unused-parameter"])
+if code == 0:
+    code, out, err = sh([cmake, "--build", os.path.join(pi, "b")])
+t.check(code == 0, "a plugin using M_PI builds with the CMake package: %s%s" % (out[-2000:], err))
+line = ('%s $(pkg-config --cflags jetspin) -O2 -Wall -Wextra -Werror -Wno-unused-parameter '
+        '-fPIC -shared -fvisibility=hidden %s -o %s -lm'
+        % (cc, os.path.join(pi, "pi_force.c"), os.path.join(pi, "pi_pc.so")))
+code, out, err = sh(line, cwd=pi, extra_env=pkenv, shell=True)
+t.check(code == 0, "a plugin using M_PI builds with the pkg-config flags: %s%s" % (out, err))
 
 # ---- 4. the installed binary finds its built-in plugins -------------------------
 code, out, err = sh([jetspin, "--list-plugins"], cwd=work)
