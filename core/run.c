@@ -251,7 +251,7 @@ static int setup_output_dir(js_run *r)
 /* [air]: the surrounding air, once for every force (host->air). Its
  * velocity along x enters the shared geometry (tangential speed against
  * the air, JS_NEED_AIR_VELOCITY). */
-static int setup_air(js_run *r)
+int js_run_setup_air(js_run *r)
 {
 	if (js_params_build(&r->air_p, &r->cfg, "air", js_air_decl,
 			    js_air_ndecl, NULL, &r->units, r->d) != JS_OK)
@@ -307,7 +307,7 @@ static int setup_core_sections(js_run *r)
 		return d->status;
 	js_params_rescale(r->run_p, &r->units);
 	js_params_rescale(r->jet_p, &r->units);
-	if (setup_time(r) != JS_OK || setup_air(r) != JS_OK)
+	if (setup_time(r) != JS_OK || js_run_setup_air(r) != JS_OK)
 		return d->status;
 	return JS_OK;
 }

@@ -120,6 +120,9 @@ struct js_run {
  * before this succeeds. */
 int js_run_setup(js_run *r, const char *argv0, js_diag *d);
 
+/* [air] into r->air (host->air) and r->air_vx; needs the units. */
+int js_run_setup_air(js_run *r);
+
 /* Loads the modules of cfg's run.load (relative paths as for a run), for
  * --describe and --list-plugins with --config. */
 int js_run_load_modules(js_registry *reg, const js_config *cfg, js_diag *d);

@@ -159,7 +159,9 @@ static create_fn create_of(const js_plugin *p)
 static int create_ctx(js_run *r, js_ctx *c)
 {
 	create_fn fn = create_of(c->plugin);
-	int rc = fn ? fn(&js_host_table, c, c->params, &c->self) : JS_ERR;
+	int rc = fn ? fn(js_host_for_kind(c->plugin->kind), c, c->params,
+			 &c->self)
+		    : JS_ERR;
 	if (rc != JS_OK && r->d->status == JS_OK)
 		js_diag_set(r->d, rc, "[%s] %s: could not be created (status %d)",
 			    c->section, c->plugin->name, rc);
@@ -206,26 +208,6 @@ static int setup_time(js_run *r)
 	return JS_OK;
 }
 
-static int setup_air(js_run *r)
-{
-	int have = 0;
-	for (size_t k = 0; k < r->nforces; k++) {
-		const js_value *v =
-			js_params_get(r->forces[k]->params, "air_velocity");
-		if (!v || !v->set || v->line == 0)
-			continue;
-		double s = v->d / js_units_scale(&r->units, JS_DIM_VELOCITY);
-		if (have && s != r->air_vx)
-			return js_diag_set(r->d, JS_ERR_CONFIG,
-					   "%s:%d: %s.air_velocity differs",
-					   v->file, v->line,
-					   r->forces[k]->section);
-		r->air_vx = s;
-		have = 1;
-	}
-	return JS_OK;
-}
-
 static int push_ctx(js_ctx ***list, size_t *n, js_ctx *c)
 {
 	js_ctx **l = realloc(*list, (*n + 1) * sizeof *l);
@@ -254,7 +236,7 @@ static int setup(js_run *r)
 		return d->status;
 	js_params_rescale(r->run_p, &r->units);
 	js_params_rescale(r->jet_p, &r->units);
-	if (setup_time(r) != JS_OK)
+	if (setup_time(r) != JS_OK || js_run_setup_air(r) != JS_OK)
 		return d->status;
 	/* run.output_dir: a name only; nothing is created */
 	const char *dir = js_params_get(r->run_p, "output_dir")->str;
@@ -267,7 +249,8 @@ static int setup(js_run *r)
 	for (size_t s = 0; s < r->cfg.nsec; s++) {
 		const char *name = r->cfg.sec[s].name;
 		if (!strcmp(name, "run") || !strcmp(name, "jet") ||
-		    !strcmp(name, "sweep") || js_section_kind(name))
+		    !strcmp(name, "air") || !strcmp(name, "sweep") ||
+		    js_section_kind(name))
 			continue;
 		(void)js_edit_distance(name, "output.NAME");
 		return js_diag_set(d, JS_ERR_CONFIG,
@@ -327,8 +310,6 @@ static int setup(js_run *r)
 		return js_diag_set(d, JS_ERR_CONFIG,
 				   "missing mandatory section [integrator]");
 	if (!have_nozzle && bind_section(r, "nozzle", &r->nozzle) != JS_OK)
-		return d->status;
-	if (setup_air(r) != JS_OK)
 		return d->status;
 
 	for (size_t k = 0; k < r->nforces; k++) {
