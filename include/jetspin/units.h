@@ -1,4 +1,4 @@
-/* jetspin/units.h - characteristic scales and dimensionless groups.
+/* jetspin/units.h - characteristic scales and physical dimensions.
  *
  * Inside jetspin every quantity is dimensionless, scaled as in the JETSPIN
  * manual (Reneker scaling): length L0, time t0 = mu/G, stress G, mass m0 and
