@@ -33,7 +33,8 @@ endif()
 
 # Deliberately broken plugins for the loader's error paths. They are built
 # like any plugin but kept out of the plugin folder.
-foreach(bad bad_abi abi1 no_entry missing_symbol dup_name bad_ops forbidden)
+foreach(bad bad_abi abi1 no_entry missing_symbol dup_name bad_ops forbidden
+    units_probe)
   add_library(tp_${bad} MODULE ${CMAKE_CURRENT_SOURCE_DIR}/plugins/${bad}.c)
   set_target_properties(tp_${bad} PROPERTIES PREFIX "" C_VISIBILITY_PRESET hidden
     LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests/badplugins)
