@@ -14,7 +14,7 @@ t.check(code == 0 and "yield_stress" in so and "g cm^-1 s^-2" in so, "--describe
 # units by CGS dimensions (tests/plugins/units_probe.c): the unit text in
 # --describe and in messages, and the internal value s against the run's scales
 import re
-from jstest import BIN
+from jstest import BIN, tmpdir
 probe = os.path.join(BIN, "tests", "badplugins", "tp_units_probe.so")
 code, so, err = run(["--describe", "units_probe"], env={"JETSPIN_PLUGIN_PATH": probe})
 t.check(code == 0 and "statC cm^-2 (g^1/2 cm^-1/2 s^-1)" in so and re.search(r"rate .* s\^-1", so),
@@ -26,7 +26,7 @@ code, so, err = run(pcase + ["--set", "force.b.field=-1"])
 t.check(code == 2 and "force.b.field: -1 is out of range; expected > 0 statC cm^-2 "
         "(g^1/2 cm^-1/2 s^-1)" in err, "a message names a JS_DIM_CGS unit: %r" % err)
 code, so, err = run(pcase + ["--set", "force.b.field=2.5", "--set", "run.output_dir=" +
-                             os.path.join(BIN, "tests", "units_probe_out")])
+                             os.path.join(tmpdir("cli"), "probe")])
 m = re.search(r"field (\S+) internal, rate (\S+) internal", so)
 L0 = re.search(r"L0 = (\S+) cm", so)
 t0 = re.search(r"t0 = (\S+) s", so)
