@@ -495,6 +495,10 @@ int js_run_loop(js_run *r)
 	int rc = loop_start(r, &ls);
 	r->in_loop = 1;
 	while (rc == JS_OK) {
+		if (r->host_misuse) {
+			rc = r->d->status; /* a refused host call (host.c) */
+			break;
+		}
 		if (stop_requested(r)) {
 			if (!js_stop_signal)
 				js_stop_signal = SIGTERM;
@@ -513,5 +517,7 @@ int js_run_loop(js_run *r)
 	if (r->progress)
 		fputs("\r\033[K", stderr);
 	summary(r, js_wall_seconds() - ls.wall0);
+	if (rc == JS_OK && rc_close == JS_OK && r->host_misuse)
+		rc = r->d->status;
 	return rc != JS_OK ? rc : rc_close;
 }
