@@ -4,6 +4,7 @@
 
 #include <errno.h>
 #include <fcntl.h>
+#include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -15,12 +16,18 @@
 
 static const char magic[8] = {'J', 'S', 'C', 'K', 'P', 'T', '\r', '\n'};
 
-static uint64_t fnv1a(const unsigned char *p, size_t n)
+#define FNV_BASIS 1469598103934665603ull
+
+static uint64_t fnv1a_more(uint64_t h, const unsigned char *p, size_t n)
 {
-	uint64_t h = 1469598103934665603ull;
 	for (size_t i = 0; i < n; i++)
 		h = (h ^ p[i]) * 1099511628211ull;
 	return h;
+}
+
+static uint64_t fnv1a(const unsigned char *p, size_t n)
+{
+	return fnv1a_more(FNV_BASIS, p, n);
 }
 
 /* ---- a growing byte buffer ---------------------------------------------- */
@@ -134,10 +141,19 @@ static void obs_io(buf *b, js_obs *o, int write)
 	}
 }
 
+static int records_write(js_run *r, buf *b);
+static int stream_hash_to(js_run *r, js_stream *s, long size);
+
 int js_checkpoint_write(js_run *r, const char *name)
 {
-	if (r->comm.rank != 0)
-		return JS_OK;
+	/* every rank saves its plugins' state (a save may be collective);
+	 * only the root rank's records go into the file */
+	buf recs = {0};
+	int rc = records_write(r, &recs);
+	if (rc != JS_OK || r->comm.rank != 0) {
+		free(recs.p);
+		return rc;
+	}
 	js_jet *j = &r->jet;
 	buf b = {0};
 	put(&b, magic, sizeof magic);
@@ -186,9 +202,20 @@ int js_checkpoint_write(js_run *r, const char *name)
 		} else {
 			size = s->resume_size;
 		}
+		if (size < 0)
+			size = 0;
+		if ((rc = stream_hash_to(r, s, size)) != JS_OK) {
+			free(b.p);
+			free(recs.p);
+			return rc;
+		}
 		put_str(&b, s->name);
-		put_u64(&b, (uint64_t)(size < 0 ? 0 : size));
+		put_u64(&b, (uint64_t)size);
+		put_u64(&b, s->hash);
 	}
+	put_u64(&b, r->sys.chain);
+	put(&b, recs.p, recs.n);
+	free(recs.p);
 	uint64_t sum = fnv1a(b.p, b.n);
 	put_u64(&b, sum);
 	if (b.bad) {
@@ -200,7 +227,6 @@ int js_checkpoint_write(js_run *r, const char *name)
 	snprintf(path, sizeof path, "%s/%s", r->output_dir, name);
 	snprintf(tmp, sizeof tmp, "%s.tmp", path);
 	int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC, 0644);
-	int rc = JS_OK;
 	if (fd < 0) {
 		rc = js_diag_set(r->d, JS_ERR_IO, "checkpoint: cannot create %s: %s",
 				 tmp, strerror(errno));
@@ -268,6 +294,18 @@ int js_checkpoint_load(js_run *r, const char *path, js_diag *d)
 	}
 	b->n -= 8;
 	uint64_t version = get_u64(b), abi = get_u64(b);
+	if (version < JS_CKPT_VERSION) {
+		free(b->p);
+		free(b);
+		return js_diag_set(d, JS_ERR_CONFIG,
+				   "%s: checkpoint format %llu was written by an "
+				   "older jetspin; this one reads format %u only "
+				   "(format 2 added the plugins' own state): "
+				   "continue it with the jetspin that wrote it, "
+				   "or start the run again",
+				   path, (unsigned long long)version,
+				   JS_CKPT_VERSION);
+	}
 	if (version != JS_CKPT_VERSION ||
 	    abi != (((uint64_t)JS_ABI_MAJOR << 32) | JS_ABI_FLAGS)) {
 		free(b->p);
@@ -303,7 +341,11 @@ int js_checkpoint_load(js_run *r, const char *path, js_diag *d)
 	return JS_OK;
 }
 
-static void add_resume(js_run *r, const char *name, long size);
+static void add_resume(js_run *r, const char *name, long size,
+		       uint64_t hash);
+static int streams_verify(js_run *r);
+static int records_apply(js_run *r, buf *b, const int *known);
+static void schedule_new_outputs(js_run *r, const int *known);
 
 int js_checkpoint_apply(js_run *r)
 {
@@ -331,30 +373,272 @@ int js_checkpoint_apply(js_run *r)
 	r->h_next = get_f64(b);
 	r->steps_rejected = get_u64(b);
 	r->sys.nrhs = get_u64(b);
+	/* known[o]: output o was in the checkpointed run (not added by
+	 * --restart's overrides) */
+	int *known = calloc(r->noutputs + 1, sizeof *known);
+	if (!known)
+		return js_diag_set(r->d, JS_ERR_NOMEM, "out of memory");
 	uint64_t nout = get_u64(b);
 	for (uint64_t k = 0; k < nout && !b->bad; k++) {
 		char *sec = get_str(b);
 		double next = get_f64(b);
 		for (size_t o = 0; sec && o < r->noutputs; o++)
-			if (strcmp(r->outputs[o]->section, sec) == 0)
+			if (strcmp(r->outputs[o]->section, sec) == 0) {
 				r->outputs[o]->next_write = next;
+				known[o] = 1;
+			}
 		free(sec);
 	}
 	uint64_t nstream = get_u64(b);
 	for (uint64_t k = 0; k < nstream && !b->bad; k++) {
 		char *name = get_str(b);
 		long size = (long)get_u64(b);
+		uint64_t hash = get_u64(b);
 		if (name)
-			add_resume(r, name, size);
+			add_resume(r, name, size, hash);
 		free(name);
 	}
+	unsigned long long chain = get_u64(b);
+	int rc = JS_OK;
 	if (b->bad || (j->blocked != JS_NONE && j->blocked + 2 != n))
+		rc = js_diag_set(r->d, JS_ERR_CONFIG,
+				 "checkpoint: truncated or inconsistent");
+	/* the files first: a refused restart leaves every file untouched */
+	if (rc == JS_OK)
+		rc = streams_verify(r);
+	if (rc == JS_OK && js_system_resize(&r->sys) != JS_OK)
+		rc = js_diag_set(r->d, JS_ERR_NOMEM, "out of memory");
+	/* the chain is the one the checkpointed run had: a plugin that keeps
+	 * state per chain (coulomb_mts) sees no change */
+	r->sys.chain = chain;
+	if (rc == JS_OK)
+		rc = records_apply(r, b, known);
+	if (rc == JS_OK)
+		schedule_new_outputs(r, known);
+	free(known);
+	if (rc == JS_OK)
+		r->restarted = 1;
+	return rc;
+}
+
+/* An output added by --restart writes at the multiples of its interval
+ * after the restored time, as it would have in the run from the start. */
+static void schedule_new_outputs(js_run *r, const int *known)
+{
+	double t = r->jet.t;
+	for (size_t o = 0; o < r->noutputs; o++) {
+		js_ctx *c = r->outputs[o];
+		if (known[o] || !(c->every > 0.0))
+			continue;
+		double k = floor(t / c->every * (1.0 + 1e-12)) + 1.0;
+		c->next_write = k * c->every;
+	}
+}
+
+/* ---- plugin records -------------------------------------------------------- */
+
+struct js_ckpt {
+	js_ctx *ctx;
+	buf *b;
+};
+
+typedef int (*ck_fn)(void *self, js_ckpt *ck);
+
+static void ctx_ck_ops(const js_ctx *c, ck_fn *save, ck_fn *load)
+{
+	*save = *load = NULL;
+	switch (c->plugin->kind) {
+#define CK_OPS(KIND, T)                                                       \
+	case KIND:                                                            \
+		*save = ((const T *)c->plugin->ops)->save;                    \
+		*load = ((const T *)c->plugin->ops)->load;                    \
+		break;
+	CK_OPS(JS_PLUGIN_FORCE, js_force_ops)
+	CK_OPS(JS_PLUGIN_INTEGRATOR, js_integrator_ops)
+	CK_OPS(JS_PLUGIN_NOZZLE, js_nozzle_ops)
+	CK_OPS(JS_PLUGIN_COLLECTOR, js_collector_ops)
+	CK_OPS(JS_PLUGIN_REMESHER, js_remesher_ops)
+	CK_OPS(JS_PLUGIN_OUTPUT, js_output_ops)
+#undef CK_OPS
+	default: break;
+	}
+}
+
+/* Every instance of the run, in a fixed order; returns the count. */
+static size_t all_ctx(js_run *r, js_ctx **out)
+{
+	size_t n = 0;
+	for (size_t k = 0; k < r->nforces; k++)
+		out[n++] = r->forces[k];
+	js_ctx *one[] = {r->integrator, r->nozzle, r->collector, r->remesher};
+	for (size_t k = 0; k < 4; k++)
+		if (one[k])
+			out[n++] = one[k];
+	for (size_t k = 0; k < r->noutputs; k++)
+		out[n++] = r->outputs[k];
+	return n;
+}
+
+int js_ckpt_put(js_ckpt *ck, const void *data, size_t n)
+{
+	put(ck->b, data, n);
+	if (ck->b->bad)
+		return js_diag_set(ck->ctx->run->d, JS_ERR_NOMEM,
+				   "[%s] %s: checkpoint: out of memory",
+				   ck->ctx->section, ck->ctx->plugin->name);
+	return JS_OK;
+}
+
+int js_ckpt_get(js_ckpt *ck, void *data, size_t n)
+{
+	buf *b = ck->b;
+	if (b->bad || n > b->n - b->pos) {
+		size_t pos = b->pos;
+		b->bad = 1;
+		memset(data, 0, n);
+		return js_diag_set(ck->ctx->run->d, JS_ERR_CONFIG,
+				   "[%s] %s: checkpoint record: reading %zu "
+				   "bytes at offset %zu passes its end (%zu "
+				   "bytes): the checkpoint was written by "
+				   "another version of this plugin",
+				   ck->ctx->section, ck->ctx->plugin->name, n,
+				   pos, b->n);
+	}
+	memcpy(data, b->p + b->pos, n);
+	b->pos += n;
+	return JS_OK;
+}
+
+/* u64 count, then per record: section, plugin name, u64 length, bytes. */
+static int records_write(js_run *r, buf *out)
+{
+	js_ctx **list = malloc((r->nforces + r->noutputs + 4) * sizeof *list);
+	if (!list)
+		return js_diag_set(r->d, JS_ERR_NOMEM, "out of memory");
+	size_t n = all_ctx(r, list);
+	uint64_t count = 0;
+	for (size_t k = 0; k < n; k++) {
+		ck_fn save, load;
+		ctx_ck_ops(list[k], &save, &load);
+		count += save != NULL;
+	}
+	put_u64(out, count);
+	int rc = JS_OK;
+	for (size_t k = 0; k < n && rc == JS_OK; k++) {
+		ck_fn save, load;
+		ctx_ck_ops(list[k], &save, &load);
+		if (!save)
+			continue;
+		buf rec = {0};
+		js_ckpt ck = {list[k], &rec};
+		rc = save(list[k]->self, &ck);
+		if (rc != JS_OK && r->d->status == JS_OK)
+			js_diag_set(r->d, rc, "[%s] %s: saving its state failed",
+				    list[k]->section, list[k]->plugin->name);
+		put_str(out, list[k]->section);
+		put_str(out, list[k]->plugin->name);
+		put_u64(out, rec.n);
+		put(out, rec.p, rec.n);
+		free(rec.p);
+	}
+	free(list);
+	if (rc == JS_OK && out->bad)
+		rc = js_diag_set(r->d, JS_ERR_NOMEM, "checkpoint: out of memory");
+	return rc == JS_OK ? JS_OK : r->d->status ? r->d->status : rc;
+}
+
+static js_ctx *ctx_of_section(js_ctx **list, size_t n, const char *sec)
+{
+	for (size_t k = 0; k < n; k++)
+		if (strcmp(list[k]->section, sec) == 0)
+			return list[k];
+	return NULL;
+}
+
+/* Hands each instance its record; names what does not fit. */
+static int load_one(js_run *r, js_ctx *c, const char *plugin, buf *rec)
+{
+	ck_fn save, load;
+	ctx_ck_ops(c, &save, &load);
+	if (strcmp(plugin, c->plugin->name) != 0 || !load)
 		return js_diag_set(r->d, JS_ERR_CONFIG,
-				   "checkpoint: truncated or inconsistent");
-	r->restarted = 1;
-	return js_system_resize(&r->sys) == JS_OK
-		       ? JS_OK
-		       : js_diag_set(r->d, JS_ERR_NOMEM, "out of memory");
+				   "checkpoint: its record of [%s] was saved by "
+				   "plugin '%s', which this run's %s %s cannot "
+				   "load",
+				   c->section, plugin, c->plugin->name,
+				   load ? "(another plugin)" : "(no load op)");
+	js_ckpt ck = {c, rec};
+	int rc = load(c->self, &ck);
+	if (rc != JS_OK)
+		return r->d->status ? r->d->status : rc;
+	if (rec->pos != rec->n)
+		return js_diag_set(r->d, JS_ERR_CONFIG,
+				   "[%s] %s: checkpoint record: %zu of its %zu "
+				   "bytes left unread: the checkpoint was written "
+				   "by another version of this plugin",
+				   c->section, c->plugin->name,
+				   rec->n - rec->pos, rec->n);
+	return JS_OK;
+}
+
+static int records_apply(js_run *r, buf *b, const int *known)
+{
+	js_ctx **list = malloc((r->nforces + r->noutputs + 4) * sizeof *list);
+	unsigned char *done = calloc(r->nforces + r->noutputs + 4, 1);
+	if (!list || !done) {
+		free(list);
+		free(done);
+		return js_diag_set(r->d, JS_ERR_NOMEM, "out of memory");
+	}
+	size_t n = all_ctx(r, list);
+	uint64_t count = get_u64(b);
+	int rc = JS_OK;
+	for (uint64_t k = 0; k < count && rc == JS_OK; k++) {
+		char *sec = get_str(b), *plugin = get_str(b);
+		uint64_t len = get_u64(b);
+		if (!sec || !plugin || b->bad || len > b->n - b->pos) {
+			rc = js_diag_set(r->d, JS_ERR_CONFIG,
+					 "checkpoint: truncated plugin record");
+		} else {
+			js_ctx *c = ctx_of_section(list, n, sec);
+			buf rec = {b->p + b->pos, (size_t)len, (size_t)len, 0, 0};
+			b->pos += (size_t)len;
+			if (!c)
+				rc = js_diag_set(r->d, JS_ERR_CONFIG,
+						 "checkpoint: it holds the state "
+						 "of [%s] (plugin %s), a section "
+						 "this run does not have",
+						 sec, plugin);
+			else
+				rc = load_one(r, c, plugin, &rec);
+			for (size_t i = 0; c && i < n; i++)
+				if (list[i] == c)
+					done[i] = 1;
+		}
+		free(sec);
+		free(plugin);
+	}
+	for (size_t i = 0; i < n && rc == JS_OK; i++) {
+		ck_fn save, load;
+		ctx_ck_ops(list[i], &save, &load);
+		if (!load || done[i])
+			continue;
+		/* an output added by --restart starts afresh */
+		int added = 0;
+		for (size_t o = 0; o < r->noutputs; o++)
+			if (r->outputs[o] == list[i] && !known[o])
+				added = 1;
+		if (!added)
+			rc = js_diag_set(r->d, JS_ERR_CONFIG,
+					 "checkpoint: it has no state of [%s] "
+					 "(plugin %s), which this run needs to "
+					 "continue exactly; it was written by "
+					 "another configuration",
+					 list[i]->section, list[i]->plugin->name);
+	}
+	free(list);
+	free(done);
+	return rc;
 }
 
 /* ---- streams ---------------------------------------------------------------- */
@@ -380,17 +664,125 @@ static js_stream *push_stream(js_run *r, const char *name)
 	strcpy(s->name, name);
 	s->f = NULL;
 	s->resume_size = -1;
+	s->hash = FNV_BASIS;
+	s->hashed = 0;
 	r->nstreams++;
 	return s;
 }
 
-static void add_resume(js_run *r, const char *name, long size)
+static void add_resume(js_run *r, const char *name, long size,
+		       uint64_t hash)
 {
 	js_stream *s = find_stream(r, name);
 	if (!s)
 		s = push_stream(r, name);
-	if (s)
+	if (s) {
 		s->resume_size = size;
+		s->hash = hash;
+		s->hashed = size;
+	}
+}
+
+/* Extends s->hash over the file's bytes [s->hashed, size); *got (if not
+ * NULL) is the number of bytes there were. */
+static int hash_file(const char *path, js_stream *s, long size, long *got)
+{
+	FILE *f = fopen(path, "rb");
+	if (!f)
+		return -1;
+	int ok = fseek(f, s->hashed, SEEK_SET) == 0;
+	unsigned char chunk[65536];
+	long at = s->hashed;
+	while (ok && at < size) {
+		size_t want = (size_t)(size - at) < sizeof chunk
+				      ? (size_t)(size - at)
+				      : sizeof chunk;
+		size_t n = fread(chunk, 1, want, f);
+		if (n == 0)
+			break;
+		s->hash = fnv1a_more(s->hash, chunk, n);
+		at += (long)n;
+	}
+	fclose(f);
+	if (got)
+		*got = at;
+	s->hashed = at;
+	return ok ? 0 : -1;
+}
+
+/* The checksum of a stream's first `size` bytes, reading only what was
+ * written since the last checkpoint. */
+static int stream_hash_to(js_run *r, js_stream *s, long size)
+{
+	if (size == s->hashed)
+		return JS_OK;
+	char path[4200];
+	snprintf(path, sizeof path, "%s/%s", r->output_dir, s->name);
+	long got = 0;
+	if (size < s->hashed || hash_file(path, s, size, &got) != 0 ||
+	    got != size)
+		return js_diag_set(r->d, JS_ERR_IO,
+				   "checkpoint: output file %s is shorter than "
+				   "the %ld bytes written to it, or unreadable: "
+				   "was it changed while the run went?",
+				   path, size);
+	return JS_OK;
+}
+
+/* At restart, before any file is touched: each stream the checkpoint knew
+ * must hold at least its size, and its first `size` bytes the recorded
+ * checksum. A longer file is normal (the run went on after the checkpoint)
+ * and is cut back when the output reopens it. */
+static int streams_verify(js_run *r)
+{
+	if (r->comm.rank != 0)
+		return JS_OK;
+	for (size_t k = 0; k < r->nstreams; k++) {
+		js_stream *s = &r->streams[k];
+		if (s->resume_size < 0)
+			continue;
+		char path[4200];
+		snprintf(path, sizeof path, "%s/%s", r->output_dir, s->name);
+		const char *fix = "; restore it (or run from the start): the "
+				  "restart was refused and left the file as "
+				  "it is";
+		struct stat st;
+		if (stat(path, &st) != 0)
+			return js_diag_set(r->d, JS_ERR_CONFIG,
+					   "restart: output file %s: %s; the "
+					   "checkpoint expects %ld bytes (FNV-1a "
+					   "%016llx)%s",
+					   path, strerror(errno), s->resume_size,
+					   (unsigned long long)s->hash, fix);
+		if ((long)st.st_size < s->resume_size)
+			return js_diag_set(r->d, JS_ERR_CONFIG,
+					   "restart: output file %s has %lld "
+					   "bytes, fewer than the %ld the "
+					   "checkpoint expects (FNV-1a %016llx): "
+					   "it was truncated after the "
+					   "checkpoint%s",
+					   path, (long long)st.st_size,
+					   s->resume_size,
+					   (unsigned long long)s->hash, fix);
+		js_stream probe = {.hash = FNV_BASIS, .hashed = 0};
+		long got = 0;
+		if (hash_file(path, &probe, s->resume_size, &got) != 0 ||
+		    got != s->resume_size)
+			return js_diag_set(r->d, JS_ERR_CONFIG,
+					   "restart: output file %s: cannot read "
+					   "its first %ld bytes: %s",
+					   path, s->resume_size, strerror(errno));
+		if (probe.hash != s->hash)
+			return js_diag_set(r->d, JS_ERR_CONFIG,
+					   "restart: output file %s was changed "
+					   "after the checkpoint: its first %ld "
+					   "bytes have FNV-1a checksum %016llx, "
+					   "the checkpoint expects %016llx%s",
+					   path, s->resume_size,
+					   (unsigned long long)probe.hash,
+					   (unsigned long long)s->hash, fix);
+	}
+	return JS_OK;
 }
 
 int js_stream_open(js_run *r, const char *name, FILE **out, int *resumed)

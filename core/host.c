@@ -269,6 +269,16 @@ static int h_tiles_reduce(js_ctx *ctx, const js_tiles *t, const double *part,
 	return JS_OK;
 }
 
+static int h_ckpt_write(js_ckpt *ck, const void *data, size_t bytes)
+{
+	return js_ckpt_put(ck, data, bytes);
+}
+
+static int h_ckpt_read(js_ckpt *ck, void *data, size_t bytes)
+{
+	return js_ckpt_get(ck, data, bytes);
+}
+
 const js_host js_host_table = {
 	.abi_major = JS_ABI_MAJOR,
 	.abi_minor = JS_ABI_MINOR,
@@ -307,4 +317,6 @@ const js_host js_host_table = {
 	.gather_rows = h_gather_rows,
 	.tiles = h_tiles,
 	.tiles_reduce = h_tiles_reduce,
+	.ckpt_write = h_ckpt_write,
+	.ckpt_read = h_ckpt_read,
 };

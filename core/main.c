@@ -46,8 +46,9 @@ static void on_signal(int sig)
 	js_stop_signal = sig;
 }
 
-/* "section.key=value", where the section may itself contain dots. */
-static int apply_set(js_config *cfg, const char *arg, js_diag *d)
+/* "section.key=value", where the section may itself contain dots. With
+ * --restart only the overrides of the restart rules are accepted. */
+static int apply_set(js_config *cfg, const char *arg, int restart, js_diag *d)
 {
 	const char *eq = strchr(arg, '=');
 	const char *dot = NULL;
@@ -61,6 +62,8 @@ static int apply_set(js_config *cfg, const char *arg, js_diag *d)
 	char sec[256], key[256];
 	snprintf(sec, sizeof sec, "%.*s", (int)(dot - arg), arg);
 	snprintf(key, sizeof key, "%.*s", (int)(eq - dot - 1), dot + 1);
+	if (restart && js_restart_check_set(cfg, sec, key, eq + 1, d) != JS_OK)
+		return d->status;
 	return js_config_override(cfg, sec, key, eq + 1, d);
 }
 
@@ -141,7 +144,7 @@ int main(int argc, char **argv)
 	     : config ? js_config_read_ini(&run.cfg, config, &d)
 		      : js_legacy_read(&run.cfg, legacy, warn, &d);
 	for (size_t k = 0; rc == JS_OK && k < nsets; k++)
-		rc = apply_set(&run.cfg, sets[k], &d);
+		rc = apply_set(&run.cfg, sets[k], restart != NULL, &d);
 	if (rc != JS_OK)
 		goto done;
 	if (convert) {

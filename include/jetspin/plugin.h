@@ -103,6 +103,10 @@ typedef struct js_params js_params; /* one section, validated */
 typedef struct js_ctx js_ctx;       /* one plugin instance, owned by the run */
 typedef struct js_system js_system; /* what integrators advance */
 typedef struct js_registry js_registry;
+/* One plugin instance's record in a checkpoint (ABI 2), read and written
+ * only through host->ckpt_write and host->ckpt_read; see "Plugin state in
+ * checkpoints" below. */
+typedef struct js_ckpt js_ckpt;
 
 /* ---- what forces see --------------------------------------------------- */
 
@@ -187,6 +191,10 @@ typedef struct js_force_ops {
 	 * ended (every output has written), interval sums restart. */
 	int (*observe)(void *self, const char *key, double *value);
 	void (*interval_end)(void *self);
+	/* ABI 2, optional: this instance's state in a checkpoint (see
+	 * "Plugin state in checkpoints" above struct js_host). */
+	int (*save)(void *self, js_ckpt *ck);
+	int (*load)(void *self, js_ckpt *ck);
 } js_force_ops;
 
 /* ---- integrators --------------------------------------------------------- */
@@ -211,6 +219,10 @@ typedef struct js_integrator_ops {
 		    double *h_done, double *h_next);
 	void (*reset)(void *self);
 	void (*destroy)(void *self);
+	/* ABI 2, optional: this instance's state in a checkpoint (see
+	 * "Plugin state in checkpoints" above struct js_host). */
+	int (*save)(void *self, js_ckpt *ck);
+	int (*load)(void *self, js_ckpt *ck);
 } js_integrator_ops;
 
 /* ---- nozzle, collector, remesher: events between steps ------------------ */
@@ -234,6 +246,10 @@ typedef struct js_nozzle_ops {
 	 * (negative before it, >= 0 once it is due), in internal length
 	 * units, so that adaptive steps can be cut back to land on it. */
 	double (*event)(void *self, const js_jet *jet);
+	/* ABI 2, optional: this instance's state in a checkpoint (see
+	 * "Plugin state in checkpoints" above struct js_host). */
+	int (*save)(void *self, js_ckpt *ck);
+	int (*load)(void *self, js_ckpt *ck);
 } js_nozzle_ops;
 
 typedef struct js_collector_ops {
@@ -242,6 +258,10 @@ typedef struct js_collector_ops {
 	int (*after_step)(void *self, js_jet *jet, int *changed);
 	void (*destroy)(void *self);
 	double (*event)(void *self, const js_jet *jet); /* as the nozzle's */
+	/* ABI 2, optional: this instance's state in a checkpoint (see
+	 * "Plugin state in checkpoints" above struct js_host). */
+	int (*save)(void *self, js_ckpt *ck);
+	int (*load)(void *self, js_ckpt *ck);
 } js_collector_ops;
 
 typedef struct js_remesher_ops {
@@ -249,6 +269,10 @@ typedef struct js_remesher_ops {
 		      void **self);
 	int (*before_step)(void *self, js_jet *jet, int *changed);
 	void (*destroy)(void *self);
+	/* ABI 2, optional: this instance's state in a checkpoint (see
+	 * "Plugin state in checkpoints" above struct js_host). */
+	int (*save)(void *self, js_ckpt *ck);
+	int (*load)(void *self, js_ckpt *ck);
 } js_remesher_ops;
 
 /* ---- outputs ------------------------------------------------------------- */
@@ -265,6 +289,10 @@ typedef struct js_output_ops {
 	int (*write)(void *self, const js_jet *jet);
 	int (*close)(void *self, const js_jet *jet);
 	void (*destroy)(void *self);
+	/* ABI 2, optional: this instance's state in a checkpoint (see
+	 * "Plugin state in checkpoints" above struct js_host). */
+	int (*save)(void *self, js_ckpt *ck);
+	int (*load)(void *self, js_ckpt *ck);
 } js_output_ops;
 
 /* ---- the descriptor -------------------------------------------------------- */
@@ -284,6 +312,39 @@ typedef struct js_plugin {
 	JS_ABI_MAJOR, JS_ABI_MINOR, JS_ABI_FLAGS
 
 #define JS_NPARAMS(a) (sizeof(a) / sizeof((a)[0]))
+
+/* ---- plugin state in checkpoints (ABI 2) ---------------------------------
+ *
+ * A plugin that remembers anything between steps that its next steps or
+ * its files depend on (a schedule, neighbour lists and slow forces, frame
+ * counters, rows kept for a picture at the end) gives its ops table `save`
+ * and `load`, so that a run stopped and continued with --restart writes
+ * the same bytes as the run that was not stopped.
+ *
+ * - save(self, ck) is called when the core writes a checkpoint (at a step
+ *   boundary, after the outputs of that instant), on EVERY rank at the
+ *   same point, so it may make the same collective calls on every rank
+ *   (host->gather_rows). It writes the state with host->ckpt_write, in any
+ *   layout the plugin chooses; only the root rank's record goes into the
+ *   file, so the record must describe the whole state (gather what is
+ *   kept per rank). save must not change the state.
+ * - load(self, ck) is called on EVERY rank at --restart, after create()
+ *   and after the core restored the jet and its own state, before the
+ *   first step, with the record its save wrote; every rank gets the same
+ *   record, so all ranks restore identical state. It reads with
+ *   host->ckpt_read, which fails (with a message naming the section) when
+ *   a read goes past the record's end; bytes left unread are an error too.
+ *   The record may come from a run on another number of ranks.
+ * - Values are in internal units, as everywhere else; the record is
+ *   written in the machine's byte order (a checkpoint is read back on the
+ *   machine type that wrote it, ABI flags included).
+ * - The core stores one record per instance, keyed by its config section,
+ *   with its length. At restart an instance with `load` whose section has
+ *   no record is an error, except an output section that --restart added;
+ *   a record for a section the run does not have is an error.
+ * - Both may be NULL: the plugin keeps nothing, or recomputes it (an
+ *   integrator's cached stages are dropped by reset(), called at restart).
+ */
 
 /* ---- the host: every core service a plugin may use ------------------------ */
 
@@ -380,6 +441,13 @@ struct js_host {
 	const js_tiles *(*tiles)(js_ctx *ctx, size_t n, size_t window);
 	int (*tiles_reduce)(js_ctx *ctx, const js_tiles *t, const double *part,
 			    size_t ncomp, double *sum);
+
+	/* ABI 2: an instance's checkpoint record, from save() and load()
+	 * only. ckpt_write appends bytes; ckpt_read reads the next bytes and
+	 * fails (JS_ERR_CONFIG, message set, data zeroed) past the record's
+	 * end. */
+	int (*ckpt_write)(js_ckpt *ck, const void *data, size_t bytes);
+	int (*ckpt_read)(js_ckpt *ck, void *data, size_t bytes);
 };
 
 /* Every module exports this. */
