@@ -44,8 +44,10 @@
  * 5. The schedule counts from the last build, not nstep mod every, so a
  *    forced rebuild does not leave a short cycle behind it.
  *
- * The state is not checkpointed: a restarted run rebuilds at its first
- * evaluation, so it is close to, not bitwise, the uninterrupted run.
+ * Checkpoints (save/load) keep the build (positions, schedule, the model
+ * of every row, gathered from the ranks) and the interval statistics; the
+ * lists are rebuilt from the build's positions, so a restarted run is
+ * bitwise the run that was not stopped, on any number of ranks.
  *
  * MPI contract (as coulomb_direct): rows [lo, hi) only, each row summed in
  * one fixed order (ascending j, inner and outer apart) from replicated data,
@@ -110,6 +112,12 @@ typedef struct mts {
 	unsigned long long last_step, steps, rebuilds, sample_step;
 	double err_sum;
 	unsigned long long err_n;
+
+	/* restored from a checkpoint (load): the model of every row, taken
+	 * into this rank's rows, and the lists rebuilt from the build's
+	 * positions, at the first evaluation */
+	int restored;
+	double *fe[2][3]; /* e[0], e[1] of all c->n rows */
 } mts;
 
 static const js_param_decl params[] = {
@@ -187,6 +195,9 @@ static void destroy(void *self)
 	free(c->w2);
 	free(c->err);
 	free(c->qm);
+	for (int a = 0; a < 2; a++)
+		for (int k = 0; k < 3; k++)
+			free(c->fe[a][k]);
 	free(c);
 }
 
@@ -467,6 +478,57 @@ static int sample_error(mts *c, const js_eval *ev, size_t lo, size_t hi)
 	return JS_OK;
 }
 
+static void drop_restored(mts *c)
+{
+	for (int a = 0; a < 2; a++)
+		for (int k = 0; k < 3; k++) {
+			free(c->fe[a][k]);
+			c->fe[a][k] = NULL;
+		}
+	c->restored = 0;
+}
+
+/* After a restart: the lists of rows [lo, hi) from the build's positions
+ * (row_terms on them gives the squared distances of the build bit for bit)
+ * and the model of these rows from the checkpoint's full arrays. */
+static int relist(mts *c, const js_eval *ev, size_t lo, size_t hi)
+{
+	if (c->phase == PH_NONE || ev->n != c->n) {
+		drop_restored(c); /* a rebuild comes first anyway */
+		return 0;
+	}
+	js_eval eb = *ev;
+	eb.s.x = c->bx;
+	eb.s.y = c->by;
+	eb.s.z = c->bz;
+	size_t nnb = 0;
+	c->ptr[0] = 0;
+	for (size_t i = lo; i < hi; i++) {
+		size_t ja, jb;
+		window_of(c, c->n, i, &ja, &jb);
+		row_terms(c, &eb, i, ja, jb);
+		if (nnb + (jb - ja) > c->nbcap) {
+			size_t cap = 2 * (nnb + (jb - ja)) + 16;
+			size_t *q = realloc(c->nb, cap * sizeof *q);
+			if (!q)
+				return -1;
+			c->nb = q;
+			c->nbcap = cap;
+		}
+		for (size_t j = ja; j < jb; j++)
+			if (j != i && c->w2[j] - R2_FLOOR <= c->rcut2)
+				c->nb[nnb++] = j;
+		c->ptr[i - lo + 1] = nnb;
+		for (int a = 0; a < 2; a++)
+			for (int k = 0; k < 3; k++)
+				c->e[a][k][i - lo] = c->fe[a][k][i];
+	}
+	c->lo = lo;
+	c->hi = hi;
+	drop_restored(c);
+	return 0;
+}
+
 static int accel(void *self, const js_eval *ev, js_state_view *d, size_t lo,
 		 size_t hi)
 {
@@ -492,6 +554,8 @@ static int accel(void *self, const js_eval *ev, js_state_view *d, size_t lo,
 		c->seen = 1;
 	}
 	const int dim3 = ev->dim != 1;
+	if (c->restored && relist(c, ev, lo, hi) != 0)
+		return c->host->error(c->ctx, JS_ERR_NOMEM, "out of memory");
 	int rebuild = c->phase == PH_NONE || ev->chain != c->chain ||
 		      n != c->n || lo != c->lo || hi != c->hi ||
 		      ev->nstep >= c->step + (unsigned long long)c->every ||
@@ -578,6 +642,118 @@ static void interval_end(void *self)
 	c->err_sum = 0.0;
 }
 
+/* The scalars of the state, in the record's order. */
+typedef struct mts_head {
+	int64_t phase, seen, want_erms;
+	uint64_t n, chain, step, last_step, steps, rebuilds, sample_step, err_n;
+	double ta, tmid, err_sum;
+} mts_head;
+
+static void head_io(mts *c, mts_head *h, int save)
+{
+#define IO(F, T)                                                              \
+	do {                                                                  \
+		if (save)                                                     \
+			h->F = (T)c->F;                                       \
+		else                                                          \
+			c->F = (__typeof__(c->F))h->F;                        \
+	} while (0)
+	IO(phase, int64_t);
+	IO(seen, int64_t);
+	IO(want_erms, int64_t);
+	IO(n, uint64_t);
+	IO(chain, uint64_t);
+	IO(step, uint64_t);
+	IO(last_step, uint64_t);
+	IO(steps, uint64_t);
+	IO(rebuilds, uint64_t);
+	IO(sample_step, uint64_t);
+	IO(err_n, uint64_t);
+	IO(ta, double);
+	IO(tmid, double);
+	IO(err_sum, double);
+#undef IO
+}
+
+/* The build's positions (3 x n) and the model of every row (e[0] and
+ * e[1], 3 x n each, gathered from the ranks: collective, every rank takes
+ * the same branch since the phase is replicated). */
+static int save(void *self, js_ckpt *ck)
+{
+	mts *c = self;
+	const js_host *H = c->host;
+	mts_head h;
+	memset(&h, 0, sizeof h);
+	head_io(c, &h, 1);
+	int rc = H->ckpt_write(ck, &h, sizeof h);
+	if (rc != JS_OK || c->phase == PH_NONE)
+		return rc;
+	const size_t n = c->n;
+	const int dim3 = H->dim(c->ctx) != 1;
+	double *full = calloc(n ? n : 1, sizeof *full);
+	if (!full)
+		return H->error(c->ctx, JS_ERR_NOMEM, "out of memory");
+	const double *pos[3] = {c->bx, dim3 ? c->by : NULL, dim3 ? c->bz : NULL};
+	for (int k = 0; k < 3 && rc == JS_OK; k++) {
+		if (pos[k])
+			memcpy(full, pos[k], n * sizeof *full);
+		else
+			memset(full, 0, n * sizeof *full);
+		rc = H->ckpt_write(ck, full, n * sizeof *full);
+	}
+	for (int a = 0; a < 2 && rc == JS_OK; a++)
+		for (int k = 0; k < 3 && rc == JS_OK; k++) {
+			memset(full, 0, n * sizeof *full);
+			if (c->restored) /* no evaluation since the load */
+				memcpy(full, c->fe[a][k], n * sizeof *full);
+			else if (a == 0 || c->phase == PH_READY)
+				memcpy(full + c->lo, c->e[a][k],
+				       (c->hi - c->lo) * sizeof *full);
+			if (!c->restored && H->gather_rows)
+				rc = H->gather_rows(c->ctx, full, n);
+			if (rc == JS_OK)
+				rc = H->ckpt_write(ck, full, n * sizeof *full);
+		}
+	free(full);
+	return rc;
+}
+
+static int load(void *self, js_ckpt *ck)
+{
+	mts *c = self;
+	const js_host *H = c->host;
+	mts_head h;
+	int rc = H->ckpt_read(ck, &h, sizeof h);
+	if (rc != JS_OK)
+		return rc;
+	if (h.phase < PH_NONE || h.phase > PH_READY || h.n > ((size_t)1 << 30))
+		return H->error(c->ctx, JS_ERR_CONFIG,
+				"checkpoint: phase %lld of %llu beads is not "
+				"a state this force saves",
+				(long long)h.phase, (unsigned long long)h.n);
+	head_io(c, &h, 0);
+	drop_restored(c);
+	if (c->phase == PH_NONE)
+		return JS_OK;
+	const size_t n = c->n;
+	if (reserve(c, n, 0) != 0)
+		return H->error(c->ctx, JS_ERR_NOMEM, "out of memory");
+	double *pos[3] = {c->bx, c->by, c->bz};
+	for (int k = 0; k < 3 && rc == JS_OK; k++)
+		rc = H->ckpt_read(ck, pos[k], n * sizeof(double));
+	for (int a = 0; a < 2 && rc == JS_OK; a++)
+		for (int k = 0; k < 3 && rc == JS_OK; k++) {
+			c->fe[a][k] = malloc((n ? n : 1) * sizeof(double));
+			rc = c->fe[a][k]
+				 ? H->ckpt_read(ck, c->fe[a][k], n * sizeof(double))
+				 : H->error(c->ctx, JS_ERR_NOMEM, "out of memory");
+		}
+	/* this rank's rows are known at the first evaluation */
+	c->lo = c->hi = (size_t)-1;
+	c->restored = rc == JS_OK;
+	return rc;
+}
+
 /* designated: the struct grows at its end (plugin.h) */
 static const js_force_ops ops = {
     .needs = JS_NEED_RADIUS,
@@ -586,6 +762,8 @@ static const js_force_ops ops = {
     .destroy = destroy,
     .observe = observe,
     .interval_end = interval_end,
+    .save = save,
+    .load = load,
 };
 
 static const js_plugin plugin = {

@@ -40,7 +40,7 @@ static int create(const js_host *host, js_ctx *ctx, const js_params *p,
 }
 
 static const js_integrator_ops ops = {5, JS_INT_ADAPTIVE, create, erk_step,
-				      erk_reset, erk_destroy};
+				      erk_reset, erk_destroy, erk_save, erk_load};
 
 static const js_plugin plugin = {
 	JS_PLUGIN_HEADER,

@@ -320,4 +320,35 @@ static inline void erk_reset(void *self)
 	w->have_fsal = 0;
 }
 
+/* The controller's memory (the proposed step and the last error norm) and
+ * the counts: a restart takes the step the run that was not stopped takes.
+ * The FSAL stage is not saved: reset() drops it and the first step
+ * recomputes f(t, y), the same numbers. */
+static inline int erk_save(void *self, js_ckpt *ck)
+{
+	const erk *w = self;
+	double d[3] = {w->h_prop, w->err_prev, w->h_smallest};
+	unsigned long long u[2] = {w->naccept, w->nreject};
+	int rc = w->host->ckpt_write(ck, d, sizeof d);
+	return rc == JS_OK ? w->host->ckpt_write(ck, u, sizeof u) : rc;
+}
+
+static inline int erk_load(void *self, js_ckpt *ck)
+{
+	erk *w = self;
+	double d[3];
+	unsigned long long u[2];
+	int rc = w->host->ckpt_read(ck, d, sizeof d);
+	if (rc == JS_OK)
+		rc = w->host->ckpt_read(ck, u, sizeof u);
+	if (rc != JS_OK)
+		return rc;
+	w->h_prop = d[0];
+	w->err_prev = d[1];
+	w->h_smallest = d[2];
+	w->naccept = u[0];
+	w->nreject = u[1];
+	return JS_OK;
+}
+
 #endif

@@ -303,9 +303,40 @@ static void reset(void *self)
 	restart(self);
 }
 
+/* The proposed step and the counts. GSL's own history is not saved: the
+ * driver is reset at a restart, exact for the one-step methods (rk*), not
+ * for the multistep ones (msadams, msbdf), which restart their history. */
+static int save(void *self, js_ckpt *ck)
+{
+	const gsl_int *g = self;
+	unsigned long long u[2] = {g->naccept, g->nreject};
+	int rc = g->host->ckpt_write(ck, &g->h_prop, sizeof g->h_prop);
+	return rc == JS_OK ? g->host->ckpt_write(ck, u, sizeof u) : rc;
+}
+
+static int load(void *self, js_ckpt *ck)
+{
+	gsl_int *g = self;
+	unsigned long long u[2];
+	int rc = g->host->ckpt_read(ck, &g->h_prop, sizeof g->h_prop);
+	if (rc == JS_OK)
+		rc = g->host->ckpt_read(ck, u, sizeof u);
+	g->naccept = u[0];
+	g->nreject = u[1];
+	return rc;
+}
+
 /* order 0: it is the chosen method's (1 for rk1imp .. 8 for rk8pd) */
-static const js_integrator_ops ops = {0, JS_INT_ADAPTIVE, create, step, reset,
-				      destroy};
+static const js_integrator_ops ops = {
+	.order = 0,
+	.flags = JS_INT_ADAPTIVE,
+	.create = create,
+	.step = step,
+	.reset = reset,
+	.destroy = destroy,
+	.save = save,
+	.load = load,
+};
 
 static const js_plugin plugin = {
 	JS_PLUGIN_HEADER,

@@ -20,6 +20,7 @@
  * the terminal, is an error when the run is set up, not at its end. */
 #define _GNU_SOURCE /* pipe2 */
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -491,7 +492,68 @@ static void destroy(void *self)
 	free(g);
 }
 
-static const js_output_ops ops = {create, write_frame, close_plot, destroy};
+/* The statistics sampled so far, drawn at the end: with their keys, so
+ * that a restart that changed the keys starts the samples afresh. */
+static int save(void *self, js_ckpt *ck)
+{
+	const plot *g = self;
+	uint64_t head[2] = {g->nkeys, g->nrows};
+	int rc = g->host->ckpt_write(ck, head, sizeof head);
+	for (size_t c = 0; rc == JS_OK && c < g->nkeys; c++) {
+		int32_t id = g->keys[c].id;
+		rc = g->host->ckpt_write(ck, &id, sizeof id);
+	}
+	if (rc == JS_OK && g->nrows)
+		rc = g->host->ckpt_write(ck, g->rows, g->nrows * (g->nkeys + 1) *
+							       sizeof *g->rows);
+	return rc;
+}
+
+static int load(void *self, js_ckpt *ck)
+{
+	plot *g = self;
+	uint64_t head[2];
+	int rc = g->host->ckpt_read(ck, head, sizeof head);
+	if (rc == JS_OK && (head[0] > 4096 || head[1] > ((uint64_t)1 << 32)))
+		rc = g->host->error(g->ctx, JS_ERR_CONFIG,
+				    "checkpoint: %llu keys, %llu samples: not "
+				    "what this output saved",
+				    (unsigned long long)head[0],
+				    (unsigned long long)head[1]);
+	int same = rc == JS_OK && head[0] == g->nkeys;
+	for (uint64_t c = 0; rc == JS_OK && c < head[0]; c++) {
+		int32_t id = 0;
+		rc = g->host->ckpt_read(ck, &id, sizeof id);
+		same = same && id == g->keys[c].id;
+	}
+	size_t w = (size_t)head[0] + 1, nrows = (size_t)head[1];
+	double *rows = NULL;
+	if (rc == JS_OK && nrows) {
+		rows = malloc(nrows * w * sizeof *rows);
+		rc = rows ? g->host->ckpt_read(ck, rows, nrows * w * sizeof *rows)
+			  : g->host->error(g->ctx, JS_ERR_NOMEM, "out of memory");
+	}
+	if (rc == JS_OK && same) {
+		free(g->rows);
+		g->rows = rows;
+		g->nrows = g->cap = nrows;
+		return JS_OK;
+	}
+	if (rc == JS_OK && nrows)
+		g->host->warn(g->ctx, "keys changed on --restart: the statistics "
+				      "picture starts at the restart");
+	free(rows);
+	return rc;
+}
+
+static const js_output_ops ops = {
+	.create = create,
+	.write = write_frame,
+	.close = close_plot,
+	.destroy = destroy,
+	.save = save,
+	.load = load,
+};
 
 static const js_plugin plugin = {
 	JS_PLUGIN_HEADER,

@@ -16,6 +16,7 @@
  * are. A prefix with a '/' puts the frames in a subfolder of
  * run.output_dir ("vtk/jet_"). */
 #include <stddef.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -227,7 +228,48 @@ static void destroy(void *self)
 	free(v);
 }
 
-static const js_output_ops ops = {create, write_frame, NULL, destroy};
+/* The frames written so far (their count and times), so that a restart
+ * numbers its frames on and the collection keeps the earlier ones. */
+static int save(void *self, js_ckpt *ck)
+{
+	const vtk *v = self;
+	uint64_t n = v->nframes;
+	int rc = v->host->ckpt_write(ck, &n, sizeof n);
+	if (rc == JS_OK && n)
+		rc = v->host->ckpt_write(ck, v->times, v->nframes * sizeof *v->times);
+	return rc;
+}
+
+static int load(void *self, js_ckpt *ck)
+{
+	vtk *v = self;
+	uint64_t n = 0;
+	int rc = v->host->ckpt_read(ck, &n, sizeof n);
+	if (rc != JS_OK)
+		return rc;
+	if (n > ((size_t)1 << 40) / sizeof *v->times)
+		return v->host->error(v->ctx, JS_ERR_CONFIG,
+				      "checkpoint: %llu frames is not a count "
+				      "this output wrote",
+				      (unsigned long long)n);
+	size_t cap = n > 64 ? (size_t)n : 64;
+	double *t = realloc(v->times, cap * sizeof *t);
+	if (!t)
+		return v->host->error(v->ctx, JS_ERR_NOMEM, "out of memory");
+	v->times = t;
+	v->cap = cap;
+	v->nframes = (size_t)n;
+	return n ? v->host->ckpt_read(ck, v->times, v->nframes * sizeof *t)
+		 : JS_OK;
+}
+
+static const js_output_ops ops = {
+	.create = create,
+	.write = write_frame,
+	.destroy = destroy,
+	.save = save,
+	.load = load,
+};
 
 static const js_plugin plugin = {
 	JS_PLUGIN_HEADER,

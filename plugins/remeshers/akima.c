@@ -62,6 +62,7 @@
  * the minimum size of their type, and evaluations are clamped to the knots.
  */
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -865,7 +866,41 @@ static int ak_before_step(void *self, js_jet *jet, int *changed)
 	return JS_OK;
 }
 
-static const js_remesher_ops ak_ops = {ak_create, ak_before_step, ak_destroy};
+/* The schedule, so that a restart remeshes when the run that was not
+ * stopped does: the earliest time of the next test, the step before which
+ * a skipped remesh is not retried, and whether the warning was given. */
+static int ak_save(void *self, js_ckpt *ck)
+{
+	const ak_self *s = self;
+	int32_t warned = s->warned;
+	int rc = s->host->ckpt_write(ck, &s->next_due, sizeof s->next_due);
+	if (rc == JS_OK)
+		rc = s->host->ckpt_write(ck, &s->retry, sizeof s->retry);
+	if (rc == JS_OK)
+		rc = s->host->ckpt_write(ck, &warned, sizeof warned);
+	return rc;
+}
+
+static int ak_load(void *self, js_ckpt *ck)
+{
+	ak_self *s = self;
+	int32_t warned = 0;
+	int rc = s->host->ckpt_read(ck, &s->next_due, sizeof s->next_due);
+	if (rc == JS_OK)
+		rc = s->host->ckpt_read(ck, &s->retry, sizeof s->retry);
+	if (rc == JS_OK)
+		rc = s->host->ckpt_read(ck, &warned, sizeof warned);
+	s->warned = warned != 0;
+	return rc;
+}
+
+static const js_remesher_ops ak_ops = {
+	.create = ak_create,
+	.before_step = ak_before_step,
+	.destroy = ak_destroy,
+	.save = ak_save,
+	.load = ak_load,
+};
 
 static const js_plugin ak_plugin = {
 	JS_PLUGIN_HEADER,

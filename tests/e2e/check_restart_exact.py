@@ -1,0 +1,211 @@
+"""Exact restart for every plugin (issue 15): a run stopped by SIGTERM at an
+arbitrary moment and continued with --restart writes the same bytes, in
+every output file (checkpoints aside), as the run that was not stopped:
+- case 5 shortened to 4 ms (Akima remesher every 0.5 ms, multiple-time-step
+  Coulomb), with xyz, frames, pdb/psf and statdat;
+- case 4 shortened (Platen, noise, air drag, lift);
+- the demo with every writer on (xyz, frames, extxyz, vtk + .pvd, pdb + psf,
+  statdat), stopped in a run started for twice the time and continued with
+  --set run.final_time, after junk was appended to two of its files (what
+  a run killed after its checkpoint leaves); and on 2 MPI ranks when MPI is
+  built (compared with the serial run: a run is bitwise the same on any
+  number of ranks).
+Restart rules: overrides that redefine the model (jet.viscosity,
+jet.nozzle_radius, run.timestep, a force key) exit 2 with a message naming
+the key; a new output section is accepted. A restart after
+`truncate -s 4000 statout.dat`, or after a byte of it changed, exits 2 and
+leaves the file as it was.
+
+The signal is sent once statout.dat has grown past a given size (so that the
+run is well inside its span), after a further random delay of up to 0.3 s:
+where the run stops is not chosen by the test."""
+import os
+import random
+import shutil
+import signal
+import subprocess
+import sys
+import time
+
+from jstest import BIN, JETSPIN, SRC, Tally, run, tmpdir
+
+t = Tally()
+root = tmpdir("exact")
+CK = "checkpoint.jsck"
+MPIRUN = shutil.which("mpirun")
+MPI_ENV = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
+               OMPI_MCA_rmaps_base_oversubscribe="1", OMPI_MCA_mpi_yield_when_idle="1")
+with_mpi = False
+try:
+    with_mpi = "JS_WITH_MPI 1" in open(os.path.join(BIN, "include", "jetspin", "version.h")).read()
+except OSError:
+    pass
+
+
+def files_of(d):
+    """Every file below d (relative names), checkpoints left out."""
+    out = set()
+    for base, _, names in os.walk(d):
+        for n in names:
+            if n.endswith(".jsck") or n.endswith(".jsck.tmp"):
+                continue
+            out.add(os.path.relpath(os.path.join(base, n), d))
+    return out
+
+
+def same_files(a, b, label):
+    fa, fb = files_of(a), files_of(b)
+    t.check(fa == fb, "%s: other files: only in the full run %s, only in the restarted %s" %
+            (label, sorted(fa - fb), sorted(fb - fa)))
+    differ = [f for f in sorted(fa & fb)
+              if open(os.path.join(a, f), "rb").read() != open(os.path.join(b, f), "rb").read()]
+    t.check(not differ and fa, "%s: %d files differ: %s" % (label, len(differ), differ[:8]))
+    print("%s: %d of %d files byte-identical" % (label, len(fa & fb) - len(differ), len(fa)))
+
+
+def stop_midway(cmd, out, grow_to, env=None, label=""):
+    """Runs cmd, sends SIGTERM once out/statout.dat holds grow_to bytes (plus
+    a random delay); returns (exit status, stderr)."""
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+    stat = os.path.join(out, "statout.dat")
+    deadline = time.time() + 120
+    while p.poll() is None and time.time() < deadline:
+        if os.path.exists(stat) and os.path.getsize(stat) >= grow_to:
+            break
+        time.sleep(0.005)
+    time.sleep(random.uniform(0.0, 0.3))
+    if p.poll() is None:
+        p.send_signal(signal.SIGTERM)
+    so, se = p.communicate(timeout=120)
+    t.check(p.returncode == 3 and "checkpoint written" in se,
+            "%s: SIGTERM: exit %d (expected 3 and a checkpoint): %s" % (label, p.returncode, se[-600:]))
+    return p.returncode, se
+
+
+def jetspin_cmd(args, ranks=0):
+    if ranks:
+        return [MPIRUN, "-np", str(ranks), JETSPIN] + args
+    return [JETSPIN] + args
+
+
+def exact_case(label, config, sets, grow_to, ranks=0, ref=None, longer=None, junk=()):
+    """Full run (unless ref is given), then stopped + restarted; compares."""
+    env = MPI_ENV if ranks else None
+    full = ref
+    if full is None:
+        full = os.path.join(root, label + "-full")
+        p = subprocess.run(jetspin_cmd(["--config", config, "--quiet", "--set", "run.output_dir=" + full] + sets),
+                           capture_output=True, text=True)
+        t.check(p.returncode == 0, "%s: full run: %s" % (label, p.stderr[-800:]))
+    part = os.path.join(root, label + "-stopped")
+    first = sets + (["--set", "run.final_time=%g" % longer[0]] if longer else [])
+    code, _ = stop_midway(jetspin_cmd(["--config", config, "--quiet", "--set", "run.output_dir=" + part] + first,
+                                      ranks), part, grow_to, env, label)
+    if code != 3:
+        return None
+    for f in junk:  # what a run killed after its checkpoint leaves behind
+        with open(os.path.join(part, f), "ab") as fh:
+            fh.write(b"junk written after the checkpoint\n")
+    again = ["--restart", os.path.join(part, CK), "--quiet"]
+    if longer:
+        again += ["--set", "run.final_time=%g" % longer[1]]
+    p = subprocess.run(jetspin_cmd(again, ranks), capture_output=True, text=True, env=env)
+    t.check(p.returncode == 0, "%s: restart: %s" % (label, p.stderr[-800:]))
+    same_files(full, part, label)
+    return full
+
+
+# ---- case 5, 4 ms: Akima every 0.5 ms + coulomb_mts -------------------------
+case5 = os.path.join(SRC, "configs", "case5.ini")
+text5 = open(case5).read()
+t.check("plugin = coulomb_mts" in text5, "case 5 uses coulomb_mts")
+S5 = ["--set", "run.final_time=0.004", "--set", "remesh.every=5e-4",
+      "--set", "remesh.spacing=0.4",  # few beads: a few seconds per run
+      "--set", "run.print_time=5e-5",
+      "--set", "output.xyz.every=5e-4", "--set", "output.frames.every=5e-4",
+      "--set", "output.pdb.every=2.5e-4"]
+exact_case("case5", case5, S5, 2500)
+
+# ---- case 4, shortened: Platen, noise, air drag, lift -------------------------
+case4 = os.path.join(SRC, "configs", "case4.ini")
+S4 = ["--set", "run.final_time=1.5e-3", "--set", "run.print_time=1e-5",
+      "--set", "output.statdat.keys=t x y z yz n vn lp st vx vy vz",
+      "--set", "output.xyz.every=1e-4", "--set", "output.frames.every=1e-4"]
+exact_case("case4", case4, S4, 8000)
+
+# ---- the demo with every writer -------------------------------------------------
+demo = os.path.join(root, "demo.ini")
+writers = """
+[output.extxyz]
+every = 2e-4
+[output.frames]
+every = 2e-4
+[output.vtk]
+every = 2e-4
+[output.pdb]
+every = 2e-4
+rescale = 10
+"""
+text = open(os.path.join(SRC, "configs", "demo.ini")).read().split("[output.extxyz]")[0]
+open(demo, "w").write(text + writers)
+SD = ["--set", "run.final_time=3e-3", "--set", "run.print_time=2e-5", "--set", "output.xyz.every=2e-4"]
+ref = exact_case("demo", demo, SD, 9000, longer=(6e-3, 3e-3), junk=("statout.dat", "traj.extxyz"))
+need = ("traj.xyz", "traj.extxyz", "jet.pvd", "jet_000003.vtp", "frame000003.xyz", "frame000003.pdb",
+        "frame000003.psf", "statout.dat")
+missing = [f for f in need if not os.path.exists(os.path.join(ref, f))]
+t.check(not missing, "demo: writers' files missing: %s" % missing)
+if with_mpi and MPIRUN:
+    exact_case("demo-2ranks", demo, SD, 9000, ranks=2, ref=ref)
+else:
+    print("MPI not built: the 2-rank restart is not tested")
+
+# ---- restart rules ----------------------------------------------------------------
+rules = os.path.join(root, "rules")
+code, _ = stop_midway([JETSPIN, "--config", demo, "--quiet", "--set", "run.output_dir=" + rules] + SD,
+                      rules, 9000, label="rules")
+ck = os.path.join(rules, CK)
+before = {f: open(os.path.join(rules, f), "rb").read() for f in files_of(rules)}
+for kv in ("jet.viscosity=30", "jet.nozzle_radius=0.006", "run.timestep=2e-8",
+           "force.surface_tension.tension=30", "integrator.plugin=rk4", "run.seed=5"):
+    code, out, err = run(["--restart", ck, "--set", kv])
+    key = kv.split("=")[0]
+    t.check(code == 2 and key in err and "cannot change on --restart" in err,
+            "--restart --set %s: exit %d, %r" % (kv, code, err[-400:]))
+after = {f: open(os.path.join(rules, f), "rb").read() for f in files_of(rules)}
+t.check(before == after, "refused overrides left the files as they were")
+
+stat = os.path.join(rules, "statout.dat")
+size = os.path.getsize(stat)
+t.check(size > 4000, "statout.dat holds %d bytes at the checkpoint, more than 4000" % size)
+keep = open(stat, "rb").read()
+subprocess.run(["truncate", "-s", "4000", stat], check=True)
+cut = open(stat, "rb").read()
+code, out, err = run(["--restart", ck])
+t.check(code == 2 and "statout.dat" in err and str(size) in err,
+        "restart after truncate -s 4000: exit %d, %r" % (code, err[-500:]))
+t.check(open(stat, "rb").read() == cut, "the truncated statout.dat is unchanged by the refused restart")
+changed = bytearray(keep)
+changed[len(changed) // 2] ^= 0x01
+open(stat, "wb").write(bytes(changed))
+code, out, err = run(["--restart", ck])
+t.check(code == 2 and "statout.dat" in err and "changed" in err,
+        "restart after a changed byte: exit %d, %r" % (code, err[-500:]))
+t.check(open(stat, "rb").read() == bytes(changed), "the changed statout.dat is unchanged by the refused restart")
+os.remove(stat)
+code, out, err = run(["--restart", ck])
+t.check(code == 2 and "statout.dat" in err, "restart without statout.dat: exit %d, %r" % (code, err[-500:]))
+open(stat, "wb").write(keep)
+
+# allowed: the final time, output keys, a new output, another folder holding the files
+moved = os.path.join(root, "moved")
+shutil.copytree(rules, moved)
+code, out, err = run(["--restart", ck, "--set", "run.output_dir=" + moved, "--set", "run.final_time=3.2e-3",
+                      "--set", "output.statdat.keys=t x yz n vn angl lp curn",
+                      "--set", "output.more.plugin=extxyz", "--set", "output.more.file=more.extxyz",
+                      "--set", "output.more.every=4e-4"])
+t.check(code == 0, "restart with allowed overrides: %d %r" % (code, err[-500:]))
+t.check(os.path.exists(os.path.join(moved, "more.extxyz")), "the output added on --restart wrote its file")
+t.check(open(stat, "rb").read() == keep, "a restart into another folder left the first one alone")
+code, out, err = run(["--restart", ck, "--set", "run.output_dir=" + os.path.join(root, "empty")])
+t.check(code == 2 and "statout.dat" in err, "restart into a folder without the files: %d %r" % (code, err[-300:]))
+t.finish()
