@@ -31,6 +31,12 @@ from jstest import BIN, JETSPIN, SRC, Tally, run, tmpdir
 
 t = Tally()
 root = tmpdir("exact")
+ONLY = sys.argv[1:]  # parts to run (case5 case4 demo mpi rules); all by default
+
+
+def want(part):
+    return not ONLY or part in ONLY
+
 CK = "checkpoint.jsck"
 MPIRUN = shutil.which("mpirun")
 MPI_ENV = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
@@ -63,9 +69,26 @@ def same_files(a, b, label):
     print("%s: %d of %d files byte-identical" % (label, len(fa & fb) - len(differ), len(fa)))
 
 
-def stop_midway(cmd, out, grow_to, env=None, label=""):
+def ranks_of(pid):
+    """The jetspin processes mpirun started (its children)."""
+    out = []
+    for d in os.listdir("/proc"):
+        try:
+            if d.isdigit() and int(open("/proc/%s/stat" % d).read().rsplit(")", 1)[1].split()[1]) == pid \
+                    and open("/proc/%s/comm" % d).read().strip() == "jetspin":
+                out.append(int(d))
+        except (OSError, IndexError, ValueError):
+            pass
+    return out
+
+
+def stop_midway(cmd, out, grow_to, env=None, label="", to="run"):
     """Runs cmd, sends SIGTERM once out/statout.dat holds grow_to bytes (plus
-    a random delay); returns (exit status, stderr)."""
+    a random delay) to the process (to="run": jetspin, or mpirun) or to
+    every rank mpirun started (to="ranks", as a batch system does); returns
+    (exit status, stderr). Open MPI's mpirun forwards a SIGTERM of its own
+    to the ranks but then exits 1 whatever they return (its abort code);
+    its ranks still write the checkpoint and exit 3."""
     p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
     stat = os.path.join(out, "statout.dat")
     deadline = time.time() + 120
@@ -75,11 +98,16 @@ def stop_midway(cmd, out, grow_to, env=None, label=""):
         time.sleep(0.005)
     time.sleep(random.uniform(0.0, 0.3))
     if p.poll() is None:
-        p.send_signal(signal.SIGTERM)
+        pids = ranks_of(p.pid) if to == "ranks" else [p.pid]
+        t.check(len(pids) == (2 if to == "ranks" else 1), "%s: processes to signal: %s" % (label, pids))
+        for pid in pids:
+            os.kill(pid, signal.SIGTERM)
     so, se = p.communicate(timeout=120)
-    t.check(p.returncode == 3 and "checkpoint written" in se,
-            "%s: SIGTERM: exit %d (expected 3 and a checkpoint): %s" % (label, p.returncode, se[-600:]))
-    return p.returncode, se
+    expect = 1 if to == "mpirun" else 3
+    t.check(p.returncode == expect and "checkpoint written" in se,
+            "%s: SIGTERM to %s: exit %d (expected %d and a checkpoint): %s" %
+            (label, to, p.returncode, expect, se[-600:]))
+    return (3 if p.returncode == expect else p.returncode), se
 
 
 def jetspin_cmd(args, ranks=0):
@@ -88,7 +116,7 @@ def jetspin_cmd(args, ranks=0):
     return [JETSPIN] + args
 
 
-def exact_case(label, config, sets, grow_to, ranks=0, ref=None, longer=None, junk=()):
+def exact_case(label, config, sets, grow_to, ranks=0, ref=None, longer=None, junk=(), to="run"):
     """Full run (unless ref is given), then stopped + restarted; compares."""
     env = MPI_ENV if ranks else None
     full = ref
@@ -100,7 +128,7 @@ def exact_case(label, config, sets, grow_to, ranks=0, ref=None, longer=None, jun
     part = os.path.join(root, label + "-stopped")
     first = sets + (["--set", "run.final_time=%g" % longer[0]] if longer else [])
     code, _ = stop_midway(jetspin_cmd(["--config", config, "--quiet", "--set", "run.output_dir=" + part] + first,
-                                      ranks), part, grow_to, env, label)
+                                      ranks), part, grow_to, env, label, to)
     if code != 3:
         return None
     for f in junk:  # what a run killed after its checkpoint leaves behind
@@ -119,20 +147,30 @@ def exact_case(label, config, sets, grow_to, ranks=0, ref=None, longer=None, jun
 case5 = os.path.join(SRC, "configs", "case5.ini")
 text5 = open(case5).read()
 t.check("plugin = coulomb_mts" in text5, "case 5 uses coulomb_mts")
+# threshold and spacing 0.2 cm, steps of 2e-8 s: remeshes at 2.2, 2.6, 3.2
+# and 3.6 ms with 80 beads at the end (a few seconds per run); the signal
+# comes at about
+# 2.4 ms (statout.dat of 10400 bytes), while the remesher waits out its
+# `every` and coulomb_mts is inside a cycle of its lists
 S5 = ["--set", "run.final_time=0.004", "--set", "remesh.every=5e-4",
-      "--set", "remesh.spacing=0.4",  # few beads: a few seconds per run
+      "--set", "remesh.threshold=0.2", "--set", "remesh.spacing=0.2",
+      "--set", "run.timestep=2e-8",
       "--set", "run.print_time=5e-5",
       "--set", "output.xyz.every=5e-4", "--set", "output.frames.every=5e-4",
       "--set", "output.pdb.every=2.5e-4"]
-exact_case("case5", case5, S5, 2500)
+if want("case5"):
+    exact_case("case5", case5, S5, 10400)
 
 # ---- case 4, shortened: Platen, noise, air drag, lift -------------------------
 case4 = os.path.join(SRC, "configs", "case4.ini")
 S4 = ["--set", "run.final_time=1.5e-3", "--set", "run.print_time=1e-5",
       "--set", "output.statdat.keys=t x y z yz n vn lp st vx vy vz",
       "--set", "output.xyz.every=1e-4", "--set", "output.frames.every=1e-4"]
-exact_case("case4", case4, S4, 8000)
+if want("case4"):
+    exact_case("case4", case4, S4, 8000)
 
+if ONLY and not any(w in ONLY for w in ("demo", "mpi", "rules")):
+    t.finish()
 # ---- the demo with every writer -------------------------------------------------
 demo = os.path.join(root, "demo.ini")
 writers = """
@@ -155,7 +193,9 @@ need = ("traj.xyz", "traj.extxyz", "jet.pvd", "jet_000003.vtp", "frame000003.xyz
 missing = [f for f in need if not os.path.exists(os.path.join(ref, f))]
 t.check(not missing, "demo: writers' files missing: %s" % missing)
 if with_mpi and MPIRUN:
-    exact_case("demo-2ranks", demo, SD, 9000, ranks=2, ref=ref)
+    exact_case("demo-2ranks", demo, SD, 9000, ranks=2, ref=ref, to="ranks")
+    exact_case("case4-2ranks", case4, S4, 8000, ranks=2, to="mpirun",
+               ref=os.path.join(root, "case4-full") if os.path.isdir(os.path.join(root, "case4-full")) else None)
 else:
     print("MPI not built: the 2-rank restart is not tested")
 
