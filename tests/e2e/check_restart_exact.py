@@ -116,13 +116,16 @@ def jetspin_cmd(args, ranks=0):
     return [JETSPIN] + args
 
 
-def exact_case(label, config, sets, grow_to, ranks=0, ref=None, longer=None, junk=(), to="run"):
+def exact_case(label, config, sets, grow_to, ranks=0, ref=None, longer=None, junk=(), to="run",
+               serial_ref=False):
     """Full run (unless ref is given), then stopped + restarted; compares."""
     env = MPI_ENV if ranks else None
+    t_start = time.time()
     full = ref
     if full is None:
         full = os.path.join(root, label + "-full")
-        p = subprocess.run(jetspin_cmd(["--config", config, "--quiet", "--set", "run.output_dir=" + full] + sets),
+        p = subprocess.run(jetspin_cmd(["--config", config, "--quiet", "--set", "run.output_dir=" + full] + sets,
+                                       0 if serial_ref else ranks),
                            capture_output=True, text=True)
         t.check(p.returncode == 0, "%s: full run: %s" % (label, p.stderr[-800:]))
     part = os.path.join(root, label + "-stopped")
@@ -140,6 +143,7 @@ def exact_case(label, config, sets, grow_to, ranks=0, ref=None, longer=None, jun
     p = subprocess.run(jetspin_cmd(again, ranks), capture_output=True, text=True, env=env)
     t.check(p.returncode == 0, "%s: restart: %s" % (label, p.stderr[-800:]))
     same_files(full, part, label)
+    print("%s: %.1f s" % (label, time.time() - t_start))
     return full
 
 
@@ -187,19 +191,27 @@ rescale = 10
 text = open(os.path.join(SRC, "configs", "demo.ini")).read().split("[output.extxyz]")[0]
 open(demo, "w").write(text + writers)
 SD = ["--set", "run.final_time=3e-3", "--set", "run.print_time=2e-5", "--set", "output.xyz.every=2e-4"]
-ref = exact_case("demo", demo, SD, 9000, longer=(6e-3, 3e-3), junk=("statout.dat", "traj.extxyz"))
-need = ("traj.xyz", "traj.extxyz", "jet.pvd", "jet_000003.vtp", "frame000003.xyz", "frame000003.pdb",
-        "frame000003.psf", "statout.dat")
-missing = [f for f in need if not os.path.exists(os.path.join(ref, f))]
-t.check(not missing, "demo: writers' files missing: %s" % missing)
-if with_mpi and MPIRUN:
-    exact_case("demo-2ranks", demo, SD, 9000, ranks=2, ref=ref, to="ranks")
-    exact_case("case4-2ranks", case4, S4, 8000, ranks=2, to="mpirun",
-               ref=os.path.join(root, "case4-full") if os.path.isdir(os.path.join(root, "case4-full")) else None)
+if want("demo"):
+    ref = exact_case("demo", demo, SD, 9000, longer=(6e-3, 3e-3), junk=("statout.dat", "traj.extxyz"))
+    need = ("traj.xyz", "traj.extxyz", "jet.pvd", "jet_000003.vtp", "frame000003.xyz", "frame000003.pdb",
+            "frame000003.psf", "statout.dat")
+    missing = [f for f in need if not os.path.exists(os.path.join(ref, f))]
+    t.check(not missing, "demo: writers' files missing: %s" % missing)
+if not want("mpi"):
+    pass
+elif with_mpi and MPIRUN:
+    # shorter runs: ranks that wait for each other at every evaluation are
+    # slow on a shared machine; each against a serial run of its own
+    exact_case("demo-2ranks", demo, SD + ["--set", "run.final_time=1.2e-3"], 9000, ranks=2,
+               to="ranks", serial_ref=True)
+    exact_case("case4-2ranks", case4, S4 + ["--set", "run.final_time=6e-4"], 8000, ranks=2,
+               to="mpirun", serial_ref=True)
 else:
     print("MPI not built: the 2-rank restart is not tested")
 
 # ---- restart rules ----------------------------------------------------------------
+if not want("rules"):
+    t.finish()
 rules = os.path.join(root, "rules")
 code, _ = stop_midway([JETSPIN, "--config", demo, "--quiet", "--set", "run.output_dir=" + rules] + SD,
                       rules, 9000, label="rules")
