@@ -196,6 +196,35 @@ static int stop_on_signal(js_run *r)
 			   name);
 }
 
+/* Whether a signal asks the run to stop here. Every rank must stop at the
+ * same step: under MPI the ranks agree at poll steps only, every 256 steps
+ * or, when steps are slow, about every 0.1 s of the root rank's wall time
+ * (it broadcasts the next poll step), so that a SIGTERM that mpirun
+ * forwards is answered before mpirun's SIGKILL follows (1 s). */
+static int stop_requested(js_run *r)
+{
+	if (r->comm.size < 2)
+		return js_stop_signal != 0;
+	unsigned long long step = r->jet.nstep;
+	if (step < r->next_poll)
+		return 0;
+	int stop = js_comm_any(&r->comm, js_stop_signal != 0);
+	double now = js_wall_seconds();
+	unsigned long long every = 256;
+	if (r->last_poll_wall > 0.0 && step > r->last_poll_step) {
+		double per = (now - r->last_poll_wall) /
+			     (double)(step - r->last_poll_step);
+		if (per * 256.0 > 0.1)
+			every = per > 0.1 ? 1 : (unsigned long long)(0.1 / per) + 1;
+	}
+	unsigned long long next = step + every;
+	js_comm_bcast(&r->comm, &next, sizeof next);
+	r->next_poll = next;
+	r->last_poll_step = step;
+	r->last_poll_wall = now;
+	return stop;
+}
+
 /* One line on stderr, rewritten twice a second: jet time, beads, speed,
  * time left. */
 static void progress(js_run *r, double *last, double wall0)
@@ -335,12 +364,7 @@ int js_run_loop(js_run *r)
 	for (;;) {
 		if (rc != JS_OK)
 			break;
-		/* every rank must stop at the same step */
-		int stop = r->comm.size > 1
-				   ? ((j->nstep & 255u) == 0 &&
-				      js_comm_any(&r->comm, js_stop_signal != 0))
-				   : js_stop_signal != 0;
-		if (stop) {
+		if (stop_requested(r)) {
 			if (!js_stop_signal)
 				js_stop_signal = SIGTERM;
 			rc = stop_on_signal(r);

@@ -59,7 +59,7 @@ int js_restart_check_set(const js_config *cfg, const char *section,
 	const js_cfg_entry *e = js_config_find(cfg, section, key);
 	if (e && strcmp(e->value, value) == 0)
 		return JS_OK; /* what the checkpoint has already */
-	const char *had = e ? e->value : "(default)";
+	const char *had = e ? e->value : "no value: the default";
 	return js_diag_set(d, JS_ERR_CONFIG,
 			   "--set %s.%s=%s: cannot change on --restart "
 			   "(the checkpoint has %s): %s; start a new run "

@@ -109,6 +109,10 @@ struct js_run {
 	double wall_start;
 	unsigned long long steps_rejected;
 	double h_min, h_max;
+	/* MPI: the next step at which the ranks agree on a stop signal, and
+	 * the previous poll (loop.c) */
+	unsigned long long next_poll, last_poll_step;
+	double last_poll_wall;
 };
 
 /* Builds a run from a filled config (INI or legacy): loads plugins, checks

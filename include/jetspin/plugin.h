@@ -334,7 +334,8 @@ typedef struct js_plugin {
  *   record, so all ranks restore identical state. It reads with
  *   host->ckpt_read, which fails (with a message naming the section) when
  *   a read goes past the record's end; bytes left unread are an error too.
- *   The record may come from a run on another number of ranks.
+ *   The record may come from a run on another number of ranks. load must
+ *   not make collective calls (a restart refused on one rank skips it).
  * - Values are in internal units, as everywhere else; the record is
  *   written in the machine's byte order (a checkpoint is read back on the
  *   machine type that wrote it, ABI flags included).
