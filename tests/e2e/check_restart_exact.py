@@ -9,7 +9,7 @@ every output file (checkpoints aside), as the run that was not stopped:
   --set run.final_time, after junk was appended to two of its files (what
   a run killed after its checkpoint leaves); and on 2 MPI ranks when MPI is
   built (compared with the serial run: a run is bitwise the same on any
-  number of ranks).
+  number of ranks); the demo again with dp54 (adaptive steps, events).
 Restart rules: overrides that redefine the model (jet.viscosity,
 jet.nozzle_radius, run.timestep, a force key) exit 2 with a message naming
 the key; a new output section is accepted. A restart after
@@ -31,7 +31,7 @@ from jstest import BIN, JETSPIN, SRC, Tally, run, tmpdir
 
 t = Tally()
 root = tmpdir("exact")
-ONLY = sys.argv[1:]  # parts to run (case5 case4 demo mpi rules); all by default
+ONLY = sys.argv[1:]  # parts to run (case5 case4 demo adaptive mpi rules); all by default
 
 
 def want(part):
@@ -173,7 +173,7 @@ S4 = ["--set", "run.final_time=1.5e-3", "--set", "run.print_time=1e-5",
 if want("case4"):
     exact_case("case4", case4, S4, 8000)
 
-if ONLY and not any(w in ONLY for w in ("demo", "mpi", "rules")):
+if ONLY and not any(w in ONLY for w in ("demo", "adaptive", "mpi", "rules")):
     t.finish()
 # ---- the demo with every writer -------------------------------------------------
 demo = os.path.join(root, "demo.ini")
@@ -197,6 +197,13 @@ if want("demo"):
             "frame000003.psf", "statout.dat")
     missing = [f for f in need if not os.path.exists(os.path.join(ref, f))]
     t.check(not missing, "demo: writers' files missing: %s" % missing)
+if want("adaptive"):
+    # dp54 with event location: the controller's memory is plugin state
+    SA = ["--set", "integrator.plugin=dp54", "--set", "integrator.rtol=1e-10", "--set", "integrator.atol=1e-13",
+          "--set", "run.final_time=1e-2", "--set", "run.print_time=5e-5", "--set", "output.xyz.every=5e-4",
+          "--set", "output.extxyz.every=5e-4", "--set", "output.frames.every=5e-4",
+          "--set", "output.vtk.every=5e-4", "--set", "output.pdb.every=5e-4"]
+    exact_case("demo-dp54", demo, SA, 25000)
 if not want("mpi"):
     pass
 elif with_mpi and MPIRUN:
