@@ -255,6 +255,24 @@ code, out, err = run(["--restart", ck])
 t.check(code == 2 and "statout.dat" in err, "restart without statout.dat: exit %d, %r" % (code, err[-500:]))
 open(stat, "wb").write(keep)
 
+# a checkpoint of format 1 (before plugin state), checksum made right
+def fnv1a(data):
+    h = 1469598103934665603
+    for c in data:
+        h = ((h ^ c) * 1099511628211) & 0xFFFFFFFFFFFFFFFF
+    return h
+
+
+raw = bytearray(open(ck, "rb").read())
+t.check(int.from_bytes(raw[8:16], "little") == 2, "the checkpoint is of format 2")
+raw[8:16] = (1).to_bytes(8, "little")
+body = bytes(raw[:-8])
+old_ck = os.path.join(root, "format1.jsck")
+open(old_ck, "wb").write(body + fnv1a(body).to_bytes(8, "little"))
+code, out, err = run(["--restart", old_ck])
+t.check(code == 2 and "format 1" in err and "older jetspin" in err,
+        "a format-1 checkpoint refused: %d %r" % (code, err[-300:]))
+
 # allowed: the final time, output keys, a new output, another folder holding the files
 moved = os.path.join(root, "moved")
 shutil.copytree(rules, moved)
