@@ -117,7 +117,7 @@ def jetspin_cmd(args, ranks=0):
 
 
 def exact_case(label, config, sets, grow_to, ranks=0, ref=None, longer=None, junk=(), to="run",
-               serial_ref=False):
+               serial_ref=False, keep=None):
     """Full run (unless ref is given), then stopped + restarted; compares."""
     env = MPI_ENV if ranks else None
     t_start = time.time()
@@ -134,6 +134,8 @@ def exact_case(label, config, sets, grow_to, ranks=0, ref=None, longer=None, jun
                                       ranks), part, grow_to, env, label, to)
     if code != 3:
         return None
+    if keep:  # the stopped run as it is, for the restart rules
+        shutil.copytree(part, keep)
     for f in junk:  # what a run killed after its checkpoint leaves behind
         with open(os.path.join(part, f), "ab") as fh:
             fh.write(b"junk written after the checkpoint\n")
@@ -192,7 +194,8 @@ text = open(os.path.join(SRC, "configs", "demo.ini")).read().split("[output.extx
 open(demo, "w").write(text + writers)
 SD = ["--set", "run.final_time=3e-3", "--set", "run.print_time=2e-5", "--set", "output.xyz.every=2e-4"]
 if want("demo"):
-    ref = exact_case("demo", demo, SD, 9000, longer=(6e-3, 3e-3), junk=("statout.dat", "traj.extxyz"))
+    ref = exact_case("demo", demo, SD, 9000, longer=(6e-3, 3e-3), junk=("statout.dat", "traj.extxyz"),
+                     keep=os.path.join(root, "rules") if want("rules") else None)
     need = ("traj.xyz", "traj.extxyz", "jet.pvd", "jet_000003.vtp", "frame000003.xyz", "frame000003.pdb",
             "frame000003.psf", "statout.dat")
     missing = [f for f in need if not os.path.exists(os.path.join(ref, f))]
@@ -209,9 +212,9 @@ if not want("mpi"):
 elif with_mpi and MPIRUN:
     # shorter runs: ranks that wait for each other at every evaluation are
     # slow on a shared machine; each against a serial run of its own
-    exact_case("demo-2ranks", demo, SD + ["--set", "run.final_time=1.2e-3"], 9000, ranks=2,
+    exact_case("demo-2ranks", demo, SD + ["--set", "run.final_time=8e-4"], 6000, ranks=2,
                to="ranks", serial_ref=True)
-    exact_case("case4-2ranks", case4, S4 + ["--set", "run.final_time=6e-4"], 8000, ranks=2,
+    exact_case("case4-2ranks", case4, S4 + ["--set", "run.final_time=3e-4"], 5000, ranks=2,
                to="mpirun", serial_ref=True)
 else:
     print("MPI not built: the 2-rank restart is not tested")
@@ -220,9 +223,10 @@ else:
 if not want("rules"):
     t.finish()
 rules = os.path.join(root, "rules")
-code, _ = stop_midway([JETSPIN, "--config", demo, "--quiet", "--set", "run.output_dir=" + rules] + SD,
-                      rules, 9000, label="rules")
-ck = os.path.join(rules, CK)
+if not os.path.isdir(rules):  # the demo's stopped run, or one of its own
+    stop_midway([JETSPIN, "--config", demo, "--quiet", "--set", "run.output_dir=" + rules] + SD,
+                rules, 9000, label="rules")
+ck = os.path.join(rules, CK)  # its run.output_dir is the folder it was written in: name this one
 before = {f: open(os.path.join(rules, f), "rb").read() for f in files_of(rules)}
 for kv in ("jet.viscosity=30", "jet.nozzle_radius=0.006", "run.timestep=2e-8",
            "force.surface_tension.tension=30", "integrator.plugin=rk4", "run.seed=5"):
@@ -239,19 +243,19 @@ t.check(size > 4000, "statout.dat holds %d bytes at the checkpoint, more than 40
 keep = open(stat, "rb").read()
 subprocess.run(["truncate", "-s", "4000", stat], check=True)
 cut = open(stat, "rb").read()
-code, out, err = run(["--restart", ck])
+code, out, err = run(["--restart", ck, "--set", "run.output_dir=" + rules])
 t.check(code == 2 and "statout.dat" in err and str(size) in err,
         "restart after truncate -s 4000: exit %d, %r" % (code, err[-500:]))
 t.check(open(stat, "rb").read() == cut, "the truncated statout.dat is unchanged by the refused restart")
 changed = bytearray(keep)
 changed[len(changed) // 2] ^= 0x01
 open(stat, "wb").write(bytes(changed))
-code, out, err = run(["--restart", ck])
+code, out, err = run(["--restart", ck, "--set", "run.output_dir=" + rules])
 t.check(code == 2 and "statout.dat" in err and "changed" in err,
         "restart after a changed byte: exit %d, %r" % (code, err[-500:]))
 t.check(open(stat, "rb").read() == bytes(changed), "the changed statout.dat is unchanged by the refused restart")
 os.remove(stat)
-code, out, err = run(["--restart", ck])
+code, out, err = run(["--restart", ck, "--set", "run.output_dir=" + rules])
 t.check(code == 2 and "statout.dat" in err, "restart without statout.dat: exit %d, %r" % (code, err[-500:]))
 open(stat, "wb").write(keep)
 
@@ -276,7 +280,7 @@ t.check(code == 2 and "format 1" in err and "older jetspin" in err,
 # allowed: the final time, output keys, a new output, another folder holding the files
 moved = os.path.join(root, "moved")
 shutil.copytree(rules, moved)
-code, out, err = run(["--restart", ck, "--set", "run.output_dir=" + moved, "--set", "run.final_time=3.2e-3",
+code, out, err = run(["--restart", ck, "--set", "run.output_dir=" + moved, "--set", "run.final_time=2e-3",
                       "--set", "output.statdat.keys=t x yz n vn angl lp curn",
                       "--set", "output.more.plugin=extxyz", "--set", "output.more.file=more.extxyz",
                       "--set", "output.more.every=4e-4"])
