@@ -14,7 +14,9 @@ Restart rules: overrides that redefine the model (jet.viscosity,
 jet.nozzle_radius, run.timestep, a force key) exit 2 with a message naming
 the key; a new output section is accepted. A restart after
 `truncate -s 4000 statout.dat`, or after a byte of it changed, exits 2 and
-leaves the file as it was.
+leaves the file as it was. Checkpoints refused with their message: format 1,
+a plugin record of a section the run does not have, a record shorter than
+its plugin reads.
 
 The signal is sent once statout.dat has grown past a given size (so that the
 run is well inside its span), after a further random delay of up to 0.3 s:
@@ -276,6 +278,35 @@ open(old_ck, "wb").write(body + fnv1a(body).to_bytes(8, "little"))
 code, out, err = run(["--restart", old_ck])
 t.check(code == 2 and "format 1" in err and "older jetspin" in err,
         "a format-1 checkpoint refused: %d %r" % (code, err[-300:]))
+
+# plugin records that do not fit: a section the run does not have, a record
+# shorter than its plugin reads (the vtk output's: frame count, then times)
+def u64(v):
+    return v.to_bytes(8, "little")
+
+
+def write_fixed(path, data):
+    open(path, "wb").write(data + u64(fnv1a(data)))
+
+
+good = open(ck, "rb").read()[:-8]
+key = u64(10) + b"output.vtk" + u64(3) + b"vtk"
+at = good.find(key)
+t.check(at > 0 and good.count(key) == 1, "the vtk record found in the checkpoint")
+if at > 0:
+    bad = os.path.join(root, "records.jsck")
+    write_fixed(bad, good.replace(key, u64(10) + b"output.vtX" + u64(3) + b"vtk"))
+    code, out, err = run(["--restart", bad, "--set", "run.output_dir=" + rules])
+    t.check(code == 2 and "[output.vtX]" in err and "does not have" in err,
+            "a record of an unknown section refused: %d %r" % (code, err[-300:]))
+    lpos = at + len(key)
+    length = int.from_bytes(good[lpos:lpos + 8], "little")
+    t.check(length >= 16, "the vtk record holds its frames (%d bytes)" % length)
+    short = good[:lpos] + u64(length - 8) + good[lpos + 8:lpos + 8 + length - 8] + good[lpos + 8 + length:]
+    write_fixed(bad, short)
+    code, out, err = run(["--restart", bad, "--set", "run.output_dir=" + rules])
+    t.check(code == 2 and "[output.vtk]" in err and "passes its end" in err,
+            "a short record refused: %d %r" % (code, err[-300:]))
 
 # allowed: the final time, output keys, a new output, another folder holding the files
 moved = os.path.join(root, "moved")
