@@ -209,6 +209,10 @@ if want("adaptive"):
           "--set", "output.extxyz.every=5e-4", "--set", "output.frames.every=5e-4",
           "--set", "output.vtk.every=5e-4", "--set", "output.pdb.every=5e-4"]
     exact_case("demo-dp54", demo, SA, 25000)
+    # gsl_odeiv2 (rkf45): GSL's driver is reset at the restart (the step it
+    # proposed comes back through the core's saved proposal as well)
+    SG = ["--set", "integrator.plugin=gsl_odeiv2"] + SA[6:]
+    exact_case("demo-gsl", demo, SG, 25000)
 if not want("mpi"):
     pass
 elif with_mpi and MPIRUN:
