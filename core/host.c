@@ -347,6 +347,16 @@ static int h_tiles_reduce(js_ctx *ctx, const js_tiles *t, const double *part,
 	return JS_OK;
 }
 
+static int h_ckpt_write(js_ckpt *ck, const void *data, size_t bytes)
+{
+	return js_ckpt_put(ck, data, bytes);
+}
+
+static int h_ckpt_read(js_ckpt *ck, void *data, size_t bytes)
+{
+	return js_ckpt_get(ck, data, bytes);
+}
+
 const js_host js_host_table = {
 	.abi_major = JS_ABI_MAJOR,
 	.abi_minor = JS_ABI_MINOR,
@@ -393,6 +403,8 @@ const js_host js_host_table = {
 	.sys_beads = h_sys_beads,
 	.groups = h_groups,
 	.air = h_air,
+	.ckpt_write = h_ckpt_write,
+	.ckpt_read = h_ckpt_read,
 };
 
 /* ---- one table per plugin kind ------------------------------------------- */

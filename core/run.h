@@ -116,6 +116,10 @@ struct js_run {
 	double h_min, h_max;
 	js_bead_slot *beads; /* the plugins' per-bead components */
 	size_t nbeads;
+	/* MPI: the next step at which the ranks agree on a stop signal, and
+	 * the previous poll (loop.c) */
+	unsigned long long next_poll, last_poll_step;
+	double last_poll_wall;
 };
 
 /* Builds a run from a filled config (INI or legacy): loads plugins, checks
