@@ -197,8 +197,10 @@ static void destroy(void *s)
 }
 static const js_force_ops ops = {.create = create, .accel = accel,
 				 .destroy = destroy};
-static const js_plugin plugin = {JS_PLUGIN_HEADER, JS_PLUGIN_FORCE, "pi_force",
-				 "1.0", "uses M_PI", NULL, 0, &ops};
+static const js_plugin plugin = {
+	.abi_major = JS_ABI_MAJOR, .abi_minor = JS_ABI_MINOR,
+	.abi_flags = JS_ABI_FLAGS, .kind = JS_PLUGIN_FORCE, .name = "pi_force",
+	.version = "1.0", .summary = "uses M_PI", .ops = &ops};
 JS_PLUGIN_MODULE(&plugin)
 ''')
 with open(os.path.join(pi, "CMakeLists.txt"), "w") as f:
