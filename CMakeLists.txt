@@ -54,6 +54,7 @@ configure_file(include/jetspin/version.h.in
                ${PROJECT_BINARY_DIR}/include/jetspin/version.h @ONLY)
 
 add_subdirectory(core)
+add_subdirectory(testkit)
 add_subdirectory(plugins)
 
 if(JETSPIN_TESTS)

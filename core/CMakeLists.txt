@@ -14,7 +14,9 @@ target_include_directories(jetspin_core PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(jetspin_core PRIVATE
   JS_PLUGIN_RELDIR_INSTALL="${JS_PLUGIN_RELDIR_INSTALL}")
-set_target_properties(jetspin_core PROPERTIES C_VISIBILITY_PRESET hidden)
+# PIC: the plugin test kit (testkit/) is a shared library built from it.
+set_target_properties(jetspin_core PROPERTIES C_VISIBILITY_PRESET hidden
+  POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(jetspin_core PUBLIC PkgConfig::INIH GSL::gsl ${CMAKE_DL_LIBS} m)
 if(JS_WITH_MPI)
   target_link_libraries(jetspin_core PUBLIC MPI::MPI_C)

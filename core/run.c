@@ -518,3 +518,26 @@ void js_run_free(js_run *r)
 	js_registry_free(&r->reg);
 	js_config_free(&r->cfg);
 }
+
+/* The steps of the set-up the plugin test kit (testkit/) repeats for one
+ * section, so that its instances are bound, checked and created exactly as
+ * in a run. */
+int js_run_bind_section(js_run *r, const char *sec, js_ctx **out)
+{
+	return bind_section(r, sec, out);
+}
+
+int js_run_create_ctx(js_run *r, js_ctx *c)
+{
+	return create_ctx(r, c);
+}
+
+void js_run_free_ctx(js_ctx *c)
+{
+	free_ctx(c);
+}
+
+int js_run_setup_air(js_run *r)
+{
+	return setup_air(r);
+}

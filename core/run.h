@@ -144,6 +144,16 @@ void js_system_normals(js_system *s, unsigned long long draw, double *out,
 
 double js_wall_seconds(void);
 
+/* For the plugin test kit (testkit/): make_eval of system.c, and the
+ * set-up of one section of run.c (bind and validate, create, free, the
+ * air velocity the forces agree on). */
+void js_system_eval(js_system *s, double t, const double *y, js_eval *ev,
+		    js_geometry *g);
+int js_run_bind_section(js_run *r, const char *sec, js_ctx **out);
+int js_run_create_ctx(js_run *r, js_ctx *c);
+void js_run_free_ctx(js_ctx *c);
+int js_run_setup_air(js_run *r);
+
 /* Set by SIGINT/SIGTERM: the loop writes a checkpoint and stops cleanly. */
 extern volatile int js_stop_signal;
 

@@ -313,3 +313,11 @@ void js_system_normals(js_system *s, unsigned long long draw, double *out,
 		}
 	}
 }
+
+/* The evaluation rhs and noise hand to the forces, for the plugin test kit
+ * (testkit/): the same roles, charges and geometry as in a run. */
+void js_system_eval(js_system *s, double t, const double *y, js_eval *ev,
+		    js_geometry *g)
+{
+	make_eval(s, t, y, ev, g);
+}

@@ -15,14 +15,14 @@ message(STATUS "jetspin ${jetspin_VERSION}, plugin ABI "
 jetspin_add_plugin(cross_wind cross_wind.c)
 target_compile_options(cross_wind PRIVATE -Wall -Wextra)
 
-# A unit test without jetspin: dlopen the module with a mock host
+# The unit test: jetspin's plugin test kit (jetspin::testkit, installed
+# with jetspin) loads the module and drives it as the core would
 # (`ctest --test-dir build`, or `cd build && ctest`).
 option(CROSS_WIND_TESTS "Build the unit test of the plugin" ON)
 if(CROSS_WIND_TESTS)
   enable_testing()
   add_executable(test_cross_wind test_cross_wind.c)
-  target_link_libraries(test_cross_wind PRIVATE jetspin::plugin
-                        ${CMAKE_DL_LIBS} m)
+  target_link_libraries(test_cross_wind PRIVATE jetspin::testkit m)
   target_compile_options(test_cross_wind PRIVATE -Wall -Wextra)
   add_test(NAME cross_wind COMMAND test_cross_wind $<TARGET_FILE:cross_wind>)
 endif()

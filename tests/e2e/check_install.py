@@ -18,8 +18,9 @@ changes as the physics of the plugin says:
   without the plugin;
 - the plugin's group Kw = C_D rho_a L0^3 / m0 in the log (internal units);
 - a 1-D run is refused with the plugin's own message and exit status 2.
-The example's own unit test (a mock host driving the module, the way to
-test a plugin without jetspin) runs through its ctest.
+The example's own unit test runs through its ctest: it links the installed
+plugin test kit (libjetspin_testkit, jetspin::testkit) and has no mock host
+of its own; the same test is also built with pkg-config jetspin-testkit.
 """
 import configparser
 import glob
@@ -57,7 +58,8 @@ if not t.check(code == 0, "cmake --install: %s%s" % (out[-2000:], err)):
 
 jetspin = os.path.join(prefix, "bin", "jetspin")
 t.check(os.access(jetspin, os.X_OK), "installed binary %s" % jetspin)
-for h in ("jetspin.h", "plugin.h", "jet.h", "units.h", "version.h"):
+for h in ("jetspin.h", "plugin.h", "jet.h", "units.h", "version.h",
+          "testkit.h"):
     t.check(os.path.isfile(os.path.join(prefix, "include", "jetspin", h)),
             "installed header jetspin/%s" % h)
 with open(os.path.join(prefix, "include", "jetspin", "version.h")) as f:
@@ -156,7 +158,23 @@ code, out, err = sh([cmake, "-S", vc, "-B", os.path.join(vc, "b"),
 t.check(code == 0, "find_package(jetspin <this version>) works and "
         "find_package(jetspin 999) does not: %s%s" % (out[-2000:], err))
 
-# the example's own unit test (mock host, no jetspin involved)
+# the example's own unit test, on the installed test kit
+t.check(os.path.isfile(os.path.join(libdir, "libjetspin_testkit.so")),
+        "the test kit is installed in %s" % libdir)
+with open(os.path.join(example, "test_cross_wind.c")) as f:
+    test_src = f.read()
+t.check("jetspin/testkit.h" in test_src and "js_host host" not in test_src
+        and "struct js_ctx {" not in test_src,
+        "the example's unit test uses the kit, no mock host of its own")
+try:
+    with open(os.path.join(build, "compile_commands.json")) as f:
+        tcmd = [c["command"] for c in json.load(f)
+                if c["file"].endswith("test_cross_wind.c")]
+except (OSError, ValueError, KeyError) as e:
+    tcmd = ["(no compile_commands.json: %s)" % e]
+t.check(len(tcmd) == 1 and os.path.join(prefix, "include") in tcmd[0] and
+        os.path.join(SRC, "include") not in tcmd[0],
+        "the unit test compiles against the prefix only: %s" % tcmd)
 ctest = os.path.join(os.path.dirname(cmake), "ctest")
 code, out, err = sh([ctest if os.path.isabs(ctest) else "ctest",
                      "--output-on-failure"], cwd=build)
@@ -165,6 +183,11 @@ t.check(code == 0 and "100% tests passed" in out,
 
 pcbuild = os.path.join(work, "pc")
 os.makedirs(pcbuild)
+code, out, err = sh(["pkg-config", "--libs", "jetspin-testkit"],
+                    extra_env=pkenv)
+t.check(code == 0 and "-ljetspin_testkit" in out and
+        "-L" + libdir in out,
+        "pkg-config --libs jetspin-testkit: %s%s" % (out, err))
 so_pc = os.path.join(pcbuild, "cross_wind.so")
 line = ('%s $(pkg-config --cflags jetspin) -std=c11 -O2 -Wall -Wextra -Werror '
         '-fPIC -shared -fvisibility=hidden %s -o %s -lm'
@@ -172,6 +195,17 @@ line = ('%s $(pkg-config --cflags jetspin) -std=c11 -O2 -Wall -Wextra -Werror '
 code, out, err = sh(line, cwd=pcbuild, extra_env=pkenv, shell=True)
 t.check(code == 0 and os.path.isfile(so_pc),
         "pkg-config build: %s\n%s%s" % (line, out, err))
+test_pc = os.path.join(pcbuild, "test_cross_wind")
+line = ('%s -std=c11 -O2 -Wall -Wextra -Werror %s -o %s '
+        '$(pkg-config --cflags --libs jetspin-testkit) -lm'
+        % (cc, os.path.join(example, "test_cross_wind.c"), test_pc))
+code, out, err = sh(line, cwd=pcbuild, extra_env=pkenv, shell=True)
+t.check(code == 0, "pkg-config build of the unit test: %s\n%s%s"
+        % (line, out, err))
+code, out, err = sh([test_pc, so_pc], cwd=pcbuild)
+t.check(code == 0 and " 0 failed" in out,
+        "the unit test (pkg-config build) on the pkg-config plugin: %s%s"
+        % (out, err))
 
 # ---- 4. the installed binary finds its built-in plugins -------------------------
 code, out, err = sh([jetspin, "--list-plugins"], cwd=work)
