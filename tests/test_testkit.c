@@ -1,0 +1,463 @@
+/* tests/test_testkit.c - the plugin test kit (jetspin/testkit.h) on the
+ * built-in forces, linked with libjetspin_testkit only (no core, no mock
+ * host): the kit's units are those of the manual's case 3, the section of a
+ * plugin is checked by the core (unknown keys, unknown plugins), the
+ * evaluation carries the core's roles, masks and Coulomb charges, and forces
+ * driven through it give their laws: gravity (Fg along x), surface tension
+ * on a circle (ported from test_forces3d), coulomb_direct against the plain
+ * pair sum of coulomb_oracle.h (through the real host->tiles), and the row
+ * windows of every force [lo, hi) (ported from test_forces3d). The
+ * plugins come from $JS_BINARY_DIR/plugins.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <jetspin/testkit.h>
+
+#include "check.h"
+#include "coulomb_oracle.h"
+
+#define CHECK_ABS(a, b, tol, what)                                             \
+	CHECK(fabs((a) - (b)) <= (tol), "%s: %.17g vs %.17g", (what),          \
+	      (double)(a), (double)(b))
+#define CHECK_REL(a, b, tol, what)                                             \
+	CHECK(fabs((a) - (b)) <= (tol) * fabs(b), "%s: %.17g vs %.17g",        \
+	      (what), (double)(a), (double)(b))
+
+static const char *bindir;
+
+/* A kit of the demo jet (the material and rig of cases 3/4) with the
+ * built-in modules NAMES loaded. */
+static js_tk *kit(const char *model, const char *sections,
+		  const char *const *names)
+{
+	char ini[4096];
+	snprintf(ini, sizeof ini, "[run]\nmodel = %s\nseed = 5\n" JS_TK_DEMO_JET
+		 "%s", model, sections ? sections : "");
+	js_tk *tk = NULL;
+	int rc = js_tk_create(&tk, ini);
+	for (size_t k = 0; rc == JS_OK && names && names[k]; k++) {
+		char path[4096];
+		snprintf(path, sizeof path, "%s/plugins/js_%s.so", bindir,
+			 names[k]);
+		rc = js_tk_load(tk, path);
+	}
+	CHECK(rc == JS_OK, "kit: %s", js_tk_error(tk));
+	if (rc == JS_OK)
+		return tk;
+	js_tk_free(tk);
+	return NULL;
+}
+
+static js_ctx *instance(js_tk *tk, const char *section, const char *params)
+{
+	js_ctx *c = NULL;
+	CHECK(js_tk_plugin(tk, section, params, &c) == JS_OK && c,
+	      "[%s]: %s", section, js_tk_error(tk));
+	return c;
+}
+
+static double group(js_tk *tk, const char *name)
+{
+	double v = NAN;
+	CHECK(js_tk_group(tk, name, &v, NULL), "group %s reported", name);
+	return v;
+}
+
+/* ---- the run context ----------------------------------------------------- */
+
+static void test_units(void)
+{
+	js_tk *tk = kit("3d", NULL, NULL);
+	if (!tk)
+		return;
+	const js_units *u = js_tk_units(tk);
+	/* the run log of case 3 (same material, spacing and rig) */
+	CHECK_REL(u->L0, 0.03487728022, 1e-9, "L0 of case 3");
+	CHECK_REL(u->t0, 4e-4, 1e-15, "t0 of case 3");
+	CHECK_REL(u->Lstep, 0.5734392096, 1e-9, "Lstep of case 3");
+	CHECK_REL(u->V0s, M_PI * u->a0 * u->a0 * u->lstep / pow(u->L0, 3.0),
+		  1e-14, "V0s");
+	CHECK(js_tk_dim(tk) == 3 && js_tk_host(tk) &&
+		      js_tk_host(tk)->abi_major == JS_ABI_MAJOR,
+	      "3-D, the core's host table");
+	/* the initial jet of the core: nozzle at 0, one element of l_step */
+	CHECK(js_tk_chain_initial(tk) == JS_OK, "initial: %s", js_tk_error(tk));
+	js_jet *j = js_tk_jet(tk);
+	js_state_view s = js_jet_view(j);
+	CHECK(j->n == 2 && s.x[1] == 0.0 &&
+		      fabs(s.x[0] - u->Lstep) <= 1e-15 * u->Lstep &&
+		      s.vx[0] > 0.0,
+	      "initial jet: n %zu, x %g %g", j->n, s.x[0], s.x[1]);
+	js_tk_free(tk);
+}
+
+static void test_refusals(void)
+{
+	js_tk *tk = NULL;
+	CHECK(js_tk_create(&tk, "[run]\nmodel = 3d\n") == JS_ERR_CONFIG &&
+		      strstr(js_tk_error(tk), "[jet]"),
+	      "no [jet]: %s", js_tk_error(tk));
+	js_tk_free(tk);
+	CHECK(js_tk_create(&tk, "[jet]\ninitial_length = 0.02\npoints = 1\n") ==
+			      JS_ERR_CONFIG &&
+		      strstr(js_tk_error(tk), "nozzle_radius"),
+	      "a mandatory [jet] key missing: %s", js_tk_error(tk));
+	js_tk_free(tk);
+
+	const char *const names[] = {"gravity", NULL};
+	tk = kit("3d", "[force.g]\nplugin = gravity\n", names);
+	if (!tk)
+		return;
+	js_ctx *c = NULL;
+	CHECK(js_tk_plugin(tk, "force.g", "gg = 3", &c) == JS_ERR_CONFIG && !c &&
+		      strstr(js_tk_error(tk), "gg"),
+	      "unknown key: %s", js_tk_error(tk));
+	CHECK(js_tk_plugin(tk, "force.x", "plugin = gravty", &c) ==
+			      JS_ERR_CONFIG &&
+		      strstr(js_tk_error(tk), "gravity"),
+	      "unknown plugin, with the nearest name: %s", js_tk_error(tk));
+	CHECK(js_tk_plugin(tk, "jet", NULL, &c) == JS_ERR_CONFIG,
+	      "[jet] is no plugin section: %s", js_tk_error(tk));
+	CHECK(js_tk_load(tk, "/nonexistent/x.so") == JS_ERR_PLUGIN &&
+		      strstr(js_tk_error(tk), "/nonexistent/x.so"),
+	      "a missing module: %s", js_tk_error(tk));
+	const js_eval *ev = NULL;
+	CHECK(js_tk_eval(tk, &ev) != JS_OK && !ev &&
+		      strstr(js_tk_error(tk), "no chain"),
+	      "no chain yet: %s", js_tk_error(tk));
+	CHECK(js_tk_chain(tk, 1) == JS_ERR_CONFIG, "one bead is no chain");
+	js_tk_free(tk);
+	tk = kit("1d", NULL, NULL);
+	if (tk)
+		CHECK(js_tk_chain_helix(tk, 5, 1.0, 0.1, 0.2) == JS_ERR_CONFIG,
+		      "no helix in 1-D");
+	js_tk_free(tk);
+}
+
+/* Roles, masks and qc as the core sets them: frozen beads are no Coulomb
+ * source, the blocked bead and the nozzle are not free. */
+static void test_eval(void)
+{
+	js_tk *tk = kit("3d", NULL, NULL);
+	if (!tk || js_tk_chain_straight(tk, 6, 0.0) != JS_OK) {
+		CHECK(0, "chain: %s", js_tk_error(tk));
+		js_tk_free(tk);
+		return;
+	}
+	js_jet *j = js_tk_jet(tk);
+	j->frozen[0] = 1;
+	j->q[3] = 0.5;
+	CHECK(js_tk_block(tk) == JS_OK, "block");
+	const js_eval *ev;
+	CHECK(js_tk_eval(tk, &ev) == JS_OK, "eval: %s", js_tk_error(tk));
+	if (!ev) {
+		js_tk_free(tk);
+		return;
+	}
+	const unsigned char want[6] = {JS_ROLE_FROZEN, 0, 0, 0,
+				       JS_ROLE_BLOCKED, JS_ROLE_NOZZLE};
+	int ok = ev->n == 6 && ev->dim == 3 && ev->blocked == 4;
+	for (size_t i = 0; i < 6; i++)
+		ok &= ev->role[i] == want[i] &&
+		      ev->free[i] == (want[i] == 0 ? 1.0 : 0.0);
+	CHECK(ok, "roles and free mask");
+	CHECK(ev->qc[0] == 0.0 && ev->qc[3] == 0.5 && ev->qc[1] == 1.0,
+	      "qc: frozen 0, else q");
+	/* element 3 runs straight to the nozzle past the blocked bead */
+	const double l = js_tk_units(tk)->Lstep;
+	CHECK(fabs(ev->g->len[3] - 2.0 * l) <= 1e-14 && ev->g->len[4] == 1.0 &&
+		      fabs(ev->g->len[1] - l) <= 1e-14 && ev->g->tx[1] == 1.0,
+	      "geometry of the core: len %g %g %g", ev->g->len[1],
+	      ev->g->len[3], ev->g->len[4]);
+	unsigned long long chain = ev->chain;
+	j->frozen[1] = 1; /* no js_tk_chain_changed: the kit notices */
+	CHECK(js_tk_eval(tk, &ev) == JS_OK && ev->role[1] == JS_ROLE_FROZEN &&
+		      ev->chain == chain + 1 && ev->qc[1] == 0.0,
+	      "a frozen bead is noticed, chain moves on");
+	CHECK(js_tk_eval(tk, &ev) == JS_OK && ev->chain == chain + 1,
+	      "no change, same chain");
+	js_tk_free(tk);
+}
+
+/* ---- forces ------------------------------------------------------------------ */
+
+static void test_gravity(void)
+{
+	const char *const names[] = {"gravity", NULL};
+	js_tk *tk = kit("3d", "[force.gravity]\ng = 500\n", names);
+	if (!tk)
+		return;
+	js_ctx *g = instance(tk, "force.gravity", NULL);
+	if (!g || js_tk_chain_helix(tk, 6, 0.3, 0.2, 0.4) != JS_OK) {
+		js_tk_free(tk);
+		return;
+	}
+	const js_units *u = js_tk_units(tk);
+	double fg = 500.0 * u->t0 * u->t0 / u->L0;
+	CHECK_REL(group(tk, "Fg"), fg, 1e-15, "Fg(g = 500 cm s^-2)");
+	size_t n = js_tk_size(tk);
+	double *f = calloc(n, sizeof *f);
+	js_jet *j = js_tk_jet(tk);
+	j->frozen[0] = 1;
+	js_state_view s = js_jet_view(j);
+	for (size_t i = 0; i < j->n; i++)
+		s.vy[i] = 0.1 * (double)i;
+	CHECK(js_tk_accel(tk, g, 0, j->n, f) == JS_OK, "accel");
+	js_state_view d = js_view_of(f, j->n, 3);
+	int ok = 1;
+	for (size_t i = 0; i < j->n; i++)
+		ok &= d.vx[i] == group(tk, "Fg") && d.vy[i] == 0.0 &&
+		      d.vz[i] == 0.0;
+	CHECK(ok, "gravity: Fg along x on every row asked for");
+	/* the core's rhs: dx/dt = v, frozen and nozzle rows cleared */
+	CHECK(js_tk_rhs(tk, f) == JS_OK, "rhs: %s", js_tk_error(tk));
+	ok = d.vx[0] == 0.0 && d.vx[j->n - 1] == 0.0 && d.y[3] == s.vy[3];
+	for (size_t i = 1; i + 1 < j->n; i++)
+		ok &= d.vx[i] == fg;
+	CHECK(ok, "rhs: masks of the core");
+	free(f);
+	/* another value: drop the instance, make a new one */
+	js_tk_drop(tk, g);
+	g = instance(tk, "force.gravity", "g = 980.665");
+	CHECK(g && fabs(group(tk, "Fg") / (980.665 * u->t0 * u->t0 / u->L0) -
+			1.0) < 1e-15,
+	      "Fg(g = 980.665)");
+	js_tk_free(tk);
+}
+
+/* The circle of test_forces3d: radius r about (1.5, -2, 0.3) in a tilted
+ * plane, bead j at angle 0.3 + j dphi. */
+static const double circ_ea[3] = {2.0 / 3.0, -1.0 / 3.0, 2.0 / 3.0};
+static const double circ_c[3] = {1.5, -2.0, 0.3};
+
+static void circle_point(size_t j, double r, double dphi, double p[3],
+			 double nrm[3])
+{
+	const double eb[3] = {1.0 / sqrt(5.0), 2.0 / sqrt(5.0), 0.0};
+	double ph = 0.3 + dphi * (double)j;
+	for (int k = 0; k < 3; k++) {
+		double e = cos(ph) * circ_ea[k] + sin(ph) * eb[k];
+		p[k] = circ_c[k] + r * e;
+		nrm[k] = -e;
+	}
+}
+
+static void test_surface_tension(void)
+{
+	const char *const names[] = {"surface_tension", NULL};
+	js_tk *tk = kit("3d", "[force.st]\nplugin = surface_tension\n"
+			      "tension = 21.133\n",
+			names);
+	if (!tk)
+		return;
+	js_ctx *st = instance(tk, "force.st", NULL);
+	const size_t n = 20;
+	const double r = 0.7, dphi = 2.0 * M_PI / 100.0;
+	if (!st || js_tk_chain(tk, n) != JS_OK) {
+		js_tk_free(tk);
+		return;
+	}
+	double A = group(tk, "A");
+	js_jet *j = js_tk_jet(tk);
+	js_state_view s = js_jet_view(j);
+	double nrm[20][3];
+	for (size_t i = 0; i < n; i++) {
+		double p[3];
+		circle_point(i, r, dphi, p, nrm[i]);
+		s.x[i] = p[0];
+		s.y[i] = p[1];
+		s.z[i] = p[2];
+		j->m[i] = 1.0 + 0.1 * (double)i;
+		j->vol[i] = 0.02 + 0.003 * (double)i;
+	}
+	double *f = calloc(js_tk_size(tk), sizeof *f);
+	CHECK(js_tk_accel(tk, st, 0, n, f) == JS_OK, "accel");
+	js_state_view d = js_view_of(f, n, 3);
+	/* S_i = ((a_i + a_{i-1})/2)^2 with a^2 = V/l: (A/m) S/R inwards */
+	double chord = 2.0 * r * sin(dphi / 2.0);
+	for (size_t i = 1; i + 1 < n; i++) {
+		double ai = sqrt(j->vol[i] / chord);
+		double am = sqrt(j->vol[i - 1] / chord);
+		double S = (ai + am) * (ai + am) / 4.0;
+		double mag = A * S / (j->m[i] * r);
+		CHECK_ABS(d.vx[i], mag * nrm[i][0], 1e-12 * mag, "st x");
+		CHECK_ABS(d.vy[i], mag * nrm[i][1], 1e-12 * mag, "st y");
+		CHECK_ABS(d.vz[i], mag * nrm[i][2], 1e-12 * mag, "st z");
+	}
+	CHECK(d.vx[0] == 0.0 && d.vy[0] == 0.0 && d.vx[n - 1] == 0.0,
+	      "st: nothing on the leading bead and the nozzle");
+	/* straight: nothing at all */
+	CHECK(js_tk_chain_straight(tk, 8, 0.1) == JS_OK, "straight");
+	memset(f, 0, js_tk_size(tk) * sizeof *f);
+	CHECK(js_tk_accel(tk, st, 0, 8, f) == JS_OK, "accel");
+	int zero = 1;
+	for (size_t i = 0; i < js_tk_size(tk); i++)
+		zero &= f[i] == 0.0;
+	CHECK(zero, "st: a straight jet feels nothing");
+	free(f);
+	js_tk_free(tk);
+}
+
+/* coulomb_direct with softening against the plain pair sum, on a helix
+ * with a frozen and a blocked bead: the kit hands it the core's tiles. */
+static void test_coulomb(void)
+{
+	const char *const names[] = {"coulomb_direct", NULL};
+	js_tk *tk = kit("3d", "[force.coulomb]\nplugin = coulomb_direct\n"
+			      "softening = radius\n",
+			names);
+	if (!tk)
+		return;
+	js_ctx *c = instance(tk, "force.coulomb", NULL);
+	const size_t n = 40;
+	if (!c || js_tk_chain_helix(tk, n, 0.8, 0.3, 0.35) != JS_OK) {
+		js_tk_free(tk);
+		return;
+	}
+	js_jet *j = js_tk_jet(tk);
+	for (size_t i = 0; i < n; i++) {
+		j->m[i] = 1.0 + 0.01 * (double)i;
+		j->q[i] = 1.0 - 0.005 * (double)i;
+	}
+	j->frozen[0] = 1;
+	CHECK(js_tk_block(tk) == JS_OK, "block");
+	const js_eval *ev;
+	double *f = calloc(js_tk_size(tk), sizeof *f);
+	double ax[40] = {0}, ay[40] = {0}, az[40] = {0};
+	if (js_tk_eval(tk, &ev) != JS_OK || !f) {
+		CHECK(0, "eval: %s", js_tk_error(tk));
+		free(f);
+		js_tk_free(tk);
+		return;
+	}
+	const js_units *u = js_tk_units(tk);
+	double s = u->q0 * u->mu;
+	coulomb_input in = {
+		.dim = 3, .n = n, .x = ev->s.x, .y = ev->s.y, .z = ev->s.z,
+		.qc = ev->qc, .q = ev->q, .m = ev->m, .rad = ev->g->radius,
+		.Q = (s * s) / ((pow(u->L0, 3.0) * u->m0) * (u->G * u->G)),
+		.window = -1, .soften = 1};
+	coulomb_oracle(&in, 0, n, ax, ay, az);
+	CHECK(js_tk_accel(tk, c, 0, n, f) == JS_OK, "accel: %s",
+	      js_tk_error(tk));
+	js_state_view d = js_view_of(f, n, 3);
+	double worst = 0.0;
+	for (size_t i = 0; i < n; i++) {
+		double norm = sqrt(ax[i] * ax[i] + ay[i] * ay[i] + az[i] * az[i]);
+		double e = fabs(d.vx[i] - ax[i]) + fabs(d.vy[i] - ay[i]) +
+			   fabs(d.vz[i] - az[i]);
+		if (e > worst * norm)
+			worst = e / norm;
+	}
+	CHECK(worst < 1e-12, "coulomb_direct vs the pair sum: %g", worst);
+	free(f);
+	js_tk_free(tk);
+}
+
+/* Rows (ported from test_forces3d): [0,h) + [h,n) is [0,n) bit for bit,
+ * and [lo,hi) leaves every other row and component untouched. */
+static void rows_of(js_tk *tk, js_ctx *c, int blocked)
+{
+	const size_t n = 14;
+	if (js_tk_chain_helix(tk, n, 0.4, 0.8, 0.25) != JS_OK ||
+	    (blocked && js_tk_block(tk) != JS_OK)) {
+		CHECK(0, "chain: %s", js_tk_error(tk));
+		return;
+	}
+	js_jet *j = js_tk_jet(tk);
+	js_state_view s = js_jet_view(j);
+	for (size_t i = 0; i < n; i++) {
+		double a = 0.25 * (double)i;
+		s.vx[i] = 3.0 + 0.1 * (double)i;
+		s.vy[i] = 0.5 - 0.2 * sin(a);
+		s.vz[i] = 0.3 * cos(a);
+		j->m[i] = 1.0 + 0.05 * (double)i;
+		j->vol[i] = 0.04 + 0.002 * (double)i;
+	}
+	size_t len = js_tk_size(tk);
+	double full[7 * 14], part[7 * 14], fill[7 * 14];
+	for (size_t i = 0; i < len; i++)
+		fill[i] = 0.5 * (double)(i % 13 + 1);
+	const char *name = js_tk_descriptor(c)->name;
+	memcpy(full, fill, sizeof full);
+	CHECK(js_tk_accel(tk, c, 0, n, full) == JS_OK, "%s accel", name);
+	const size_t cuts[] = {0, 1, 2, 7, n - 2, n - 1, n};
+	for (size_t k = 0; k < sizeof cuts / sizeof cuts[0]; k++) {
+		memcpy(part, fill, sizeof part);
+		js_tk_accel(tk, c, 0, cuts[k], part);
+		js_tk_accel(tk, c, cuts[k], n, part);
+		CHECK(memcmp(part, full, sizeof part) == 0,
+		      "%s: [0,%zu)+[%zu,n) != [0,n)", name, cuts[k], cuts[k]);
+	}
+	const size_t lo = 3, hi = 9;
+	memcpy(part, fill, sizeof part);
+	js_tk_accel(tk, c, lo, hi, part);
+	int ok = 1;
+	for (size_t i = 0; i < len; i++) {
+		size_t row = i % n, comp = i / n;
+		if (!(comp >= 3 && comp <= 5 && row >= lo && row < hi))
+			ok &= part[i] == fill[i];
+	}
+	CHECK(ok, "%s writes outside [%zu,%zu)", name, lo, hi);
+	if (((const js_force_ops *)js_tk_descriptor(c)->ops)->noise) {
+		double b[14], bf[14];
+		for (size_t i = 0; i < n; i++)
+			b[i] = bf[i] = 42.0;
+		CHECK(js_tk_noise(tk, c, 0, n, bf) == JS_OK &&
+			      js_tk_noise(tk, c, lo, hi, b) == JS_OK,
+		      "%s noise: %s", name, js_tk_error(tk));
+		int okb = 1;
+		for (size_t i = 0; i < n; i++)
+			okb &= (i >= lo && i < hi) ? b[i] == bf[i]
+						   : b[i] == 42.0;
+		CHECK(okb, "%s: noise rows", name);
+	} else {
+		double b[14];
+		CHECK(js_tk_noise(tk, c, 0, n, b) == JS_ERR_PLUGIN,
+		      "%s: no noise op is an error", name);
+	}
+}
+
+static void test_rows(void)
+{
+	const char *const names[] = {"surface_tension", "gravity", "airdrag",
+				     "lift", "noise", NULL};
+	js_tk *tk = kit("3d",
+			"[force.surface_tension]\ntension = 21.133\n"
+			"[force.gravity]\n"
+			"[force.airdrag]\nair_density = 0.00121\n"
+			"air_viscosity = 0.1511\nair_velocity = 5\n"
+			"[force.lift]\nair_density = 0.00121\n"
+			"[force.noise]\namplitude = 1\nair_density = 0.00121\n"
+			"air_viscosity = 0.1511\n",
+			names);
+	if (!tk)
+		return;
+	for (size_t w = 0; names[w]; w++) {
+		char sec[64];
+		snprintf(sec, sizeof sec, "force.%s", names[w]);
+		js_ctx *c = instance(tk, sec, NULL);
+		for (int blocked = 0; c && blocked < 2; blocked++)
+			rows_of(tk, c, blocked);
+	}
+	js_tk_free(tk);
+}
+
+int main(int argc, char **argv)
+{
+	bindir = argc > 1 ? argv[1] : getenv("JS_BINARY_DIR");
+	if (!bindir)
+		bindir = ".";
+	test_units();
+	test_refusals();
+	test_eval();
+	test_gravity();
+	test_surface_tension();
+	test_coulomb();
+	test_rows();
+	printf("%d passed, %d failed\n", n_pass, n_fail);
+	return n_fail ? 1 : 0;
+}

@@ -1,0 +1,14 @@
+# The plugin test kit (testkit/, jetspin/testkit.h) on the built-in forces.
+# Linked with the kit alone (it carries the core), like a plugin's own
+# unit test; the plugins come from ${JS_BINARY_DIR}/plugins.
+add_executable(test_testkit ${CMAKE_CURRENT_SOURCE_DIR}/test_testkit.c)
+target_link_libraries(test_testkit PRIVATE jetspin_testkit m)
+target_include_directories(test_testkit PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+add_test(NAME test_testkit COMMAND test_testkit)
+set_tests_properties(test_testkit PROPERTIES
+  ENVIRONMENT "JS_BINARY_DIR=${PROJECT_BINARY_DIR}")
+foreach(p gravity surface_tension coulomb_direct airdrag lift noise)
+  if(TARGET js_${p})
+    add_dependencies(test_testkit js_${p})
+  endif()
+endforeach()
