@@ -357,6 +357,52 @@ static void test_coulomb(void)
 	js_tk_free(tk);
 }
 
+/* coulomb_direct and coulomb_mts declare the shared options alike
+ * (plugins/forces/coulomb_options.h) and both refuse a bad choice. */
+static const js_param_decl *decl_of(const js_plugin *p, const char *key)
+{
+	for (size_t i = 0; i < p->nparams; i++)
+		if (strcmp(p->params[i].key, key) == 0)
+			return &p->params[i];
+	return NULL;
+}
+
+static void test_coulomb_options(void)
+{
+	const char *const names[] = {"coulomb_direct", "coulomb_mts", NULL};
+	js_tk *tk = kit("3d",
+			"[force.a]\nplugin = coulomb_direct\ncutoff = 0.1\n"
+			"[force.b]\nplugin = coulomb_mts\ncutoff = 0.1\n"
+			"primary_cutoff = 0.01\nevery = 3\n",
+			names);
+	if (!tk)
+		return;
+	js_ctx *a = instance(tk, "force.a", NULL);
+	js_ctx *b = instance(tk, "force.b", NULL);
+	const char *const keys[] = {"cutoff", "softening", "pair_mass"};
+	for (size_t k = 0; a && b && k < 3; k++) {
+		const js_param_decl *da = decl_of(js_tk_descriptor(a), keys[k]);
+		const js_param_decl *db = decl_of(js_tk_descriptor(b), keys[k]);
+		CHECK(da && db && da->type == db->type && da->dim == db->dim &&
+			      da->flags == db->flags &&
+			      strcmp(da->def, db->def) == 0 &&
+			      (da->choices == db->choices ||
+			       (da->choices && db->choices &&
+				strcmp(da->choices, db->choices) == 0)),
+		      "%s declared alike", keys[k]);
+	}
+	js_ctx *c = NULL;
+	CHECK(js_tk_plugin(tk, "force.a", "softening = radial", &c) ==
+			      JS_ERR_CONFIG &&
+		      strstr(js_tk_error(tk), "none|radius"),
+	      "coulomb_direct: bad softening: %s", js_tk_error(tk));
+	CHECK(js_tk_plugin(tk, "force.b", "pair_mass = upstream", &c) ==
+			      JS_ERR_CONFIG &&
+		      strstr(js_tk_error(tk), "own|downstream"),
+	      "coulomb_mts: bad pair_mass: %s", js_tk_error(tk));
+	js_tk_free(tk);
+}
+
 /* Rows (ported from test_forces3d): [0,h) + [h,n) is [0,n) bit for bit,
  * and [lo,hi) leaves every other row and component untouched. */
 static void rows_of(js_tk *tk, js_ctx *c, int blocked)
@@ -457,6 +503,7 @@ int main(int argc, char **argv)
 	test_gravity();
 	test_surface_tension();
 	test_coulomb();
+	test_coulomb_options();
 	test_rows();
 	printf("%d passed, %d failed\n", n_pass, n_fail);
 	return n_fail ? 1 : 0;

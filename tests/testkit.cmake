@@ -7,7 +7,7 @@ target_include_directories(test_testkit PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 add_test(NAME test_testkit COMMAND test_testkit)
 set_tests_properties(test_testkit PROPERTIES
   ENVIRONMENT "JS_BINARY_DIR=${PROJECT_BINARY_DIR}")
-foreach(p gravity surface_tension coulomb_direct airdrag lift noise)
+foreach(p gravity surface_tension coulomb_direct coulomb_mts airdrag lift noise)
   if(TARGET js_${p})
     add_dependencies(test_testkit js_${p})
   endif()

@@ -56,6 +56,7 @@
 
 #include <jetspin/jetspin.h>
 
+#include "coulomb_options.h"
 #include "simd.h"
 
 /* eight lanes in every variant (simd.h): the same order, the same bits */
@@ -87,20 +88,10 @@ typedef struct coulomb {
 } coulomb;
 
 static const js_param_decl params[] = {
-    {"cutoff", JS_PT_DOUBLE, "", JS_DIM_LENGTH, JS_PF_MIN | JS_PF_MIN_OPEN, 0,
-     0, NULL,
-     "length of the proximal jet sections that interact (measured at the "
-     "nozzle: a window of ceil(cutoff/l_step) beads each side); default "
-     "all beads"},
-    {"softening", JS_PT_CHOICE, "none", JS_DIM_NONE, 0, 0, 0, "none|radius",
-     "none: 1/R^2 (manual, version 1.20); radius: 1/(R+a)^2 with the "
-     "nozzle-side bead's radius (version 1.21)"},
-    {"pair_mass", JS_PT_CHOICE, "own", JS_DIM_NONE, 0, 0, 0, "own|downstream",
-     "own: each bead's Coulomb force divided by its own mass (the manual); "
-     "downstream: version 1.21 divides both forces of a pair by the mass of "
-     "its collector-side bead, which is the same while all masses are "
-     "equal and not after dynamic refinement (reproduces the case-5 log; "
-     "a plain loop, about four times slower than the vector kernel)"},
+    COULOMB_OPTION_PARAMS(", which is the same while all masses are equal "
+			  "and not after dynamic refinement (reproduces the "
+			  "case-5 log; a plain loop, about four times slower "
+			  "than the vector kernel)"),
 };
 
 static void free_ws(coulomb *c)
@@ -184,12 +175,10 @@ static int create(const js_host *host, js_ctx *ctx, const js_params *p,
 	c->Q = u->Q;
 	c->host = host;
 	c->ctx = ctx;
-	const js_value *cut = host->param(p, "cutoff");
-	/* a window wider than any jet can be is no window */
-	double w = cut->set ? ceil(cut->d / u->lstep) : -1.0;
-	c->window = w >= 0.0 && w < 1e15 ? (long)w : -1;
-	c->soften = host->param(p, "softening")->str[0] == 'r';
-	c->downstream_mass = host->param(p, "pair_mass")->str[0] == 'd';
+	coulomb_options o = coulomb_options_read(host, p, u);
+	c->window = o.window;
+	c->soften = o.soften;
+	c->downstream_mass = o.downstream_mass;
 	int v = JS_SIMD_SSE2;
 	int rc = js_simd_choose(host, ctx, "pair kernel", ", 8 lanes", &v);
 	if (rc != JS_OK) {

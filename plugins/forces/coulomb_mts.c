@@ -71,6 +71,8 @@
 
 #include <jetspin/jetspin.h>
 
+#include "coulomb_options.h"
+
 /* R^2 floor: keeps coincident beads finite without a branch (their term is
  * f * 0 = 0); exact no-op for R > 1e-42, as in coulomb_direct. */
 #define R2_FLOOR 1e-100
@@ -126,18 +128,7 @@ static const js_param_decl params[] = {
      JS_PF_MIN | JS_PF_MIN_OPEN, 0, 0, NULL,
      "rebuild also when at least two beads moved more than half this "
      "distance since the build ('maximum displacement'); default no test"},
-    {"cutoff", JS_PT_DOUBLE, "", JS_DIM_LENGTH, JS_PF_MIN | JS_PF_MIN_OPEN, 0,
-     0, NULL,
-     "length of the proximal jet sections that interact (measured at the "
-     "nozzle: a window of ceil(cutoff/l_step) beads each side); default "
-     "all beads"},
-    {"softening", JS_PT_CHOICE, "none", JS_DIM_NONE, 0, 0, 0, "none|radius",
-     "none: 1/R^2 (manual, version 1.20); radius: 1/(R+a)^2 with the "
-     "nozzle-side bead's radius (version 1.21)"},
-    {"pair_mass", JS_PT_CHOICE, "own", JS_DIM_NONE, 0, 0, 0, "own|downstream",
-     "own: each bead's Coulomb force divided by its own mass (the manual); "
-     "downstream: version 1.21 divides both forces of a pair by the mass of "
-     "its collector-side bead (as coulomb_direct)"},
+    COULOMB_OPTION_PARAMS(" (as coulomb_direct)"),
 };
 
 static int create(const js_host *host, js_ctx *ctx, const js_params *p,
@@ -152,12 +143,10 @@ static int create(const js_host *host, js_ctx *ctx, const js_params *p,
 	c->Q = u->Q;
 	c->q0 = u->q0;
 	c->L0 = u->L0;
-	const js_value *cut = host->param(p, "cutoff");
-	/* a window wider than any jet can be is no window */
-	double w = cut->set ? ceil(cut->d / u->lstep) : -1.0;
-	c->window = w >= 0.0 && w < 1e15 ? (long)w : -1;
-	c->soften = host->param(p, "softening")->str[0] == 'r';
-	c->dmass = host->param(p, "pair_mass")->str[0] == 'd';
+	coulomb_options o = coulomb_options_read(host, p, u);
+	c->window = o.window;
+	c->soften = o.soften;
+	c->dmass = o.downstream_mass;
 	double pc = host->param(p, "primary_cutoff")->s;
 	c->rcut2 = pc * pc;
 	c->every = host->param(p, "every")->i;
