@@ -781,41 +781,64 @@ static int check_keys(reader *r, int line, const char *name, char **tok,
 	return JS_OK;
 }
 
-static int read_directive(reader *r, int line, char **tok, int ntok)
+/* The longest form matching the line's leading words, with the number of
+ * words it takes in *k; NULL when none does. */
+static const form *best_form(char **tok, int ntok, int *k)
 {
 	const form *f = NULL;
-	int k = 0;
+	*k = 0;
 	for (size_t i = 0; i < NFORMS; i++) {
 		int m = form_match(&forms[i], tok, ntok);
-		if (m > k) {
-			k = m;
+		if (m > *k) {
+			*k = m;
 			f = &forms[i];
 		}
 	}
-	if (!f)
-		return unknown_directive(r, line, tok, ntok);
+	return f;
+}
 
-	char name[256];
-	join(tok, k, name, sizeof name);
+/* A list of observable keys: checked, then kept as one string. */
+static int read_keys(reader *r, int line, const form *f, int k,
+		     const char *name, char **tok, int ntok, slot_val *sv,
+		     int *nused)
+{
 	char **val = tok + k;
 	int nval = ntok - k;
-	slot_val sv;
-	memset(&sv, 0, sizeof sv);
-	sv.line = line;
-	sv.flags = f->flags;
-	int nused = 1; /* value tokens the kind consumes */
+	if (!nval)
+		return bad_value(r, line, f, k, name, tok, ntok, 0);
+	if (check_keys(r, line, name, val, nval) != JS_OK)
+		return r->d->status;
+	size_t len = 0;
+	for (int i = 0; i < nval; i++)
+		len += strlen(val[i]) + 1;
+	sv->list = malloc(len);
+	if (!sv->list)
+		return js_diag_set(r->d, JS_ERR_NOMEM, "out of memory");
+	join(val, nval, sv->list, len);
+	*nused = nval;
+	return JS_OK;
+}
 
+/* The value tokens after the k words of f into *sv, as f's kind reads
+ * them; *nused is the number of tokens taken. */
+static int read_value(reader *r, int line, const form *f, int k,
+		      const char *name, char **tok, int ntok, slot_val *sv,
+		      int *nused)
+{
+	char **val = tok + k;
+	int nval = ntok - k;
+	*nused = 1;
 	switch (f->kind) {
 	case K_NONE:
-		nused = 0;
+		*nused = 0;
 		break;
 	case K_REST:
-		nused = nval;
+		*nused = nval;
 		break;
 	case K_REAL: {
 		if (!nval)
 			return bad_value(r, line, f, k, name, tok, ntok, 0);
-		int rc = real_text(val[0], sv.text, sizeof sv.text, &sv.x);
+		int rc = real_text(val[0], sv->text, sizeof sv->text, &sv->x);
 		if (rc != 1)
 			return bad_value(r, line, f, k, name, tok, ntok, rc < 0);
 		break;
@@ -823,7 +846,7 @@ static int read_directive(reader *r, int line, char **tok, int ntok)
 	case K_INT: {
 		if (!nval)
 			return bad_value(r, line, f, k, name, tok, ntok, 0);
-		int rc = int_text(val[0], sv.text, sizeof sv.text, &sv.i);
+		int rc = int_text(val[0], sv->text, sizeof sv->text, &sv->i);
 		if (rc != 1)
 			return bad_value(r, line, f, k, name, tok, ntok, rc < 0);
 		break;
@@ -831,35 +854,102 @@ static int read_directive(reader *r, int line, char **tok, int ntok)
 	case K_FLAG:
 		if (!nval || (strcmp(val[0], "yes") && strcmp(val[0], "no")))
 			return bad_value(r, line, f, k, name, tok, ntok, 0);
-		sv.yes = val[0][0] == 'y';
-		snprintf(sv.text, sizeof sv.text, "%s", val[0]);
+		sv->yes = val[0][0] == 'y';
+		snprintf(sv->text, sizeof sv->text, "%s", val[0]);
 		break;
-	case K_WORD: {
+	case K_WORD:
 		if (!nval)
 			return bad_value(r, line, f, k, name, tok, ntok, 0);
 		if (!spelling_is(f->allowed, strlen(f->allowed), val[0]))
 			return bad_value(r, line, f, k, name, tok, ntok, 0);
-		snprintf(sv.text, sizeof sv.text, "%s", val[0]);
+		snprintf(sv->text, sizeof sv->text, "%s", val[0]);
 		break;
+	case K_KEYS:
+		return read_keys(r, line, f, k, name, tok, ntok, sv, nused);
 	}
-	case K_KEYS: {
-		if (!nval)
-			return bad_value(r, line, f, k, name, tok, ntok, 0);
-		if (check_keys(r, line, name, val, nval) != JS_OK)
-			return r->d->status;
-		size_t len = 0;
-		for (int i = 0; i < nval; i++)
-			len += strlen(val[i]) + 1;
-		sv.list = malloc(len);
-		if (!sv.list)
-			return js_diag_set(r->d, JS_ERR_NOMEM,
-					   "out of memory");
-		join(val, nval, sv.list, len);
-		nused = nval;
-		break;
+	return JS_OK;
+}
+
+/* The model numbers the original accepts (system, integrator, potential
+ * type). */
+static int check_choice(reader *r, int line, const form *f,
+			const slot_val *sv)
+{
+	if (f->slot == S_SYSTEM && sv->i == 2) {
+		return js_diag_set(r->d, JS_ERR_CONFIG,
+				   "%s:%d: 'system 2' is not a working model "
+				   "(the original stores it as 1-D and stops at "
+				   "the first force call); use system 1 (1-D), "
+				   "3 (3-D) or 4 (3-D with air drag)",
+				   r->file, line);
 	}
+	if (f->slot == S_SYSTEM && sv->i != 1 && sv->i != 3 && sv->i != 4)
+		return js_diag_set(r->d, JS_ERR_CONFIG,
+				   "%s:%d: 'system' must be 1 (1-D), 3 (3-D) "
+				   "or 4 (3-D with air drag); found %ld",
+				   r->file, line, sv->i);
+	if (f->slot == S_INTEGRATOR && (sv->i < 1 || sv->i > 4))
+		return js_diag_set(r->d, JS_ERR_CONFIG,
+				   "%s:%d: 'integrator' must be 1 (Euler), 2 "
+				   "(Heun), 3 (Runge-Kutta) or 4 (Platen); found "
+				   "%ld",
+				   r->file, line, sv->i);
+	if (f->slot == S_POTENTIAL_TYPE && (sv->i < 0 || sv->i > 2))
+		return js_diag_set(r->d, JS_ERR_CONFIG,
+				   "%s:%d: 'external potential type' must be 0 "
+				   "(constant), 1 (square wave) or 2 (RC-filtered "
+				   "square wave); found %ld",
+				   r->file, line, sv->i);
+	return JS_OK;
+}
+
+/* Keeps the value in its slot (once), with the warnings of the forms the
+ * original reads differently. */
+static int store_value(reader *r, int line, const form *f, const char *name,
+		       char **val, slot_val *sv)
+{
+	slot_val *old = &r->v[f->slot];
+	if (old->line) {
+		free(sv->list);
+		return js_diag_set(r->d, JS_ERR_CONFIG,
+				   "%s:%d: '%s' given twice (first at line "
+				   "%d); keep one",
+				   r->file, line, slot_name[f->slot],
+				   old->line);
 	}
-	if (nval > nused) {
+	if (f->flags & F_CUTOFF_POINTS)
+		warnf(r, line, "'%s %s' read as version 1.20 reads it: Coulomb "
+			       "cutoff = %s cm, and 'points' is not set "
+			       "(version 1.21 reads it as 'points %s')",
+		      name, val[0], sv->text, sv->text);
+	if (f->flags & F_RESCALE_MANUAL)
+		warnf(r, line, "'%s' read as the manual means it (rescale "
+			       "factor %s); the original reads it as 'print xyz "
+			       "%s' (traj.xyz every %s s); write 'print xyz "
+			       "rescalexyz'",
+		      name, sv->text, sv->text, sv->text);
+	*old = *sv;
+	return JS_OK;
+}
+
+static int read_directive(reader *r, int line, char **tok, int ntok)
+{
+	int k;
+	const form *f = best_form(tok, ntok, &k);
+	if (!f)
+		return unknown_directive(r, line, tok, ntok);
+
+	char name[256];
+	join(tok, k, name, sizeof name);
+	char **val = tok + k;
+	slot_val sv;
+	memset(&sv, 0, sizeof sv);
+	sv.line = line;
+	sv.flags = f->flags;
+	int nused; /* value tokens the kind consumes */
+	if (read_value(r, line, f, k, name, tok, ntok, &sv, &nused) != JS_OK)
+		return r->d->status;
+	if (ntok - k > nused) {
 		char exp[64];
 		free(sv.list);
 		return js_diag_set(r->d, JS_ERR_CONFIG,
@@ -875,31 +965,8 @@ static int read_directive(reader *r, int line, char **tok, int ntok)
 			      name, f->what);
 		return JS_OK;
 	}
-	if (f->slot == S_SYSTEM && sv.i == 2) {
-		return js_diag_set(r->d, JS_ERR_CONFIG,
-				   "%s:%d: 'system 2' is not a working model "
-				   "(the original stores it as 1-D and stops at "
-				   "the first force call); use system 1 (1-D), "
-				   "3 (3-D) or 4 (3-D with air drag)",
-				   r->file, line);
-	}
-	if (f->slot == S_SYSTEM && sv.i != 1 && sv.i != 3 && sv.i != 4)
-		return js_diag_set(r->d, JS_ERR_CONFIG,
-				   "%s:%d: 'system' must be 1 (1-D), 3 (3-D) "
-				   "or 4 (3-D with air drag); found %ld",
-				   r->file, line, sv.i);
-	if (f->slot == S_INTEGRATOR && (sv.i < 1 || sv.i > 4))
-		return js_diag_set(r->d, JS_ERR_CONFIG,
-				   "%s:%d: 'integrator' must be 1 (Euler), 2 "
-				   "(Heun), 3 (Runge-Kutta) or 4 (Platen); found "
-				   "%ld",
-				   r->file, line, sv.i);
-	if (f->slot == S_POTENTIAL_TYPE && (sv.i < 0 || sv.i > 2))
-		return js_diag_set(r->d, JS_ERR_CONFIG,
-				   "%s:%d: 'external potential type' must be 0 "
-				   "(constant), 1 (square wave) or 2 (RC-filtered "
-				   "square wave); found %ld",
-				   r->file, line, sv.i);
+	if (check_choice(r, line, f, &sv) != JS_OK)
+		return r->d->status;
 	if (f->flags & F_DRAG_TYPE) {
 		sv.yes = 1;
 		snprintf(sv.text, sizeof sv.text, "yes");
@@ -907,29 +974,7 @@ static int read_directive(reader *r, int line, char **tok, int ntok)
 			       "is not implemented; read as 'dragvel yes'",
 		      name);
 	}
-
-	slot_val *old = &r->v[f->slot];
-	if (old->line) {
-		free(sv.list);
-		return js_diag_set(r->d, JS_ERR_CONFIG,
-				   "%s:%d: '%s' given twice (first at line "
-				   "%d); keep one",
-				   r->file, line, slot_name[f->slot],
-				   old->line);
-	}
-	if (f->flags & F_CUTOFF_POINTS)
-		warnf(r, line, "'%s %s' read as version 1.20 reads it: Coulomb "
-			       "cutoff = %s cm, and 'points' is not set "
-			       "(version 1.21 reads it as 'points %s')",
-		      name, val[0], sv.text, sv.text);
-	if (f->flags & F_RESCALE_MANUAL)
-		warnf(r, line, "'%s' read as the manual means it (rescale "
-			       "factor %s); the original reads it as 'print xyz "
-			       "%s' (traj.xyz every %s s); write 'print xyz "
-			       "rescalexyz'",
-		      name, sv.text, sv.text, sv.text);
-	*old = sv;
-	return JS_OK;
+	return store_value(r, line, f, name, val, &sv);
 }
 
 /* Comment, case and whitespace rules; returns the number of tokens, -1
@@ -1185,14 +1230,22 @@ static int line_of(const reader *r, int s, int fallback)
 #define STATC_PER_C 2997924580.0
 #define V_PER_STATV 299.792458
 
-static void emit(reader *r, emitter *e)
+static int is_3d(const reader *r)
+{
+	return r->v[S_SYSTEM].i != 1;
+}
+
+static int real_units(const reader *r)
+{
+	return given(r, S_UNITS) && !strcmp(r->v[S_UNITS].text, "real");
+}
+
+/* [run], [jet] and [integrator]; `units real` gives the charge density in
+ * C/L, converted to statC cm^-3. */
+static void emit_run(reader *r, emitter *e)
 {
 	char buf[NUM_TEXT];
-	long sys = r->v[S_SYSTEM].i;
-	int three_d = sys != 1;
-	int real_units = given(r, S_UNITS) && !strcmp(r->v[S_UNITS].text, "real");
-
-	put(e, "run", "model", three_d ? "3d" : "1d", r->v[S_SYSTEM].line);
+	put(e, "run", "model", is_3d(r) ? "3d" : "1d", r->v[S_SYSTEM].line);
 	put_slot(e, "run", "final_time", S_FINAL_TIME);
 	put_slot(e, "run", "timestep", S_TIMESTEP);
 	put_slot(e, "run", "print_time", S_PRINT_TIME);
@@ -1205,7 +1258,7 @@ static void emit(reader *r, emitter *e)
 	put_slot(e, "jet", "nozzle_velocity", S_NOZZLE_VELOCITY);
 	put_slot(e, "jet", "nozzle_stress", S_NOZZLE_STRESS);
 	put_slot(e, "jet", "density_mass", S_DENSITY_MASS);
-	if (real_units) {
+	if (real_units(r)) {
 		double_text(buf, sizeof buf,
 			    r->v[S_DENSITY_CHARGE].x * (STATC_PER_C / 1000.0));
 		put(e, "jet", "density_charge", buf,
@@ -1221,12 +1274,17 @@ static void emit(reader *r, emitter *e)
 						  "platen"};
 	put(e, "integrator", "plugin", integrators[r->v[S_INTEGRATOR].i - 1],
 	    r->v[S_INTEGRATOR].line);
+}
 
+/* [field]: a potential in V with `units real`, 0 when none is given. */
+static void emit_field(reader *r, emitter *e)
+{
+	char buf[NUM_TEXT];
 	int pline = line_of(r, S_POTENTIAL, S_SYSTEM);
 	put(e, "field", "plugin", "static_field", pline);
 	if (!given(r, S_POTENTIAL))
 		put(e, "field", "potential", "0", pline);
-	else if (real_units) {
+	else if (real_units(r)) {
 		double_text(buf, sizeof buf, r->v[S_POTENTIAL].x / V_PER_STATV);
 		put(e, "field", "potential", buf, pline);
 	} else {
@@ -1235,7 +1293,10 @@ static void emit(reader *r, emitter *e)
 	put_slot(e, "field", "type", S_POTENTIAL_TYPE);
 	put_slot(e, "field", "frequency", S_POTENTIAL_FREQ);
 	put_slot(e, "field", "rise_time", S_POTENTIAL_TIME);
+}
 
+static void emit_coulomb(reader *r, emitter *e)
+{
 	/* multiple step yes: version 1.21's multiple-time-step Coulomb
 	 * (spec 6.6), with its bugs fixed (see plugins/forces/coulomb_mts.c) */
 	int mts = on(r, S_MULTISTEP);
@@ -1248,7 +1309,10 @@ static void emit(reader *r, emitter *e)
 		put_slot(e, "force.coulomb", "primary_cutoff", S_PRIMARY_CUTOFF);
 		put_slot(e, "force.coulomb", "max_displacement", S_MAX_DISPL);
 	}
+}
 
+static void emit_viscoelastic(reader *r, emitter *e)
+{
 	put(e, "force.viscoelastic", "plugin", "viscoelastic",
 	    r->v[S_VISCOSITY].line);
 	put_slot(e, "force.viscoelastic", "yield_stress", S_YIELD);
@@ -1262,8 +1326,13 @@ static void emit(reader *r, emitter *e)
 		put(e, "force.viscoelastic", "rheology", "kelvin_voigt",
 		    r->v[S_KV].line);
 	}
+}
 
-	if (three_d && given(r, S_SURFACE) && r->v[S_SURFACE].x != 0)
+/* Surface tension (3-D only), gravity, and the air: `airdrag yes` brings
+ * the drag, the lift and the noise, which share the air's properties. */
+static void emit_other_forces(reader *r, emitter *e)
+{
+	if (is_3d(r) && given(r, S_SURFACE) && r->v[S_SURFACE].x != 0)
 		put_slot(e, "force.surface_tension", "tension", S_SURFACE);
 	if (on(r, S_GRAVITY))
 		put_section(e, "force.gravity", r->v[S_GRAVITY].line);
@@ -1279,8 +1348,13 @@ static void emit(reader *r, emitter *e)
 		put_slot(e, "force.noise", "air_density", S_AIRDRAG_DENSITY);
 		put_slot(e, "force.noise", "air_viscosity", S_AIRDRAG_VISCOSITY);
 	}
+}
 
-	int rotating = three_d && on(r, S_PERTURB);
+/* The events: [nozzle] (a perturbation only in 3-D), [collector],
+ * [remesh]. */
+static void emit_events(reader *r, emitter *e)
+{
+	int rotating = is_3d(r) && on(r, S_PERTURB);
 	put(e, "nozzle", "plugin", rotating ? "rotating" : "fixed",
 	    line_of(r, S_PERTURB, S_NOZZLE_CROSS));
 	if (rotating) {
@@ -1301,7 +1375,10 @@ static void emit(reader *r, emitter *e)
 		put_slot(e, "remesh", "start", S_REFINE_START);
 		put_slot(e, "remesh", "anchor", S_REFINE_ANCHOR);
 	}
+}
 
+static void emit_outputs(reader *r, emitter *e)
+{
 	if (given(r, S_PRINT_LIST))
 		put(e, "output.log", "keys", r->v[S_PRINT_LIST].list,
 		    r->v[S_PRINT_LIST].line);
@@ -1324,6 +1401,19 @@ static void emit(reader *r, emitter *e)
 		put_slot(e, "output.pdb", "every", S_PDB_FRAME);
 		put_slot(e, "output.pdb", "rescale", S_PDB_RESCALE);
 	}
+}
+
+/* The config tree of a checked input, section by section in the order
+ * --convert prints them. */
+static void emit(reader *r, emitter *e)
+{
+	emit_run(r, e);
+	emit_field(r, e);
+	emit_coulomb(r, e);
+	emit_viscoelastic(r, e);
+	emit_other_forces(r, e);
+	emit_events(r, e);
+	emit_outputs(r, e);
 }
 
 static void warn_dropped(reader *r)

@@ -79,62 +79,96 @@ static double tile_cost(size_t n, size_t bs, size_t I, size_t J, size_t w)
 	return pairs;
 }
 
-static int build(js_tile_plan *p, size_t n, size_t w)
+/* Who does what, the same on every rank: the owner of each block, the
+ * tiles of the window in (I, J) order and the rank computing each. */
+typedef struct tile_layout {
+	size_t n, w, bs, nb, nt;
+	int *owner;     /* per block */
+	size_t *ti, *tj; /* per tile: its blocks */
+	int *tile_rank; /* per tile */
+	double *load;   /* per rank: pairs so far */
+} tile_layout;
+
+static void layout_free(tile_layout *L)
 {
-	const int size = p->size, me = p->rank;
-	const size_t bs = js_tile_size(n), nb = js_tile_blocks(n);
-	size_t nall = nb * (nb + 1) / 2;
-	int *owner = malloc(nb * sizeof *owner);
-	int *tile_rank = malloc(nall * sizeof *tile_rank);
-	size_t *ti = malloc(nall * sizeof *ti), *tj = malloc(nall * sizeof *tj);
-	double *load = calloc((size_t)size, sizeof *load);
-	int ok = owner && tile_rank && ti && tj && load;
-	size_t nt = 0;
-	if (ok) {
-		for (int r = 0; r < size; r++) {
-			size_t a, b;
-			js_rank_blocks(nb, size, r, &a, &b);
-			for (size_t k = a; k < b; k++)
-				owner[k] = r;
-		}
-		for (size_t I = 0; I < nb; I++)
-			for (size_t J = I; J < nb; J++)
-				if (js_tile_in_window(bs, I, J, w)) {
-					ti[nt] = I;
-					tj[nt] = J;
-					nt++;
-				}
-		/* a rank's own tiles first, then the tiles across two ranks
-		 * to the less loaded of them, in (I, J) order */
-		for (size_t t = 0; t < nt; t++) {
-			tile_rank[t] = -1;
-			if (owner[ti[t]] == owner[tj[t]]) {
-				tile_rank[t] = owner[ti[t]];
-				load[tile_rank[t]] +=
-				    tile_cost(n, bs, ti[t], tj[t], w);
+	free(L->owner);
+	free(L->tile_rank);
+	free(L->ti);
+	free(L->tj);
+	free(L->load);
+}
+
+static int layout_alloc(tile_layout *L, int size, size_t n, size_t w)
+{
+	memset(L, 0, sizeof *L);
+	L->n = n;
+	L->w = w;
+	L->bs = js_tile_size(n);
+	L->nb = js_tile_blocks(n);
+	size_t nall = L->nb * (L->nb + 1) / 2;
+	L->owner = malloc(L->nb * sizeof *L->owner);
+	L->tile_rank = malloc(nall * sizeof *L->tile_rank);
+	L->ti = malloc(nall * sizeof *L->ti);
+	L->tj = malloc(nall * sizeof *L->tj);
+	L->load = calloc((size_t)size, sizeof *L->load);
+	return L->owner && L->tile_rank && L->ti && L->tj && L->load ? 0 : -1;
+}
+
+static void list_tiles(tile_layout *L, int size)
+{
+	for (int r = 0; r < size; r++) {
+		size_t a, b;
+		js_rank_blocks(L->nb, size, r, &a, &b);
+		for (size_t k = a; k < b; k++)
+			L->owner[k] = r;
+	}
+	L->nt = 0;
+	for (size_t I = 0; I < L->nb; I++)
+		for (size_t J = I; J < L->nb; J++)
+			if (js_tile_in_window(L->bs, I, J, L->w)) {
+				L->ti[L->nt] = I;
+				L->tj[L->nt] = J;
+				L->nt++;
 			}
-		}
-		for (size_t t = 0; t < nt; t++) {
-			if (tile_rank[t] >= 0)
-				continue;
-			int a = owner[ti[t]], b = owner[tj[t]];
-			tile_rank[t] = load[a] <= load[b] ? a : b;
-			load[tile_rank[t]] += tile_cost(n, bs, ti[t], tj[t], w);
+}
+
+/* a rank's own tiles first, then the tiles across two ranks to the less
+ * loaded of them, in (I, J) order */
+static void assign_tiles(tile_layout *L)
+{
+	const size_t *ti = L->ti, *tj = L->tj;
+	for (size_t t = 0; t < L->nt; t++) {
+		L->tile_rank[t] = -1;
+		if (L->owner[ti[t]] == L->owner[tj[t]]) {
+			L->tile_rank[t] = L->owner[ti[t]];
+			L->load[L->tile_rank[t]] +=
+			    tile_cost(L->n, L->bs, ti[t], tj[t], L->w);
 		}
 	}
-	size_t b0, b1;
-	js_rank_blocks(nb, size, me, &b0, &b1);
-	p->b0 = b0;
-	p->b1 = b1;
+	for (size_t t = 0; t < L->nt; t++) {
+		if (L->tile_rank[t] >= 0)
+			continue;
+		int a = L->owner[ti[t]], b = L->owner[tj[t]];
+		L->tile_rank[t] = L->load[a] <= L->load[b] ? a : b;
+		L->load[L->tile_rank[t]] +=
+		    tile_cost(L->n, L->bs, ti[t], tj[t], L->w);
+	}
+}
+
+/* Room for this rank's tiles, its row blocks' sources and the partials
+ * it sends. */
+static int alloc_mine(js_tile_plan *p, const tile_layout *L)
+{
+	const int me = p->rank;
 	size_t nmine = 0, nsend = 0;
-	for (size_t t = 0; ok && t < nt; t++) {
-		if (tile_rank[t] != me)
+	for (size_t t = 0; t < L->nt; t++) {
+		if (L->tile_rank[t] != me)
 			continue;
 		nmine++;
-		nsend += owner[ti[t]] != me;
-		nsend += ti[t] != tj[t] && owner[tj[t]] != me;
+		nsend += L->owner[L->ti[t]] != me;
+		nsend += L->ti[t] != L->tj[t] && L->owner[L->tj[t]] != me;
 	}
-	size_t nsrc = (b1 - b0) * nb;
+	size_t nsrc = (p->b1 - p->b0) * L->nb;
 	free(p->mine);
 	free(p->src);
 	free(p->s_off);
@@ -145,95 +179,119 @@ static int build(js_tile_plan *p, size_t n, size_t w)
 	p->s_off = malloc((nsend + 1) * sizeof *p->s_off);
 	p->s_len = malloc((nsend + 1) * sizeof *p->s_len);
 	p->s_pos = malloc((nsend + 1) * sizeof *p->s_pos);
-	ok = ok && p->mine && p->src && p->s_off && p->s_len && p->s_pos;
+	if (!p->mine || !p->src || !p->s_off || !p->s_len || !p->s_pos)
+		return -1;
+	for (size_t k = 0; k < nsrc; k++)
+		p->src[k] = NONE;
+	return 0;
+}
+
+/* the messages' sizes: every partial whose rows another rank owns */
+static void count_messages(js_tile_plan *p, const tile_layout *L)
+{
+	const int size = p->size, me = p->rank;
+	memset(p->scount, 0, (size_t)size * sizeof *p->scount);
+	memset(p->rcount, 0, (size_t)size * sizeof *p->rcount);
+	for (size_t t = 0; t < L->nt; t++) {
+		size_t dst[2] = {L->ti[t], L->tj[t]};
+		for (int e = 0; e < (L->ti[t] != L->tj[t] ? 2 : 1); e++) {
+			int o = L->owner[dst[e]], r = L->tile_rank[t];
+			size_t l = block_len(L->n, L->bs, dst[e]);
+			if (r == me && o != me)
+				p->scount[o] += l;
+			else if (r != me && o == me)
+				p->rcount[r] += l;
+		}
+	}
+	size_t sp = 0, rp = 0;
+	for (int r = 0; r < size; r++) {
+		p->sdispl[r] = sp;
+		p->rdispl[r] = rp;
+		sp += p->scount[r];
+		rp += p->rcount[r];
+	}
+	p->send_pc = sp;
+	p->recv_pc = rp;
+}
+
+static size_t aligned_len(const tile_layout *L, size_t K)
+{
+	return (block_len(L->n, L->bs, K) + JS_TILE_ALIGN - 1) /
+	       JS_TILE_ALIGN * JS_TILE_ALIGN;
+}
+
+/* The partials in (I, J) order, rows of I before rows of J: sender and
+ * receiver walk the same list. Fills this rank's tiles, the sources of
+ * its rows and what it sends; returns the length of its partials. The
+ * counts are reused as cursors and end where they were. */
+static size_t place_partials(js_tile_plan *p, const tile_layout *L)
+{
+	const int me = p->rank;
+	const size_t nb = L->nb, b0 = p->b0;
+	size_t *scur = p->scount, *rcur = p->rcount;
+	for (int r = 0; r < p->size; r++)
+		scur[r] = rcur[r] = 0;
+	size_t off = 0, km = 0, ks = 0;
+	for (size_t t = 0; t < L->nt; t++) {
+		size_t I = L->ti[t], J = L->tj[t];
+		int r = L->tile_rank[t];
+		js_tile tl = {I, J, 0, 0};
+		if (r == me) {
+			tl.row = off;
+			off += aligned_len(L, I);
+			if (I != J) {
+				tl.col = off;
+				off += aligned_len(L, J);
+			}
+			p->mine[km++] = tl;
+		}
+		/* e = 0: P(I <- J) at row; e = 1: P(J <- I) at col */
+		for (int e = 0; e < (I != J ? 2 : 1); e++) {
+			size_t D = e ? J : I, K = e ? I : J;
+			size_t at = e ? tl.col : tl.row;
+			int o = L->owner[D];
+			size_t l = block_len(L->n, L->bs, D);
+			if (r == me && o == me) {
+				p->src[(D - b0) * nb + K] = at;
+			} else if (r == me) {
+				p->s_off[ks] = at;
+				p->s_len[ks] = l;
+				p->s_pos[ks] = p->sdispl[o] + scur[o];
+				scur[o] += l;
+				ks++;
+			} else if (o == me) {
+				p->src[(D - b0) * nb + K] =
+				    FROM_RECV | (p->rdispl[r] + rcur[r]);
+				rcur[r] += l;
+			}
+		}
+	}
+	p->nsend = ks;
+	p->pub.ntiles = km;
+	return off;
+}
+
+static int build(js_tile_plan *p, size_t n, size_t w)
+{
+	tile_layout L;
+	int ok = layout_alloc(&L, p->size, n, w) == 0;
 	if (ok) {
-		for (size_t k = 0; k < nsrc; k++)
-			p->src[k] = NONE;
-		memset(p->scount, 0, (size_t)size * sizeof *p->scount);
-		memset(p->rcount, 0, (size_t)size * sizeof *p->rcount);
-		/* the messages' sizes: every partial whose rows another rank
-		 * owns */
-		for (size_t t = 0; t < nt; t++) {
-			size_t dst[2] = {ti[t], tj[t]};
-			for (int e = 0; e < (ti[t] != tj[t] ? 2 : 1); e++) {
-				int o = owner[dst[e]], r = tile_rank[t];
-				size_t l = block_len(n, bs, dst[e]);
-				if (r == me && o != me)
-					p->scount[o] += l;
-				else if (r != me && o == me)
-					p->rcount[r] += l;
-			}
-		}
-		size_t sp = 0, rp = 0;
-		for (int r = 0; r < size; r++) {
-			p->sdispl[r] = sp;
-			p->rdispl[r] = rp;
-			sp += p->scount[r];
-			rp += p->rcount[r];
-		}
-		p->send_pc = sp;
-		p->recv_pc = rp;
-		/* the partials in (I, J) order, rows of I before rows of J:
-		 * sender and receiver walk the same list */
-		size_t *scur = p->scount, *rcur = p->rcount;
-		for (int r = 0; r < size; r++)
-			scur[r] = rcur[r] = 0;
-		size_t off = 0, km = 0, ks = 0;
-		for (size_t t = 0; t < nt; t++) {
-			size_t I = ti[t], J = tj[t];
-			int r = tile_rank[t];
-			js_tile tl = {I, J, 0, 0};
-			if (r == me) {
-				tl.row = off;
-				off +=
-				    (block_len(n, bs, I) + JS_TILE_ALIGN - 1) /
-				    JS_TILE_ALIGN * JS_TILE_ALIGN;
-				if (I != J) {
-					tl.col = off;
-					off += (block_len(n, bs, J) +
-						JS_TILE_ALIGN - 1) /
-					       JS_TILE_ALIGN * JS_TILE_ALIGN;
-				}
-				p->mine[km++] = tl;
-			}
-			/* e = 0: P(I <- J) at row; e = 1: P(J <- I) at col */
-			for (int e = 0; e < (I != J ? 2 : 1); e++) {
-				size_t D = e ? J : I, K = e ? I : J;
-				size_t at = e ? tl.col : tl.row;
-				int o = owner[D];
-				size_t l = block_len(n, bs, D);
-				if (r == me && o == me) {
-					p->src[(D - b0) * nb + K] = at;
-				} else if (r == me) {
-					p->s_off[ks] = at;
-					p->s_len[ks] = l;
-					p->s_pos[ks] = p->sdispl[o] + scur[o];
-					scur[o] += l;
-					ks++;
-				} else if (o == me) {
-					p->src[(D - b0) * nb + K] =
-					    FROM_RECV |
-					    (p->rdispl[r] + rcur[r]);
-					rcur[r] += l;
-				}
-			}
-		}
-		/* the cursors ended at the counts */
-		p->nsend = ks;
+		list_tiles(&L, p->size);
+		assign_tiles(&L);
+	}
+	js_rank_blocks(L.nb, p->size, p->rank, &p->b0, &p->b1);
+	ok = ok && alloc_mine(p, &L) == 0;
+	if (ok) {
+		count_messages(p, &L);
+		p->pub.len = place_partials(p, &L);
 		p->pub.n = n;
 		p->pub.window = w;
-		p->pub.bsize = bs;
-		p->pub.nblocks = nb;
-		js_rows(n, size, me, &p->pub.lo, &p->pub.hi);
-		p->pub.ntiles = km;
+		p->pub.bsize = L.bs;
+		p->pub.nblocks = L.nb;
+		js_rows(n, p->size, p->rank, &p->pub.lo, &p->pub.hi);
 		p->pub.tile = p->mine;
-		p->pub.len = off;
 	}
-	free(owner);
-	free(tile_rank);
-	free(ti);
-	free(tj);
-	free(load);
+	layout_free(&L);
 	return ok ? 0 : -1;
 }
 
