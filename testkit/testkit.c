@@ -410,6 +410,19 @@ int js_tk_chain(js_tk *tk, size_t n)
 	return resize_system(tk);
 }
 
+int js_tk_chain_state(js_tk *tk, size_t n, const double *state,
+		      const double *vol)
+{
+	if (js_tk_chain(tk, n) != JS_OK)
+		return tk->diag.status;
+	js_jet *j = &tk->run.jet;
+	if (state)
+		memcpy(j->state, state, js_tk_size(tk) * sizeof *state);
+	if (vol)
+		memcpy(j->vol, vol, n * sizeof *vol);
+	return JS_OK;
+}
+
 int js_tk_chain_initial(js_tk *tk)
 {
 	js_diag_clear(&tk->diag);

@@ -182,6 +182,34 @@ static void test_eval(void)
 	js_tk_free(tk);
 }
 
+/* A chain from given values (1-D): the state and volumes are copied, the
+ * geometry follows them. */
+static void test_chain_state(void)
+{
+	js_tk *tk = kit("1d", NULL, NULL);
+	if (!tk)
+		return;
+	const double y[3 * 4] = {3.0, 1.5, 1.0, 0.0,  /* x */
+				 2.0, 1.0, 0.5, 0.25, /* vx */
+				 0.1, 0.2, 0.3, 0.0}; /* st */
+	const double vol[4] = {0.02, 0.03, 0.04, 0.05};
+	const js_eval *ev = NULL;
+	CHECK(js_tk_chain_state(tk, 4, y, vol) == JS_OK &&
+		      js_tk_size(tk) == 12 && js_tk_eval(tk, &ev) == JS_OK,
+	      "chain from values: %s", js_tk_error(tk));
+	if (ev) {
+		CHECK(ev->s.st[2] == 0.3 && ev->vol[1] == 0.03 &&
+			      ev->g->len[0] == 1.5 && ev->g->len[1] == 0.5 &&
+			      ev->g->dv[2] == 0.25 && ev->g->tx[0] == 1.0,
+		      "1-D geometry of the given chain");
+		double f[12];
+		CHECK(js_tk_rhs(tk, f) == JS_OK && f[0] == 2.0 && f[3] == 0.0 &&
+			      f[4] == 0.0,
+		      "rhs without forces: dx/dt = v, nozzle still");
+	}
+	js_tk_free(tk);
+}
+
 /* ---- forces ------------------------------------------------------------------ */
 
 static void test_gravity(void)
@@ -460,6 +488,15 @@ static void rows_of(js_tk *tk, js_ctx *c, int blocked)
 			okb &= (i >= lo && i < hi) ? b[i] == bf[i]
 						   : b[i] == 42.0;
 		CHECK(okb, "%s: noise rows", name);
+		/* the core's amplitudes: the same on free rows, 0 elsewhere */
+		double bs[7 * 14];
+		CHECK(js_tk_noise_rhs(tk, bs) == JS_OK, "noise_rhs: %s",
+		      js_tk_error(tk));
+		js_state_view v = js_view_of(bs, n, 3);
+		okb = v.vx[n - 1] == 0.0 && v.x[0] == 0.0;
+		for (size_t i = 0; i + 2 < n; i++)
+			okb &= v.vx[i] == fabs(bf[i]) && v.vz[i] == v.vx[i];
+		CHECK(okb, "%s: noise_rhs of the core", name);
 	} else {
 		double b[14];
 		CHECK(js_tk_noise(tk, c, 0, n, b) == JS_ERR_PLUGIN,
@@ -500,6 +537,7 @@ int main(int argc, char **argv)
 	test_units();
 	test_refusals();
 	test_eval();
+	test_chain_state();
 	test_gravity();
 	test_surface_tension();
 	test_coulomb();

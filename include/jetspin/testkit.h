@@ -148,6 +148,13 @@ JS_TK_API const js_plugin *js_tk_descriptor(const js_ctx *inst);
  * js_tk_jet(). */
 JS_TK_API int js_tk_chain(js_tk *tk, size_t n);
 
+/* n beads from given values: STATE is a packed state of n beads (ncomp * n
+ * doubles laid out as jet.h says: x, vx, st in 1-D; x, y, z, vx, vy, vz, st
+ * in 3-D), VOL the n element volumes; NULL for either keeps the defaults of
+ * js_tk_chain(). Both are copied. */
+JS_TK_API int js_tk_chain_state(js_tk *tk, size_t n, const double *state,
+				const double *vol);
+
 /* The initial jet of a run with this [jet] (the core's own: the nozzle at
  * x = 0, beads every l_step along +x, nozzle velocity and stress). */
 JS_TK_API int js_tk_chain_initial(js_tk *tk);
