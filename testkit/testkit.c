@@ -392,21 +392,19 @@ int js_tk_chain(js_tk *tk, size_t n)
 				 "js_tk_chain: %zu beads; expected at least 2 "
 				 "(a bead and the nozzle)",
 				 n);
+	/* The core's initial jet of n beads gives the storage and every row
+	 * as a run sets it up (whatever columns the core keeps); then the
+	 * core's own columns are cleared. */
+	size_t n0 = r->n0;
+	r->n0 = n;
+	js_jet_free(&r->jet);
+	int rc = js_initial_jet(r, r->d);
+	r->n0 = n0;
+	if (rc != JS_OK)
+		return fail_status(tk);
 	js_jet *j = &r->jet;
-	js_jet_free(j);
-	if (js_jet_alloc(j, r->dim, n) != JS_OK ||
-	    js_jet_set_count(j, n) != JS_OK)
-		return set_error(tk, JS_ERR_NOMEM, "out of memory (%zu beads)",
-				 n);
-	memset(j->state, 0, (size_t)j->ncomp * n * sizeof *j->state);
-	for (size_t i = 0; i < n; i++) {
-		j->m[i] = 1.0;
-		j->q[i] = 1.0;
-		j->vol[i] = r->units.V0s;
-		j->frozen[i] = 0;
-	}
-	j->t = 0.0;
-	j->nstep = 0;
+	size_t ncore = (size_t)(j->dim == 1 ? 3 : 7);
+	memset(j->state, 0, ncore * n * sizeof *j->state);
 	return resize_system(tk);
 }
 
