@@ -6,7 +6,8 @@
  * driven through it give their laws: gravity (Fg along x), surface tension
  * on a circle (ported from test_forces3d), coulomb_direct against the plain
  * pair sum of coulomb_oracle.h (through the real host->tiles), and the row
- * windows of every force [lo, hi) (ported from test_forces3d). The
+ * windows of every force [lo, hi) (ported from test_forces3d); a force
+ * compiled into the test (js_tk_add); the shared Coulomb options. The
  * plugins come from $JS_BINARY_DIR/plugins.
  */
 #include <math.h>
@@ -207,6 +208,84 @@ static void test_chain_state(void)
 			      f[4] == 0.0,
 		      "rhs without forces: dx/dt = v, nozzle still");
 	}
+	js_tk_free(tk);
+}
+
+/* A force compiled into the test (js_tk_add): a constant acceleration
+ * `a` along x, given in cm s^-2. */
+typedef struct push_force {
+	double a;
+} push_force;
+
+static int push_create(const js_host *host, js_ctx *ctx, const js_params *p,
+		       void **self)
+{
+	push_force *f = malloc(sizeof *f);
+	if (!f)
+		return host->error(ctx, JS_ERR_NOMEM, "out of memory");
+	f->a = host->param(p, "a")->s;
+	*self = f;
+	return JS_OK;
+}
+
+static int push_accel(void *self, const js_eval *ev, js_state_view *d,
+		      size_t lo, size_t hi)
+{
+	const push_force *f = self;
+	(void)ev;
+	for (size_t i = lo; i < hi; i++)
+		d->vx[i] += f->a;
+	return JS_OK;
+}
+
+static void push_destroy(void *self)
+{
+	free(self);
+}
+
+static const js_param_decl push_params[] = {
+	{.key = "a", .type = JS_PT_DOUBLE, .dim = JS_DIM_ACCEL,
+	 .doc = "acceleration along x"},
+};
+
+static const js_force_ops push_ops = {
+	.create = push_create, .accel = push_accel, .destroy = push_destroy};
+
+static const js_plugin push_plugin = {
+	.abi_major = JS_ABI_MAJOR,
+	.abi_minor = JS_ABI_MINOR,
+	.abi_flags = JS_ABI_FLAGS,
+	.kind = JS_PLUGIN_FORCE,
+	.name = "push",
+	.version = "1.0",
+	.summary = "a constant acceleration (test)",
+	.params = push_params,
+	.nparams = JS_NPARAMS(push_params),
+	.ops = &push_ops,
+};
+
+static void test_descriptor(void)
+{
+	js_tk *tk = kit("3d", "[force.push]\na = 250\n", NULL);
+	if (!tk)
+		return;
+	CHECK(js_tk_add(tk, &push_plugin) == JS_OK, "add: %s", js_tk_error(tk));
+	CHECK(js_tk_add(tk, &push_plugin) == JS_ERR_PLUGIN &&
+		      strstr(js_tk_error(tk), "already registered"),
+	      "a name twice: %s", js_tk_error(tk));
+	js_ctx *c = instance(tk, "force.push", NULL);
+	double f[7 * 3] = {0};
+	const js_units *u = js_tk_units(tk);
+	CHECK(c && js_tk_chain_straight(tk, 3, 0.0) == JS_OK &&
+		      js_tk_accel(tk, c, 0, 3, f) == JS_OK,
+	      "push: %s", js_tk_error(tk));
+	CHECK_REL(f[3 * 3 + 1], 250.0 * u->t0 * u->t0 / u->L0, 1e-15,
+		  "push: a in internal units");
+	js_ctx *bad = NULL;
+	CHECK(js_tk_plugin(tk, "force.push", "a = fast", &bad) ==
+			      JS_ERR_CONFIG && !bad &&
+		      strstr(js_tk_error(tk), "force.push.a"),
+	      "push: a bad number: %s", js_tk_error(tk));
 	js_tk_free(tk);
 }
 
@@ -538,6 +617,7 @@ int main(int argc, char **argv)
 	test_refusals();
 	test_eval();
 	test_chain_state();
+	test_descriptor();
 	test_gravity();
 	test_surface_tension();
 	test_coulomb();
