@@ -90,6 +90,24 @@ int js_beads_collect(js_run *r, js_ctx *const *extra, size_t nextra)
 	return JS_OK;
 }
 
+int js_beads_add_instance(js_run *r, js_ctx *c)
+{
+	return collect_ctx(r, c);
+}
+
+void js_beads_drop_instance(js_run *r, const js_ctx *c)
+{
+	size_t k = 0, nbase = (size_t)(r->dim == 1 ? 3 : 7);
+	for (size_t i = 0; i < r->nbeads; i++) {
+		if (r->beads[i].owner == c)
+			continue;
+		r->beads[k] = r->beads[i];
+		r->beads[k].column = (int)(nbase + k);
+		k++;
+	}
+	r->nbeads = k;
+}
+
 void js_beads_free(js_run *r)
 {
 	free(r->beads);

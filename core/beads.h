@@ -24,6 +24,12 @@ typedef struct js_bead_slot {
 int js_beads_collect(js_run *r, js_ctx *const *extra, size_t nextra);
 void js_beads_free(js_run *r);
 
+/* The same for one more instance (the plugin test kit), and its removal:
+ * the columns of later components move down one place each. Both leave
+ * the jet as it is: its columns must be laid out again (a new chain). */
+int js_beads_add_instance(js_run *r, js_ctx *c);
+void js_beads_drop_instance(js_run *r, const js_ctx *c);
+
 /* Index of the component named `name`, or -1. */
 int js_beads_lookup(const js_run *r, const char *name);
 
