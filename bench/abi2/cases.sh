@@ -22,4 +22,13 @@ run case4 --set run.final_time=0.005 --set run.print_time=1e-3
 run case5 --set run.final_time=0.004
 run case6 --set run.final_time=0.002
 run demo --set run.final_time=0.003
+# the manual's input.dat files through the legacy adapter, 2 ms each
+for k in 1 2 3 4 5 6; do
+	rm -rf "$out/input-$k"
+	mkdir -p "$out/input-$k"
+	cp "$here/examples/input-$k/input.dat" "$out/input-$k/"
+	(cd "$out/input-$k" && "$build/jetspin" input.dat --quiet \
+		--set run.final_time=0.002 > ../input-$k.log 2>&1)
+	rm "$out/input-$k/input.dat"
+done
 echo "cases.sh: outputs in $out"

@@ -3,8 +3,8 @@ tree, declares an integrated extensive tracer (dc/dt = -k c), an integrated
 intensive age (da/dt = 1) and a carried tag. On a jet that inserts beads at
 the nozzle and removes them at the collector, c = c0 exp(-k a) holds on
 every bead to the integrator's accuracy (RK4, DP54, Platen); the tag stays
-exactly 1; the run continues bit for bit from a checkpoint; and 1, 2 and 3
-MPI ranks write the same bytes, with the Akima remesher on."""
+exactly 1; with the Akima remesher on, the run continues bit for bit from a
+checkpoint and 1, 2 and 3 MPI ranks write the same bytes."""
 import math
 import os
 import re
@@ -30,7 +30,7 @@ BASE = ["--config", os.path.join(SRC, "configs", "demo.ini"),
         "--set", "run.load=" + so, "--set", "force.tracer.plugin=decay_tracer",
         "--set", "force.tracer.rate=%g" % K, "--set", "run.final_time=%g" % T,
         "--set", "jet.collector_distance=0.3", "--set", "field.potential=2.25",
-        "--set", "output.statdat.keys=t n tracer age tag",
+        "--set", "output.statdat.keys=t n nref tracer age tag",
         "--set", "output.vtk.every=%g" % T, "--set", "output.extxyz.every=5e-4"]
 
 
@@ -80,14 +80,18 @@ t.check("tracer" in hdr and "age[s]" in hdr and "tag" in hdr, "print keys with u
 
 # a checkpoint halfway, then --restart: the same bytes
 REMESH = ["--set", "remesh.plugin=akima", "--set", "remesh.threshold=0.03"]
-full, _ = case("full", [])
+# (the remesher on: its schedule is in the checkpoint too)
+full, _ = case("full", REMESH)
 half = os.path.join(work, "half")
-code, _, err = run(BASE + ["--set", "run.output_dir=" + half, "--set", "run.final_time=%g" % (T / 2),
-                           "--set", "output.checkpoint.every=%g" % (T / 2)])
+code, _, err = run(BASE + REMESH + ["--set", "run.output_dir=" + half, "--set", "run.final_time=%g" % (T / 2),
+                                    "--set", "output.checkpoint.every=%g" % (T / 2)])
 t.check(code == 0, "half run: %s" % err[-800:])
 code, _, err = run(["--restart", os.path.join(half, "checkpoint.jsck"), "--set", "run.final_time=%g" % T])
 t.check(code == 0, "restart: %s" % err[-800:])
-for f in ("statout.dat", "traj.extxyz"):
+rows = [l.split() for l in open(os.path.join(full, "statout.dat")) if not l.startswith("#")]
+t.check(rows and float(rows[-1][3]) > 0, "the remesher ran before and after the checkpoint (nref %s)"
+        % (rows[-1][3] if rows else "?"))
+for f in ("statout.dat", "traj.extxyz", "jet.pvd", "jet_000001.vtp"):
     a, b = os.path.join(full, f), os.path.join(half, f)
     t.check(os.path.exists(b) and open(a, "rb").read() == open(b, "rb").read(),
             "T/2 + restart + T/2: %s identical" % f)
@@ -104,8 +108,7 @@ if mpirun and "MPI" in subprocess.run([JETSPIN, "--version"], capture_output=Tru
                            ["--set", "run.output_dir=" + out, "--set", "run.final_time=6e-4",
                             # 6000 steps (13 remeshes): ranks on two cores
                             # pay a context switch per collective
-                            "--set", "integrator.plugin=rk4", "--set", "run.timestep=1e-7",
-                            "--set", "output.statdat.keys=t n nref tracer age tag"],
+                            "--set", "integrator.plugin=rk4", "--set", "run.timestep=1e-7"],
                            env=env, capture_output=True, text=True)
         t.check(p.returncode == 0, "%d ranks: %s" % (np, p.stderr[-800:]))
         for f in ("statout.dat", "traj.extxyz"):
