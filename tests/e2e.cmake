@@ -26,6 +26,10 @@ js_script_test(sweep check_sweep.py)
 set_tests_properties(sweep PROPERTIES RUN_SERIAL TRUE)
 js_script_test(stability check_stability.py)
 set_tests_properties(case3_log PROPERTIES LABELS long)
+# SIGTERM at a set size of a file, and 2-rank runs waiting on each other:
+# alone, so that a loaded machine does not stretch them (and the sanitizer
+# pass, which skips `long`, keeps the suite inside its time)
+set_tests_properties(restart_exact PROPERTIES LABELS long RUN_SERIAL TRUE)
 if(JS_WITH_MPI)
   js_script_test(mpi_ranks check_mpi.py)
   # MPI ranks that busy-wait starve when another test shares the cores:

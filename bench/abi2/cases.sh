@@ -3,12 +3,14 @@
 # build and writes every output into OUT/caseN/, so that two builds (before
 # and after a change that must not move any number) can be compared byte for
 # byte with bench/abi2/compare.sh.
-#   bash bench/abi2/cases.sh BUILD OUT
+#   bash bench/abi2/cases.sh BUILD OUT [SRC]
+# SRC (default: this tree) gives configs/ and examples/: a build of an older
+# commit runs that commit's case files (the [air] section is ABI 2's).
 set -euo pipefail
-here=$(cd "$(dirname "$0")/../.." && pwd)
-build=${1:?build folder}
-out=${2:?output folder}
-mkdir -p "$out"
+build=$(cd "${1:?build folder}" && pwd)
+mkdir -p "${2:?output folder}"
+out=$(cd "$2" && pwd)
+here=$(cd "${3:-$(dirname "$0")/../..}" && pwd)
 run() {
 	local name=$1; shift
 	rm -rf "$out/$name"
@@ -28,7 +30,8 @@ for k in 1 2 3 4 5 6; do
 	mkdir -p "$out/input-$k"
 	cp "$here/examples/input-$k/input.dat" "$out/input-$k/"
 	(cd "$out/input-$k" && "$build/jetspin" input.dat --quiet \
-		--set run.final_time=0.002 > ../input-$k.log 2>&1)
+		--set run.final_time=0.002 --set run.print_time=2e-4 \
+		> ../input-$k.log 2>&1)
 	rm "$out/input-$k/input.dat"
 done
 echo "cases.sh: outputs in $out"
