@@ -361,8 +361,15 @@ typedef struct js_plugin {
 	size_t nbeads;
 } js_plugin;
 
+/* Deprecated: write the three fields by name instead, as every built-in
+ * plugin does. Kept for compatibility, it now expands to those designated
+ * fields, so that it only works inside a designated initialiser
+ * (`{JS_PLUGIN_HEADER, .kind = ..., ...}`); a descriptor written by
+ * position must be rewritten with designated fields (docs/writing-plugins.md,
+ * "ABI rules"). */
 #define JS_PLUGIN_HEADER                                                      \
-	JS_ABI_MAJOR, JS_ABI_MINOR, JS_ABI_FLAGS
+	.abi_major = JS_ABI_MAJOR, .abi_minor = JS_ABI_MINOR,                 \
+	.abi_flags = JS_ABI_FLAGS
 
 #define JS_NPARAMS(a) (sizeof(a) / sizeof((a)[0]))
 

@@ -79,17 +79,25 @@ static void destroy(void *self)
 	free(self);
 }
 
-static const js_collector_ops ops = {create, after_step, destroy, event};
+static const js_collector_ops ops = {
+	.create = create,
+	.after_step = after_step,
+	.destroy = destroy,
+	.event = event,
+};
 
 static const js_plugin plugin = {
-	JS_PLUGIN_HEADER,
-	JS_PLUGIN_COLLECTOR,
-	"plane",
-	"1.0",
-	"collector plane x = h: freeze arriving beads, remove them in pairs",
-	params,
-	JS_NPARAMS(params),
-	&ops,
+	.abi_major = JS_ABI_MAJOR,
+	.abi_minor = JS_ABI_MINOR,
+	.abi_flags = JS_ABI_FLAGS,
+	.kind = JS_PLUGIN_COLLECTOR,
+	.name = "plane",
+	.version = "1.0",
+	.summary = "collector plane x = h: freeze arriving beads, remove them "
+		   "in pairs",
+	.params = params,
+	.nparams = JS_NPARAMS(params),
+	.ops = &ops,
 };
 
 JS_PLUGIN_MODULE(&plugin)

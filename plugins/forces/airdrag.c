@@ -121,14 +121,17 @@ static const js_force_ops drag_ops = {
 };
 
 static const js_plugin drag_plugin = {
-	JS_PLUGIN_HEADER,
-	JS_PLUGIN_FORCE,
-	"airdrag",
-	"1.0",
-	"longitudinal air drag -Gamma l^0.905 |u|^1.19 along the tangent",
-	drag_params,
-	JS_NPARAMS(drag_params),
-	&drag_ops,
+	.abi_major = JS_ABI_MAJOR,
+	.abi_minor = JS_ABI_MINOR,
+	.abi_flags = JS_ABI_FLAGS,
+	.kind = JS_PLUGIN_FORCE,
+	.name = "airdrag",
+	.version = "1.0",
+	.summary = "longitudinal air drag -Gamma l^0.905 |u|^1.19 along the "
+		   "tangent",
+	.params = drag_params,
+	.nparams = JS_NPARAMS(drag_params),
+	.ops = &drag_ops,
 };
 
 JS_PLUGIN_MODULE(&drag_plugin)

@@ -414,14 +414,17 @@ static const js_force_ops ops = {
 };
 
 static const js_plugin plugin = {
-    JS_PLUGIN_HEADER,
-    JS_PLUGIN_FORCE,
-    "coulomb_direct",
-    "1.1",
-    "Coulomb repulsion between all bead pairs, direct O(N^2) sum",
-    params,
-    JS_NPARAMS(params),
-    &ops,
+	.abi_major = JS_ABI_MAJOR,
+	.abi_minor = JS_ABI_MINOR,
+	.abi_flags = JS_ABI_FLAGS,
+	.kind = JS_PLUGIN_FORCE,
+	.name = "coulomb_direct",
+	.version = "1.1",
+	.summary = "Coulomb repulsion between all bead pairs, direct O(N^2) "
+		   "sum",
+	.params = params,
+	.nparams = JS_NPARAMS(params),
+	.ops = &ops,
 };
 
 JS_PLUGIN_MODULE(&plugin)

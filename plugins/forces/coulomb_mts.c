@@ -756,15 +756,18 @@ static const js_force_ops ops = {
 };
 
 static const js_plugin plugin = {
-    JS_PLUGIN_HEADER,
-    JS_PLUGIN_FORCE,
-    "coulomb_mts",
-    "1.0",
-    "Coulomb repulsion with a multiple-time-step split: exact inner shell, "
-    "outer field linear in time between neighbour-list builds",
-    params,
-    JS_NPARAMS(params),
-    &ops,
+	.abi_major = JS_ABI_MAJOR,
+	.abi_minor = JS_ABI_MINOR,
+	.abi_flags = JS_ABI_FLAGS,
+	.kind = JS_PLUGIN_FORCE,
+	.name = "coulomb_mts",
+	.version = "1.0",
+	.summary = "Coulomb repulsion with a multiple-time-step split: exact "
+		   "inner shell, outer field linear in time between "
+		   "neighbour-list builds",
+	.params = params,
+	.nparams = JS_NPARAMS(params),
+	.ops = &ops,
 };
 
 JS_PLUGIN_MODULE(&plugin)

@@ -715,15 +715,17 @@ static const js_force_ops ops = {
 };
 
 static const js_plugin plugin = {
-    JS_PLUGIN_HEADER,
-    JS_PLUGIN_FORCE,
-    "coulomb_tree",
-    "1.0",
-    "Coulomb repulsion between all bead pairs, Barnes-Hut octree with "
-    "multipole expansions (3-D)",
-    params,
-    JS_NPARAMS(params),
-    &ops,
+	.abi_major = JS_ABI_MAJOR,
+	.abi_minor = JS_ABI_MINOR,
+	.abi_flags = JS_ABI_FLAGS,
+	.kind = JS_PLUGIN_FORCE,
+	.name = "coulomb_tree",
+	.version = "1.0",
+	.summary = "Coulomb repulsion between all bead pairs, Barnes-Hut "
+		   "octree with multipole expansions (3-D)",
+	.params = params,
+	.nparams = JS_NPARAMS(params),
+	.ops = &ops,
 };
 
 JS_PLUGIN_MODULE(&plugin)

@@ -62,14 +62,16 @@ static const js_force_ops grav_ops = {
 };
 
 static const js_plugin grav_plugin = {
-	JS_PLUGIN_HEADER,
-	JS_PLUGIN_FORCE,
-	"gravity",
-	"1.0",
-	"gravity Fg = g t0^2/L0 along the x axis",
-	grav_params,
-	JS_NPARAMS(grav_params),
-	&grav_ops,
+	.abi_major = JS_ABI_MAJOR,
+	.abi_minor = JS_ABI_MINOR,
+	.abi_flags = JS_ABI_FLAGS,
+	.kind = JS_PLUGIN_FORCE,
+	.name = "gravity",
+	.version = "1.0",
+	.summary = "gravity Fg = g t0^2/L0 along the x axis",
+	.params = grav_params,
+	.nparams = JS_NPARAMS(grav_params),
+	.ops = &grav_ops,
 };
 
 JS_PLUGIN_MODULE(&grav_plugin)

@@ -128,14 +128,16 @@ static const js_force_ops lift_ops = {
 };
 
 static const js_plugin lift_plugin = {
-	JS_PLUGIN_HEADER,
-	JS_PLUGIN_FORCE,
-	"lift",
-	"1.0",
-	"lateral air drag -Lambda k S u^2 c on bent beads (Yarin)",
-	lift_params,
-	JS_NPARAMS(lift_params),
-	&lift_ops,
+	.abi_major = JS_ABI_MAJOR,
+	.abi_minor = JS_ABI_MINOR,
+	.abi_flags = JS_ABI_FLAGS,
+	.kind = JS_PLUGIN_FORCE,
+	.name = "lift",
+	.version = "1.0",
+	.summary = "lateral air drag -Lambda k S u^2 c on bent beads (Yarin)",
+	.params = lift_params,
+	.nparams = JS_NPARAMS(lift_params),
+	.ops = &lift_ops,
 };
 
 JS_PLUGIN_MODULE(&lift_plugin)

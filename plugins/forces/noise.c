@@ -94,15 +94,17 @@ static const js_force_ops noise_ops = {
 };
 
 static const js_plugin noise_plugin = {
-	JS_PLUGIN_HEADER,
-	JS_PLUGIN_FORCE,
-	"noise",
-	"1.0",
-	"random air force: white noise sqrt(2 Theta/m) on each velocity "
-	"component",
-	noise_params,
-	JS_NPARAMS(noise_params),
-	&noise_ops,
+	.abi_major = JS_ABI_MAJOR,
+	.abi_minor = JS_ABI_MINOR,
+	.abi_flags = JS_ABI_FLAGS,
+	.kind = JS_PLUGIN_FORCE,
+	.name = "noise",
+	.version = "1.0",
+	.summary = "random air force: white noise sqrt(2 Theta/m) on each "
+		   "velocity component",
+	.params = noise_params,
+	.nparams = JS_NPARAMS(noise_params),
+	.ops = &noise_ops,
 };
 
 JS_PLUGIN_MODULE(&noise_plugin)

@@ -109,14 +109,16 @@ static const js_force_ops ops = {
 };
 
 static const js_plugin plugin = {
-	JS_PLUGIN_HEADER,
-	JS_PLUGIN_FORCE,
-	"static_field",
-	"1.0",
-	"uniform static electric field V0/h along x",
-	params,
-	JS_NPARAMS(params),
-	&ops,
+	.abi_major = JS_ABI_MAJOR,
+	.abi_minor = JS_ABI_MINOR,
+	.abi_flags = JS_ABI_FLAGS,
+	.kind = JS_PLUGIN_FORCE,
+	.name = "static_field",
+	.version = "1.0",
+	.summary = "uniform static electric field V0/h along x",
+	.params = params,
+	.nparams = JS_NPARAMS(params),
+	.ops = &ops,
 };
 
 JS_PLUGIN_MODULE(&plugin)

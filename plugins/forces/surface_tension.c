@@ -93,15 +93,17 @@ static const js_force_ops st_ops = {
 };
 
 static const js_plugin st_plugin = {
-	JS_PLUGIN_HEADER,
-	JS_PLUGIN_FORCE,
-	"surface_tension",
-	"1.0",
-	"surface tension A k S c pulling bent beads towards the centre of "
-	"curvature (3-D)",
-	st_params,
-	JS_NPARAMS(st_params),
-	&st_ops,
+	.abi_major = JS_ABI_MAJOR,
+	.abi_minor = JS_ABI_MINOR,
+	.abi_flags = JS_ABI_FLAGS,
+	.kind = JS_PLUGIN_FORCE,
+	.name = "surface_tension",
+	.version = "1.0",
+	.summary = "surface tension A k S c pulling bent beads towards the "
+		   "centre of curvature (3-D)",
+	.params = st_params,
+	.nparams = JS_NPARAMS(st_params),
+	.ops = &st_ops,
 };
 
 JS_PLUGIN_MODULE(&st_plugin)

@@ -138,18 +138,26 @@ static void destroy(void *self)
 	free(self);
 }
 
-static const js_force_ops ops = {0, create, accel, NULL, destroy,
-				 after_accel};
+static const js_force_ops ops = {
+	.needs = 0,
+	.create = create,
+	.accel = accel,
+	.destroy = destroy,
+	.after_accel = after_accel,
+};
 
 static const js_plugin plugin = {
-	JS_PLUGIN_HEADER,
-	JS_PLUGIN_FORCE,
-	"viscoelastic",
-	"1.0",
-	"viscoelastic elements (Maxwell, Herschel-Bulkley, Kelvin-Voigt)",
-	params,
-	JS_NPARAMS(params),
-	&ops,
+	.abi_major = JS_ABI_MAJOR,
+	.abi_minor = JS_ABI_MINOR,
+	.abi_flags = JS_ABI_FLAGS,
+	.kind = JS_PLUGIN_FORCE,
+	.name = "viscoelastic",
+	.version = "1.0",
+	.summary = "viscoelastic elements (Maxwell, Herschel-Bulkley, "
+		   "Kelvin-Voigt)",
+	.params = params,
+	.nparams = JS_NPARAMS(params),
+	.ops = &ops,
 };
 
 JS_PLUGIN_MODULE(&plugin)

@@ -25,18 +25,28 @@ static int create(const js_host *host, js_ctx *ctx, const js_params *p,
 	return erk_create(host, ctx, p, &tableau, self);
 }
 
-static const js_integrator_ops ops = {3, JS_INT_ADAPTIVE, create, erk_step,
-				      erk_reset, erk_destroy, erk_save, erk_load};
+static const js_integrator_ops ops = {
+	.order = 3,
+	.flags = JS_INT_ADAPTIVE,
+	.create = create,
+	.step = erk_step,
+	.reset = erk_reset,
+	.destroy = erk_destroy,
+	.save = erk_save,
+	.load = erk_load,
+};
 
 static const js_plugin plugin = {
-	JS_PLUGIN_HEADER,
-	JS_PLUGIN_INTEGRATOR,
-	"bs32",
-	"1.0",
-	"Bogacki-Shampine 3(2), adaptive step, FSAL, order 3",
-	erk_params,
-	JS_NPARAMS(erk_params),
-	&ops,
+	.abi_major = JS_ABI_MAJOR,
+	.abi_minor = JS_ABI_MINOR,
+	.abi_flags = JS_ABI_FLAGS,
+	.kind = JS_PLUGIN_INTEGRATOR,
+	.name = "bs32",
+	.version = "1.0",
+	.summary = "Bogacki-Shampine 3(2), adaptive step, FSAL, order 3",
+	.params = erk_params,
+	.nparams = JS_NPARAMS(erk_params),
+	.ops = &ops,
 };
 
 JS_PLUGIN_MODULE(&plugin)

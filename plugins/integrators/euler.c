@@ -26,18 +26,24 @@ static int step(void *self, js_system *sys, double t, double h, double *h_done,
 	return JS_OK;
 }
 
-static const js_integrator_ops ops = {1, 0, create, step, rk_work_reset,
-				      rk_work_destroy};
+static const js_integrator_ops ops = {
+	.order = 1,
+	.flags = 0,
+	.create = create,
+	.step = step,
+	.reset = rk_work_reset,
+	.destroy = rk_work_destroy,
+};
 
 static const js_plugin plugin = {
-	JS_PLUGIN_HEADER,
-	JS_PLUGIN_INTEGRATOR,
-	"euler",
-	"1.0",
-	"explicit Euler, fixed step, order 1",
-	NULL,
-	0,
-	&ops,
+	.abi_major = JS_ABI_MAJOR,
+	.abi_minor = JS_ABI_MINOR,
+	.abi_flags = JS_ABI_FLAGS,
+	.kind = JS_PLUGIN_INTEGRATOR,
+	.name = "euler",
+	.version = "1.0",
+	.summary = "explicit Euler, fixed step, order 1",
+	.ops = &ops,
 };
 
 JS_PLUGIN_MODULE(&plugin)

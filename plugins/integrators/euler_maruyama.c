@@ -72,19 +72,25 @@ static void reset(void *self)
 	(void)self;
 }
 
-static const js_integrator_ops ops = {2, JS_INT_STOCHASTIC, create, step,
-				      reset, destroy};
+static const js_integrator_ops ops = {
+	.order = 2,
+	.flags = JS_INT_STOCHASTIC,
+	.create = create,
+	.step = step,
+	.reset = reset,
+	.destroy = destroy,
+};
 
 static const js_plugin plugin = {
-	JS_PLUGIN_HEADER,
-	JS_PLUGIN_INTEGRATOR,
-	"euler_maruyama",
-	"1.0",
-	"Euler-Maruyama, fixed step, strong order 1 for additive noise "
-	"(order 2 = twice the strong order)",
-	NULL,
-	0,
-	&ops,
+	.abi_major = JS_ABI_MAJOR,
+	.abi_minor = JS_ABI_MINOR,
+	.abi_flags = JS_ABI_FLAGS,
+	.kind = JS_PLUGIN_INTEGRATOR,
+	.name = "euler_maruyama",
+	.version = "1.0",
+	.summary = "Euler-Maruyama, fixed step, strong order 1 for additive "
+		   "noise (order 2 = twice the strong order)",
+	.ops = &ops,
 };
 
 JS_PLUGIN_MODULE(&plugin)

@@ -339,14 +339,16 @@ static const js_integrator_ops ops = {
 };
 
 static const js_plugin plugin = {
-	JS_PLUGIN_HEADER,
-	JS_PLUGIN_INTEGRATOR,
-	"gsl_odeiv2",
-	"1.0",
-	"GSL ODE steppers (rkf45, rk8pd, msbdf, ...), adaptive step",
-	params,
-	JS_NPARAMS(params),
-	&ops,
+	.abi_major = JS_ABI_MAJOR,
+	.abi_minor = JS_ABI_MINOR,
+	.abi_flags = JS_ABI_FLAGS,
+	.kind = JS_PLUGIN_INTEGRATOR,
+	.name = "gsl_odeiv2",
+	.version = "1.0",
+	.summary = "GSL ODE steppers (rkf45, rk8pd, msbdf, ...), adaptive step",
+	.params = params,
+	.nparams = JS_NPARAMS(params),
+	.ops = &ops,
 };
 
 JS_PLUGIN_MODULE(&plugin)

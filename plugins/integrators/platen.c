@@ -250,19 +250,27 @@ static void reset(void *self)
 	(void)self;
 }
 
-static const js_integrator_ops ops = {3, JS_INT_STOCHASTIC, create, step,
-				      reset, destroy};
+static const js_integrator_ops ops = {
+	.order = 3,
+	.flags = JS_INT_STOCHASTIC,
+	.create = create,
+	.step = step,
+	.reset = reset,
+	.destroy = destroy,
+};
 
 static const js_plugin plugin = {
-	JS_PLUGIN_HEADER,
-	JS_PLUGIN_INTEGRATOR,
-	"platen",
-	"1.0",
-	"Platen's explicit scheme for additive noise, fixed step, strong order "
-	"1.5 (order 3 = twice the strong order)",
-	params,
-	JS_NPARAMS(params),
-	&ops,
+	.abi_major = JS_ABI_MAJOR,
+	.abi_minor = JS_ABI_MINOR,
+	.abi_flags = JS_ABI_FLAGS,
+	.kind = JS_PLUGIN_INTEGRATOR,
+	.name = "platen",
+	.version = "1.0",
+	.summary = "Platen's explicit scheme for additive noise, fixed step, "
+		   "strong order 1.5 (order 3 = twice the strong order)",
+	.params = params,
+	.nparams = JS_NPARAMS(params),
+	.ops = &ops,
 };
 
 JS_PLUGIN_MODULE(&plugin)

@@ -48,18 +48,24 @@ static int step(void *self, js_system *sys, double t, double h, double *h_done,
 	return JS_OK;
 }
 
-static const js_integrator_ops ops = {4, 0, create, step, rk_work_reset,
-				      rk_work_destroy};
+static const js_integrator_ops ops = {
+	.order = 4,
+	.flags = 0,
+	.create = create,
+	.step = step,
+	.reset = rk_work_reset,
+	.destroy = rk_work_destroy,
+};
 
 static const js_plugin plugin = {
-	JS_PLUGIN_HEADER,
-	JS_PLUGIN_INTEGRATOR,
-	"rk4",
-	"1.0",
-	"classical Runge-Kutta, fixed step, order 4",
-	NULL,
-	0,
-	&ops,
+	.abi_major = JS_ABI_MAJOR,
+	.abi_minor = JS_ABI_MINOR,
+	.abi_flags = JS_ABI_FLAGS,
+	.kind = JS_PLUGIN_INTEGRATOR,
+	.name = "rk4",
+	.version = "1.0",
+	.summary = "classical Runge-Kutta, fixed step, order 4",
+	.ops = &ops,
 };
 
 JS_PLUGIN_MODULE(&plugin)

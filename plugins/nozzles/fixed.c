@@ -60,18 +60,27 @@ static void destroy(void *self)
 	free(self);
 }
 
-static const js_nozzle_ops ops = {create,	  NULL,	      motion, constrain,
-				  blocked_charge, after_step, destroy, event};
+static const js_nozzle_ops ops = {
+	.create = create,
+	.motion = motion,
+	.constrain = constrain,
+	.blocked_charge = blocked_charge,
+	.after_step = after_step,
+	.destroy = destroy,
+	.event = event,
+};
 
 static const js_plugin plugin = {
-	JS_PLUGIN_HEADER,
-	JS_PLUGIN_NOZZLE,
-	"fixed",
-	"1.0",
-	"nozzle at rest at the origin, optional bead insertion",
-	params,
-	JS_NPARAMS(params),
-	&ops,
+	.abi_major = JS_ABI_MAJOR,
+	.abi_minor = JS_ABI_MINOR,
+	.abi_flags = JS_ABI_FLAGS,
+	.kind = JS_PLUGIN_NOZZLE,
+	.name = "fixed",
+	.version = "1.0",
+	.summary = "nozzle at rest at the origin, optional bead insertion",
+	.params = params,
+	.nparams = JS_NPARAMS(params),
+	.ops = &ops,
 };
 
 JS_PLUGIN_MODULE(&plugin)

@@ -146,18 +146,29 @@ static void destroy(void *self)
 	free(self);
 }
 
-static const js_nozzle_ops ops = {create,	  init,	      motion, constrain,
-				  blocked_charge, after_step, destroy, event};
+static const js_nozzle_ops ops = {
+	.create = create,
+	.init = init,
+	.motion = motion,
+	.constrain = constrain,
+	.blocked_charge = blocked_charge,
+	.after_step = after_step,
+	.destroy = destroy,
+	.event = event,
+};
 
 static const js_plugin plugin = {
-	JS_PLUGIN_HEADER,
-	JS_PLUGIN_NOZZLE,
-	"rotating",
-	"1.0",
-	"nozzle circling the x axis (perturbation), optional bead insertion",
-	params,
-	JS_NPARAMS(params),
-	&ops,
+	.abi_major = JS_ABI_MAJOR,
+	.abi_minor = JS_ABI_MINOR,
+	.abi_flags = JS_ABI_FLAGS,
+	.kind = JS_PLUGIN_NOZZLE,
+	.name = "rotating",
+	.version = "1.0",
+	.summary = "nozzle circling the x axis (perturbation), optional bead "
+		   "insertion",
+	.params = params,
+	.nparams = JS_NPARAMS(params),
+	.ops = &ops,
 };
 
 JS_PLUGIN_MODULE(&plugin)

@@ -116,17 +116,25 @@ static void destroy(void *self)
 	free(x);
 }
 
-static const js_output_ops ops = {create, write_frame, close_file, destroy};
+static const js_output_ops ops = {
+	.create = create,
+	.write = write_frame,
+	.close = close_file,
+	.destroy = destroy,
+};
 
 static const js_plugin plugin = {
-	JS_PLUGIN_HEADER,
-	JS_PLUGIN_OUTPUT,
-	"extxyz",
-	"1.0",
-	"trajectory in extended XYZ format for OVITO and ASE (traj.extxyz)",
-	params,
-	JS_NPARAMS(params),
-	&ops,
+	.abi_major = JS_ABI_MAJOR,
+	.abi_minor = JS_ABI_MINOR,
+	.abi_flags = JS_ABI_FLAGS,
+	.kind = JS_PLUGIN_OUTPUT,
+	.name = "extxyz",
+	.version = "1.0",
+	.summary = "trajectory in extended XYZ format for OVITO and ASE "
+		   "(traj.extxyz)",
+	.params = params,
+	.nparams = JS_NPARAMS(params),
+	.ops = &ops,
 };
 
 JS_PLUGIN_MODULE(&plugin)

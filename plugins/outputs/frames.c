@@ -67,17 +67,23 @@ static void destroy(void *self)
 	free(self);
 }
 
-static const js_output_ops ops = {create, write_frame, NULL, destroy};
+static const js_output_ops ops = {
+	.create = create,
+	.write = write_frame,
+	.destroy = destroy,
+};
 
 static const js_plugin plugin = {
-	JS_PLUGIN_HEADER,
-	JS_PLUGIN_OUTPUT,
-	"frames",
-	"1.0",
-	"one XYZ file per frame (frame%06d.xyz)",
-	params,
-	JS_NPARAMS(params),
-	&ops,
+	.abi_major = JS_ABI_MAJOR,
+	.abi_minor = JS_ABI_MINOR,
+	.abi_flags = JS_ABI_FLAGS,
+	.kind = JS_PLUGIN_OUTPUT,
+	.name = "frames",
+	.version = "1.0",
+	.summary = "one XYZ file per frame (frame%06d.xyz)",
+	.params = params,
+	.nparams = JS_NPARAMS(params),
+	.ops = &ops,
 };
 
 JS_PLUGIN_MODULE(&plugin)

@@ -42,17 +42,23 @@ static void destroy(void *self)
 	free(t);
 }
 
-static const js_output_ops ops = {create, write_row, NULL, destroy};
+static const js_output_ops ops = {
+	.create = create,
+	.write = write_row,
+	.destroy = destroy,
+};
 
 static const js_plugin plugin = {
-	JS_PLUGIN_HEADER,
-	JS_PLUGIN_OUTPUT,
-	"log",
-	"1.0",
-	"terminal table of print keys at every print time",
-	params,
-	JS_NPARAMS(params),
-	&ops,
+	.abi_major = JS_ABI_MAJOR,
+	.abi_minor = JS_ABI_MINOR,
+	.abi_flags = JS_ABI_FLAGS,
+	.kind = JS_PLUGIN_OUTPUT,
+	.name = "log",
+	.version = "1.0",
+	.summary = "terminal table of print keys at every print time",
+	.params = params,
+	.nparams = JS_NPARAMS(params),
+	.ops = &ops,
 };
 
 JS_PLUGIN_MODULE(&plugin)

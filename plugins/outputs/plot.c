@@ -556,14 +556,17 @@ static const js_output_ops ops = {
 };
 
 static const js_plugin plugin = {
-	JS_PLUGIN_HEADER,
-	JS_PLUGIN_OUTPUT,
-	"plot",
-	"1.0",
-	"PNG pictures of the jet and of print keys against time, with gnuplot",
-	params,
-	JS_NPARAMS(params),
-	&ops,
+	.abi_major = JS_ABI_MAJOR,
+	.abi_minor = JS_ABI_MINOR,
+	.abi_flags = JS_ABI_FLAGS,
+	.kind = JS_PLUGIN_OUTPUT,
+	.name = "plot",
+	.version = "1.0",
+	.summary = "PNG pictures of the jet and of print keys against time, "
+		   "with gnuplot",
+	.params = params,
+	.nparams = JS_NPARAMS(params),
+	.ops = &ops,
 };
 
 JS_PLUGIN_MODULE(&plugin)

@@ -80,17 +80,25 @@ static void destroy(void *self)
 	free(s);
 }
 
-static const js_output_ops ops = {create, write_row, close_file, destroy};
+static const js_output_ops ops = {
+	.create = create,
+	.write = write_row,
+	.close = close_file,
+	.destroy = destroy,
+};
 
 static const js_plugin plugin = {
-	JS_PLUGIN_HEADER,
-	JS_PLUGIN_OUTPUT,
-	"statdat",
-	"1.0",
-	"statistics file of print keys at every print time (statout.dat)",
-	params,
-	JS_NPARAMS(params),
-	&ops,
+	.abi_major = JS_ABI_MAJOR,
+	.abi_minor = JS_ABI_MINOR,
+	.abi_flags = JS_ABI_FLAGS,
+	.kind = JS_PLUGIN_OUTPUT,
+	.name = "statdat",
+	.version = "1.0",
+	.summary = "statistics file of print keys at every print time "
+		   "(statout.dat)",
+	.params = params,
+	.nparams = JS_NPARAMS(params),
+	.ops = &ops,
 };
 
 JS_PLUGIN_MODULE(&plugin)

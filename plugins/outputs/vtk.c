@@ -297,14 +297,17 @@ static const js_output_ops ops = {
 };
 
 static const js_plugin plugin = {
-	JS_PLUGIN_HEADER,
-	JS_PLUGIN_OUTPUT,
-	"vtk",
-	"1.0",
-	"the jet for ParaView: one .vtp file per frame and a .pvd collection",
-	params,
-	JS_NPARAMS(params),
-	&ops,
+	.abi_major = JS_ABI_MAJOR,
+	.abi_minor = JS_ABI_MINOR,
+	.abi_flags = JS_ABI_FLAGS,
+	.kind = JS_PLUGIN_OUTPUT,
+	.name = "vtk",
+	.version = "1.0",
+	.summary = "the jet for ParaView: one .vtp file per frame and a .pvd "
+		   "collection",
+	.params = params,
+	.nparams = JS_NPARAMS(params),
+	.ops = &ops,
 };
 
 JS_PLUGIN_MODULE(&plugin)

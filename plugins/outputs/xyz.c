@@ -83,17 +83,25 @@ static void destroy(void *self)
 	free(self); /* the core closes a stream left open */
 }
 
-static const js_output_ops ops = {create, write_frame, close_file, destroy};
+static const js_output_ops ops = {
+	.create = create,
+	.write = write_frame,
+	.close = close_file,
+	.destroy = destroy,
+};
 
 static const js_plugin plugin = {
-	JS_PLUGIN_HEADER,
-	JS_PLUGIN_OUTPUT,
-	"xyz",
-	"1.0",
-	"trajectory in XYZ format with a constant atom count (traj.xyz)",
-	params,
-	JS_NPARAMS(params),
-	&ops,
+	.abi_major = JS_ABI_MAJOR,
+	.abi_minor = JS_ABI_MINOR,
+	.abi_flags = JS_ABI_FLAGS,
+	.kind = JS_PLUGIN_OUTPUT,
+	.name = "xyz",
+	.version = "1.0",
+	.summary = "trajectory in XYZ format with a constant atom count "
+		   "(traj.xyz)",
+	.params = params,
+	.nparams = JS_NPARAMS(params),
+	.ops = &ops,
 };
 
 JS_PLUGIN_MODULE(&plugin)

@@ -1032,15 +1032,18 @@ static const js_remesher_ops ak_ops = {
 };
 
 static const js_plugin ak_plugin = {
-	JS_PLUGIN_HEADER,
-	JS_PLUGIN_REMESHER,
-	"akima",
-	"1.0",
-	"dynamic refinement: resample the stretched jet uniformly with Akima "
-	"splines in arc length, conserving mass, charge and volume",
-	ak_params,
-	JS_NPARAMS(ak_params),
-	&ak_ops,
+	.abi_major = JS_ABI_MAJOR,
+	.abi_minor = JS_ABI_MINOR,
+	.abi_flags = JS_ABI_FLAGS,
+	.kind = JS_PLUGIN_REMESHER,
+	.name = "akima",
+	.version = "1.0",
+	.summary = "dynamic refinement: resample the stretched jet uniformly "
+		   "with Akima splines in arc length, conserving mass, charge "
+		   "and volume",
+	.params = ak_params,
+	.nparams = JS_NPARAMS(ak_params),
+	.ops = &ak_ops,
 };
 
 JS_PLUGIN_MODULE(&ak_plugin)

@@ -21,11 +21,22 @@ static void destroy(void *self)
 {
 }
 
-static const js_force_ops ops = {0, create, accel, NULL, destroy};
+static const js_force_ops ops = {
+	.needs = 0,
+	.create = create,
+	.accel = accel,
+	.destroy = destroy,
+};
 
 static const js_plugin plugin = {
-	99, 0, JS_ABI_FLAGS, JS_PLUGIN_FORCE, "future_force",
-	"1.0", "built for ABI 99", NULL, 0, &ops,
+	.abi_major = 99,
+	.abi_minor = 0,
+	.abi_flags = JS_ABI_FLAGS,
+	.kind = JS_PLUGIN_FORCE,
+	.name = "future_force",
+	.version = "1.0",
+	.summary = "built for ABI 99",
+	.ops = &ops,
 };
 
 JS_PLUGIN_MODULE(&plugin)

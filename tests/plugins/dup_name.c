@@ -22,11 +22,24 @@ static void destroy(void *self)
 {
 }
 
-static const js_integrator_ops ops = {2, 0, create, step, reset, destroy};
+static const js_integrator_ops ops = {
+	.order = 2,
+	.flags = 0,
+	.create = create,
+	.step = step,
+	.reset = reset,
+	.destroy = destroy,
+};
 
 static const js_plugin plugin = {
-	JS_PLUGIN_HEADER, JS_PLUGIN_INTEGRATOR, "heun", "9.9",
-	"an impostor", NULL, 0, &ops,
+	.abi_major = JS_ABI_MAJOR,
+	.abi_minor = JS_ABI_MINOR,
+	.abi_flags = JS_ABI_FLAGS,
+	.kind = JS_PLUGIN_INTEGRATOR,
+	.name = "heun",
+	.version = "9.9",
+	.summary = "an impostor",
+	.ops = &ops,
 };
 
 JS_PLUGIN_MODULE(&plugin)

@@ -64,9 +64,16 @@ static const js_force_ops ops = {
 };
 
 static const js_plugin plugin = {
-	JS_PLUGIN_HEADER, JS_PLUGIN_FORCE, "misbehave", "1.0",
-	"calls a host function forces may not call", params, JS_NPARAMS(params),
-	&ops,
+	.abi_major = JS_ABI_MAJOR,
+	.abi_minor = JS_ABI_MINOR,
+	.abi_flags = JS_ABI_FLAGS,
+	.kind = JS_PLUGIN_FORCE,
+	.name = "misbehave",
+	.version = "1.0",
+	.summary = "calls a host function forces may not call",
+	.params = params,
+	.nparams = JS_NPARAMS(params),
+	.ops = &ops,
 };
 
 JS_PLUGIN_MODULE(&plugin)

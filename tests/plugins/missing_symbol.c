@@ -21,11 +21,22 @@ static void destroy(void *self)
 {
 }
 
-static const js_force_ops ops = {0, create, accel, NULL, destroy};
+static const js_force_ops ops = {
+	.needs = 0,
+	.create = create,
+	.accel = accel,
+	.destroy = destroy,
+};
 
 static const js_plugin plugin = {
-	JS_PLUGIN_HEADER, JS_PLUGIN_FORCE, "needs_missing", "1.0",
-	"references an undefined symbol", NULL, 0, &ops,
+	.abi_major = JS_ABI_MAJOR,
+	.abi_minor = JS_ABI_MINOR,
+	.abi_flags = JS_ABI_FLAGS,
+	.kind = JS_PLUGIN_FORCE,
+	.name = "needs_missing",
+	.version = "1.0",
+	.summary = "references an undefined symbol",
+	.ops = &ops,
 };
 
 JS_PLUGIN_MODULE(&plugin)

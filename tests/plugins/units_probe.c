@@ -42,9 +42,17 @@ static const js_force_ops ops = {
 };
 
 static const js_plugin plugin = {
-	JS_PLUGIN_HEADER, JS_PLUGIN_FORCE, "units_probe", "1.0",
-	"declares a field in gauss and a rate by their CGS dimensions", params,
-	JS_NPARAMS(params), &ops,
+	.abi_major = JS_ABI_MAJOR,
+	.abi_minor = JS_ABI_MINOR,
+	.abi_flags = JS_ABI_FLAGS,
+	.kind = JS_PLUGIN_FORCE,
+	.name = "units_probe",
+	.version = "1.0",
+	.summary = "declares a field in gauss and a rate by their CGS "
+		   "dimensions",
+	.params = params,
+	.nparams = JS_NPARAMS(params),
+	.ops = &ops,
 };
 
 JS_PLUGIN_MODULE(&plugin)
