@@ -31,7 +31,7 @@ endif()
 # Warnings are errors; no contraction of a*b+c so results do not depend on
 # whether the compiler fuses them.
 set(JS_WARN -Wall -Wextra -Werror -Wshadow -Wstrict-prototypes
-    -Wmissing-prototypes -Wno-unused-parameter -Wno-missing-field-initializers)
+    -Wmissing-prototypes -Wno-unused-parameter)
 add_compile_options(${JS_WARN} -ffp-contract=off)
 if(JETSPIN_NATIVE)
   add_compile_options(-march=native)

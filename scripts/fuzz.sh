@@ -60,7 +60,7 @@ fi
 SAN="-fsanitize=address,undefined -fno-sanitize-recover=undefined \
  -fsanitize-coverage-ignorelist=$SRC/tests/fuzz/coverage-ignore.txt"
 CFLAGS="-std=gnu11 -g -O1 -fno-omit-frame-pointer -ffp-contract=off $SAN \
- -Wall -Wextra -Wno-unused-parameter -Wno-missing-field-initializers \
+ -Wall -Wextra -Wno-unused-parameter \
  -I$SRC/include -I$OUT/include -I$SRC/core"
 INIH_CFLAGS=$(pkg-config --cflags inih 2>/dev/null || true)
 INIH_LIBS=$(pkg-config --libs inih 2>/dev/null || echo -linih)

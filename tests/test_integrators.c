@@ -989,19 +989,19 @@ static void test_strong_order(const plug *plugs, const char *const *pnames,
 	sde_case c;
 	case_single(&c, 0.0, 0.0);
 	const sde_scheme lin1[] = {
-		{"platen", "manual", 2.0, 1.0},
-		{"platen", "directional", 2.0, 2.0},
-		{"platen", "original", 1.0, 1.0},
-		{"euler_maruyama", NULL, 1.0, 1.0},
+		{"platen", "manual", 2.0, 1.0, 0},
+		{"platen", "directional", 2.0, 2.0, 0},
+		{"platen", "original", 1.0, 1.0, 0},
+		{"euler_maruyama", NULL, 1.0, 1.0, 0},
 	};
 	strong_case(&c, lin1, sizeof lin1 / sizeof lin1[0], plugs, pnames,
 		    nplugs, 0.15);
 	case_pairs(&c, 0.0, 0.0);
 	const sde_scheme lin2[] = {
-		{"platen", "manual", 1.0, 1.0},
-		{"platen", "directional", 2.0, 2.0},
-		{"platen", "original", 1.0, 1.0},
-		{"euler_maruyama", NULL, 1.0, 1.0},
+		{"platen", "manual", 1.0, 1.0, 0},
+		{"platen", "directional", 2.0, 2.0, 0},
+		{"platen", "original", 1.0, 1.0, 0},
+		{"euler_maruyama", NULL, 1.0, 1.0, 0},
 	};
 	strong_case(&c, lin2, sizeof lin2 / sizeof lin2[0], plugs, pnames,
 		    nplugs, 0.15);
@@ -1009,8 +1009,8 @@ static void test_strong_order(const plug *plugs, const char *const *pnames,
 	const sde_scheme nl1[] = {
 		{"platen", "manual", 1.5, 1.0, 0},
 		{"platen", "directional", 1.5, 1.5, 1},
-		{"platen", "original", 1.0, 1.0},
-		{"euler_maruyama", NULL, 1.0, 1.0},
+		{"platen", "original", 1.0, 1.0, 0},
+		{"euler_maruyama", NULL, 1.0, 1.0, 0},
 	};
 	strong_case(&c, nl1, sizeof nl1 / sizeof nl1[0], plugs, pnames, nplugs,
 		    0.15);
@@ -1018,8 +1018,8 @@ static void test_strong_order(const plug *plugs, const char *const *pnames,
 	const sde_scheme nl2[] = {
 		{"platen", "manual", 1.0, 1.0, 0},
 		{"platen", "directional", 1.5, 1.5, 1},
-		{"platen", "original", 1.0, 1.0},
-		{"euler_maruyama", NULL, 1.0, 1.0},
+		{"platen", "original", 1.0, 1.0, 0},
+		{"euler_maruyama", NULL, 1.0, 1.0, 0},
 	};
 	strong_case(&c, nl2, sizeof nl2 / sizeof nl2[0], plugs, pnames, nplugs,
 		    0.15);
