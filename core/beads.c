@@ -128,7 +128,7 @@ void js_beads_init_row(js_run *r, size_t at)
 	js_jet *j = &r->jet;
 	for (size_t k = 0; k < r->nbeads; k++)
 		j->state[(size_t)r->beads[k].column * j->n + at] =
-			r->beads[k].initial;
+		    r->beads[k].initial;
 }
 
 double js_beads_observe(const js_run *r, size_t k)

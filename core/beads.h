@@ -14,7 +14,7 @@ typedef struct js_run js_run;
 typedef struct js_bead_slot {
 	const js_bead_decl *decl;
 	js_ctx *owner;
-	int column;     /* nbase + index */
+	int column;	/* nbase + index */
 	double initial; /* internal units */
 	char label[64]; /* column header: "name (unit)" */
 } js_bead_slot;

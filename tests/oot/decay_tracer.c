@@ -15,22 +15,30 @@ typedef struct tracer {
 } tracer;
 
 static const js_param_decl params[] = {
-	{"rate", JS_PT_DOUBLE, NULL, JS_DIM_RATE, JS_PF_MIN, 0, 0, NULL,
-	 "decay rate k of the tracer"},
-	{"initial", JS_PT_DOUBLE, "1", JS_DIM_NONE, 0, 0, 0, NULL,
-	 "tracer c0 of every new bead"},
-	{"tag", JS_PT_DOUBLE, "1", JS_DIM_NONE, 0, 0, 0, NULL,
-	 "carried value of every new bead"},
+    {"rate", JS_PT_DOUBLE, NULL, JS_DIM_RATE, JS_PF_MIN, 0, 0, NULL,
+     "decay rate k of the tracer"},
+    {"initial", JS_PT_DOUBLE, "1", JS_DIM_NONE, 0, 0, 0, NULL,
+     "tracer c0 of every new bead"},
+    {"tag", JS_PT_DOUBLE, "1", JS_DIM_NONE, 0, 0, 0, NULL,
+     "carried value of every new bead"},
 };
 
 static const js_bead_decl beads[] = {
-	{.name = "tracer", .dim = JS_DIM_NONE,
-	 .flags = JS_BEAD_INTEGRATED | JS_BEAD_EXTENSIVE, .initial = 1.0,
-	 .doc = "decaying tracer"},
-	{.name = "age", .dim = JS_DIM_TIME, .flags = JS_BEAD_INTEGRATED,
-	 .initial = 0.0, .doc = "time since the bead was made"},
-	{.name = "tag", .dim = JS_DIM_NONE, .flags = 0, .initial = 1.0,
-	 .doc = "a carried constant"},
+    {.name = "tracer",
+     .dim = JS_DIM_NONE,
+     .flags = JS_BEAD_INTEGRATED | JS_BEAD_EXTENSIVE,
+     .initial = 1.0,
+     .doc = "decaying tracer"},
+    {.name = "age",
+     .dim = JS_DIM_TIME,
+     .flags = JS_BEAD_INTEGRATED,
+     .initial = 0.0,
+     .doc = "time since the bead was made"},
+    {.name = "tag",
+     .dim = JS_DIM_NONE,
+     .flags = 0,
+     .initial = 1.0,
+     .doc = "a carried constant"},
 };
 
 static int create(const js_host *host, js_ctx *ctx, const js_params *p,
@@ -74,24 +82,24 @@ static void destroy(void *self)
 }
 
 static const js_force_ops ops = {
-	.create = create,
-	.accel = accel,
-	.destroy = destroy,
+    .create = create,
+    .accel = accel,
+    .destroy = destroy,
 };
 
 static const js_plugin plugin = {
-	.abi_major = JS_ABI_MAJOR,
-	.abi_minor = JS_ABI_MINOR,
-	.abi_flags = JS_ABI_FLAGS,
-	.kind = JS_PLUGIN_FORCE,
-	.name = "decay_tracer",
-	.version = "1.0",
-	.summary = "per-bead tracer dc/dt = -k c, age and tag (test plugin)",
-	.params = params,
-	.nparams = JS_NPARAMS(params),
-	.ops = &ops,
-	.beads = beads,
-	.nbeads = sizeof beads / sizeof beads[0],
+    .abi_major = JS_ABI_MAJOR,
+    .abi_minor = JS_ABI_MINOR,
+    .abi_flags = JS_ABI_FLAGS,
+    .kind = JS_PLUGIN_FORCE,
+    .name = "decay_tracer",
+    .version = "1.0",
+    .summary = "per-bead tracer dc/dt = -k c, age and tag (test plugin)",
+    .params = params,
+    .nparams = JS_NPARAMS(params),
+    .ops = &ops,
+    .beads = beads,
+    .nbeads = sizeof beads / sizeof beads[0],
 };
 
 JS_PLUGIN_MODULE(&plugin)
