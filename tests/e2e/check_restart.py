@@ -43,9 +43,15 @@ run(["--config", case, "--set", "run.output_dir=" + full4] + LONG, check=True)
 took = time.time() - t0
 sig = os.path.join(d, "sig")
 random.seed()
-delay = random.uniform(0.1, 0.8) * took
+delay = random.uniform(0.05, 0.5) * took
 p = subprocess.Popen([JETSPIN, "--config", case, "--set", "run.output_dir=" + sig] + LONG,
                      stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+# the moment counts from the first row: before it the run may still be in
+# MPI_Init, where no handler of jetspin's is installed yet
+first = os.path.join(sig, "statout.dat")
+deadline = time.time() + 60
+while p.poll() is None and time.time() < deadline and not os.path.exists(first):
+    time.sleep(0.002)
 time.sleep(delay)
 p.send_signal(signal.SIGTERM)
 out, err = p.communicate()
