@@ -289,8 +289,8 @@ static int interrupted(js_run *r)
 	return 1;
 }
 
-/* [run] and [jet]: the model, the units, the time grid; then [air]. */
-static int setup_core_sections(js_run *r)
+/* [run] and [jet]: the model, the seed and the units. */
+int js_run_setup_model(js_run *r)
 {
 	js_diag *d = r->d;
 	if (js_params_build(&r->run_p, &r->cfg, "run", js_run_decl,
@@ -307,8 +307,15 @@ static int setup_core_sections(js_run *r)
 		return d->status;
 	js_params_rescale(r->run_p, &r->units);
 	js_params_rescale(r->jet_p, &r->units);
-	if (setup_time(r) != JS_OK || js_run_setup_air(r) != JS_OK)
-		return d->status;
+	return JS_OK;
+}
+
+/* The model and the units; the time grid; then [air]. */
+static int setup_core_sections(js_run *r)
+{
+	if (js_run_setup_model(r) != JS_OK || setup_time(r) != JS_OK ||
+	    js_run_setup_air(r) != JS_OK)
+		return r->d->status;
 	return JS_OK;
 }
 

@@ -129,6 +129,9 @@ int js_run_setup(js_run *r, const char *argv0, js_diag *d);
 
 /* [air] into r->air (host->air) and r->air_vx; needs the units. */
 int js_run_setup_air(js_run *r);
+/* [run] and [jet] validated; model, seed, check_ranks and units set (no
+ * time grid: the plugin test kit needs none). */
+int js_run_setup_model(js_run *r);
 
 /* Loads the modules of cfg's run.load (relative paths as for a run), for
  * --describe and --list-plugins with --config. */
@@ -173,7 +176,6 @@ void js_system_eval(js_system *s, double t, const double *y, js_eval *ev,
 int js_run_bind_section(js_run *r, const char *sec, js_ctx **out);
 int js_run_create_ctx(js_run *r, js_ctx *c);
 void js_run_free_ctx(js_ctx *c);
-int js_run_setup_air(js_run *r);
 
 /* Set by SIGINT/SIGTERM: the loop writes a checkpoint and stops cleanly. */
 extern volatile int js_stop_signal;

@@ -87,19 +87,7 @@ static int setup_core(js_tk *tk, const char *ini)
 				   "%s: no [jet] section; give one (e.g. "
 				   "JS_TK_DEMO_JET)",
 				   kit_file);
-	if (js_params_build(&r->run_p, &r->cfg, "run", js_run_decl,
-			    js_run_ndecl, NULL, NULL, d) != JS_OK ||
-	    js_params_build(&r->jet_p, &r->cfg, "jet", js_jet_decl,
-			    js_jet_ndecl, NULL, NULL, d) != JS_OK)
-		return d->status;
-	r->dim = strcmp(js_params_get(r->run_p, "model")->str, "1d") == 0 ? 1
-									   : 3;
-	r->seed = (unsigned long)js_params_get(r->run_p, "seed")->i;
-	if (js_units_from_jet(r, d) != JS_OK)
-		return d->status;
-	js_params_rescale(r->run_p, &r->units);
-	js_params_rescale(r->jet_p, &r->units);
-	if (js_run_setup_air(r) != JS_OK)
+	if (js_run_setup_model(r) != JS_OK || js_run_setup_air(r) != JS_OK)
 		return d->status;
 	const char *dir = js_params_get(r->run_p, "output_dir")->str;
 	r->output_dir = strdup(dir ? dir : ".");
