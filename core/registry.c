@@ -184,7 +184,11 @@ int js_registry_load_file(js_registry *r, const char *path, int strict,
 	m->ino = have_id ? st.st_ino : 0;
 	js_diag local;
 	js_diag_clear(&local);
-	void *h = dlopen(path, RTLD_NOW | RTLD_LOCAL);
+	/* a name without a '/' is a file of the working folder, as documented;
+	 * dlopen would search the library path for it instead */
+	char here[4200];
+	snprintf(here, sizeof here, "%s%s", strchr(path, '/') ? "" : "./", path);
+	void *h = dlopen(here, RTLD_NOW | RTLD_LOCAL);
 	if (!h) {
 		const char *why = dlerror();
 		js_diag_set(&local, JS_ERR_PLUGIN, "%s: cannot load: %s", path,

@@ -16,23 +16,12 @@ double js_wall_seconds(void)
 	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-/* The calling thread's CPU time: the profile's samples, which a loaded
- * machine would otherwise inflate by the time the thread waited (one
- * preempted sample, extrapolated over the calls it stands for, gave a
- * force a share of 248 % of the wall time). */
-static double cpu_seconds(void)
-{
-	struct timespec ts;
-	clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 /* Cost of reading the clock twice, subtracted from each profile sample. */
 static double clock_overhead(void)
 {
 	double best = 1.0;
 	for (int k = 0; k < 200; k++) {
-		double a = cpu_seconds(), b = cpu_seconds();
+		double a = js_wall_seconds(), b = js_wall_seconds();
 		if (b - a < best)
 			best = b - a;
 	}
@@ -204,10 +193,10 @@ int js_system_rhs(js_system *s, double t, const double *y, double *f)
 	for (size_t k = 0; k < r->nforces; k++) {
 		js_ctx *c = r->forces[k];
 		const js_force_ops *o = c->plugin->ops;
-		double w0 = timed ? cpu_seconds() : 0.0;
+		double w0 = timed ? js_wall_seconds() : 0.0;
 		int rc = o->accel(c->self, &ev, &d, lo, hi);
 		if (timed) {
-			double dt = fmax(cpu_seconds() - w0 - s->clock_cost,
+			double dt = fmax(js_wall_seconds() - w0 - s->clock_cost,
 					 0.0);
 			c->seconds += dt;
 			c->ntimed++;

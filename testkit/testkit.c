@@ -304,10 +304,11 @@ int js_tk_plugin(js_tk *tk, const char *section, const char *params,
 	    js_run_bind_section(r, section, &c) != JS_OK)
 		return fail_status(tk);
 	if (c->plugin->nbeads && r->jet.state) {
+		int rc = set_error(tk, JS_ERR, "[%s]: %s declares per-bead "
+				   "components: create it before the chain",
+				   section, c->plugin->name);
 		js_run_free_ctx(c);
-		return set_error(tk, JS_ERR, "[%s]: %s declares per-bead "
-				 "components: create it before the chain",
-				 section, c->plugin->name);
+		return rc;
 	}
 	/* its components are known to every create(), as in a run */
 	if (js_beads_add_instance(r, c) != JS_OK) {

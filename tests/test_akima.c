@@ -614,6 +614,7 @@ static void test_components(void)
 		v.y[i] = 0.3 * el * sin(0.7 * d);
 		v.vx[i] = 0.1;
 		j.vol[i] = V0s * (1.0 + 0.05 * d);
+		j.frozen[i] = 0; /* the storage is not cleared */
 		j.q[i] = 1.0;
 		j.m[i] = cl[i] = 0.3 + 0.2 * sin(0.9 * d);
 		v.st[i] = cf[i] = 2.0 + 3.0 * v.x[i] + cos(d);

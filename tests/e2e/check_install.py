@@ -175,9 +175,19 @@ except (OSError, ValueError, KeyError) as e:
 t.check(len(tcmd) == 1 and os.path.join(prefix, "include") in tcmd[0] and
         os.path.join(SRC, "include") not in tcmd[0],
         "the unit test compiles against the prefix only: %s" % tcmd)
+# A sanitizer build installs a kit that needs the ASan runtime first in
+# the programs linking it, which the example (built plainly) is not.
+kit_env = None
+kit_so = os.path.join(libdir, "libjetspin_testkit.so")
+p = subprocess.run(["ldd", kit_so], capture_output=True, text=True)
+if "libasan" in p.stdout:
+    pre = [subprocess.run([cc, "-print-file-name=lib%s.so" % n], capture_output=True,
+                          text=True).stdout.strip() for n in ("asan", "ubsan")]
+    kit_env = {"LD_PRELOAD": " ".join(pre),
+               "ASAN_OPTIONS": "detect_leaks=0:verify_asan_link_order=0"}
 ctest = os.path.join(os.path.dirname(cmake), "ctest")
 code, out, err = sh([ctest if os.path.isabs(ctest) else "ctest",
-                     "--output-on-failure"], cwd=build)
+                     "--output-on-failure"], cwd=build, extra_env=kit_env)
 t.check(code == 0 and "100% tests passed" in out,
         "the example's unit test: %s%s" % (out[-3000:], err))
 
@@ -202,7 +212,7 @@ line = ('%s -std=c11 -O2 -Wall -Wextra -Werror %s -o %s '
 code, out, err = sh(line, cwd=pcbuild, extra_env=pkenv, shell=True)
 t.check(code == 0, "pkg-config build of the unit test: %s\n%s%s"
         % (line, out, err))
-code, out, err = sh([test_pc, so_pc], cwd=pcbuild)
+code, out, err = sh([test_pc, so_pc], cwd=pcbuild, extra_env=kit_env)
 t.check(code == 0 and " 0 failed" in out,
         "the unit test (pkg-config build) on the pkg-config plugin: %s%s"
         % (out, err))
