@@ -332,7 +332,6 @@ typedef struct loop_state {
 	int adaptive;
 	long long next_print_step;  /* fixed steps: step of the next print */
 	unsigned long long nprint;  /* adaptive: index of the next print */
-	double h_next;              /* the integrator's proposal */
 	double eps;                 /* time tolerance of the end */
 	double wall0, wall_progress;
 } loop_state;
@@ -365,7 +364,6 @@ static int loop_start(js_run *r, loop_state *ls)
 		ls->nprint = 1;
 		r->h_next = r->dt;
 	}
-	ls->h_next = r->h_next;
 	return rc;
 }
 
@@ -406,14 +404,13 @@ static int advance(js_run *r, loop_state *ls, double *h_done, int *at_print)
 	double t_target = ls->adaptive
 				  ? next_write_time(r, t_print)
 				  : fmin((double)(j->nstep + 1) * r->dt, r->t_end);
-	double h = ls->adaptive ? fmin(ls->h_next, t_target - j->t)
+	double h = ls->adaptive ? fmin(r->h_next, t_target - j->t)
 				: t_target - j->t;
 	*h_done = h;
 	int rc = ls->adaptive
-			 ? step_located(r, j->t, h, h_done, &ls->h_next)
+			 ? step_located(r, j->t, h, h_done, &r->h_next)
 			 : io->step(r->integrator->self, &r->sys, j->t, h, h_done,
-				    &ls->h_next);
-	r->h_next = ls->h_next;
+				    &r->h_next);
 	if (rc != JS_OK) {
 		if (r->d->status == JS_OK)
 			js_diag_set(r->d, rc,
