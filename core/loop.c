@@ -198,19 +198,59 @@ static int stop_on_signal(js_run *r)
 			   name);
 }
 
-/* Whether a signal asks the run to stop here. Every rank must stop at the
- * same step: under MPI the ranks agree at poll steps only, every 256 steps
- * or, when steps are slow, about every 0.1 s of the root rank's wall time
- * (it broadcasts the next poll step), so that a SIGTERM that mpirun
- * forwards is answered before mpirun's SIGKILL follows (1 s). */
+/* The batch job's time is up: less than run.close_time is left of
+ * run.job_time, counted on this rank's wall clock from the program's
+ * start. */
+static int time_is_up(const js_run *r)
+{
+	return r->job_limit > 0.0 &&
+	       js_wall_seconds() - r->wall_start >= r->job_limit;
+}
+
+/* The run stops at the end of a step, before the batch system kills it,
+ * with a checkpoint to continue from in the next job. */
+static int stop_on_time(js_run *r)
+{
+	const char *name = r->checkpoint_name ? r->checkpoint_name
+					      : "checkpoint.jsck";
+	int rc = js_checkpoint_write(r, name);
+	if (rc != JS_OK)
+		return rc;
+	const js_value *jt = js_params_get(r->run_p, "job_time");
+	const js_value *ct = js_params_get(r->run_p, "close_time");
+	return js_diag_set(r->d, JS_ERR_INTERRUPTED,
+			   "run.job_time: %g s of wall time with close_time "
+			   "%g s: stopped after %.1f s at t = %.10g s (step "
+			   "%llu) of final_time %.10g s; checkpoint written "
+			   "to %s/%s: continue in the next job with jetspin "
+			   "--restart %s/%s (and --set run.job_time=SECONDS "
+			   "if that job has another limit)",
+			   jt->d, ct->d, js_wall_seconds() - r->wall_start,
+			   r->jet.t * r->units.t0, r->jet.nstep,
+			   r->t_end * r->units.t0, r->output_dir, name,
+			   r->output_dir, name);
+}
+
+/* Whether a signal or the job's time limit asks the run to stop here
+ * (r->time_up says which). Every rank must stop at the same step: under
+ * MPI the ranks agree at poll steps only, every 256 steps or, when steps
+ * are slow, about every 0.1 s of the root rank's wall time (it broadcasts
+ * the next poll step), so that a SIGTERM that mpirun forwards is answered
+ * before mpirun's SIGKILL follows (1 s). The root rank's clock decides the
+ * time limit. */
 static int stop_requested(js_run *r)
 {
-	if (r->comm.size < 2)
-		return js_stop_signal != 0;
+	if (r->comm.size < 2) {
+		r->time_up = !js_stop_signal && time_is_up(r);
+		return js_stop_signal != 0 || r->time_up;
+	}
 	unsigned long long step = r->jet.nstep;
 	if (step < r->next_poll)
 		return 0;
 	int stop = js_comm_any(&r->comm, js_stop_signal != 0);
+	if (!stop && r->job_limit > 0.0)
+		r->time_up = js_comm_any(&r->comm,
+					 r->comm.rank == 0 && time_is_up(r));
 	double now = js_wall_seconds();
 	unsigned long long every = 256;
 	if (r->last_poll_wall > 0.0 && step > r->last_poll_step) {
@@ -224,7 +264,7 @@ static int stop_requested(js_run *r)
 	r->next_poll = next;
 	r->last_poll_step = step;
 	r->last_poll_wall = now;
-	return stop;
+	return stop || r->time_up;
 }
 
 /* One line on stderr, rewritten twice a second: jet time, beads, speed,
@@ -344,6 +384,8 @@ static int loop_start(js_run *r, loop_state *ls)
 	const js_integrator_ops *io = r->integrator->plugin->ops;
 	ls->adaptive = (io->flags & JS_INT_ADAPTIVE) != 0;
 	ls->wall0 = ls->wall_progress = js_wall_seconds();
+	if (r->wall_start <= 0.0) /* not set by main (a sweep's run) */
+		r->wall_start = ls->wall0;
 	ls->eps = 1e-12 * r->t_end;
 	r->obs.wall_start = r->obs.wall_last = ls->wall0;
 	int rc = JS_OK;
@@ -516,7 +558,11 @@ int js_run_loop(js_run *r)
 			rc = r->d->status; /* a refused host call (host.c) */
 			break;
 		}
-		if (stop_requested(r)) {
+		if (stop_requested(r) && !(r->time_up && loop_done(r, &ls))) {
+			if (r->time_up) {
+				rc = stop_on_time(r);
+				break;
+			}
 			if (!js_stop_signal)
 				js_stop_signal = SIGTERM;
 			rc = stop_on_signal(r);

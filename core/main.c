@@ -71,6 +71,7 @@ int main(int argc, char **argv)
 {
 	js_run run;
 	memset(&run, 0, sizeof run);
+	run.wall_start = js_wall_seconds(); /* run.job_time counts from here */
 	js_diag d;
 	js_diag_clear(&d);
 	if (js_comm_init(&run.comm, &argc, &argv) != 0) {

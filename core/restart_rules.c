@@ -5,7 +5,8 @@
  * what it writes:
  *   run.final_time, run.print_time, run.output_dir (the folder to continue
  *   in: every file the checkpoint appends to must be there, unchanged),
- *   run.check_ranks, run.load (more plugins to choose from, for new
+ *   run.check_ranks, run.job_time and run.close_time (the limits of the
+ *   next batch job), run.load (more plugins to choose from, for new
  *   outputs), any key of an [output.*] section except its plugin, and
  *   new [output.*] sections.
  * Everything else ([jet], [field], [force.*], [integrator], [nozzle],
@@ -18,7 +19,8 @@
 #include "checkpoint.h"
 
 static const char *const run_allowed[] = {
-	"final_time", "print_time", "output_dir", "check_ranks", "load", NULL};
+	"final_time", "print_time", "output_dir", "check_ranks",
+	"job_time",   "close_time", "load",	  NULL};
 
 static int in_list(const char *const *list, const char *key)
 {
@@ -65,7 +67,8 @@ int js_restart_check_set(const js_config *cfg, const char *section,
 			   "(the checkpoint has %s): %s; start a new run "
 			   "with --config instead. A restart accepts "
 			   "run.final_time, run.print_time, run.output_dir, "
-			   "run.check_ranks, run.load, the keys of "
+			   "run.check_ranks, run.job_time, "
+			   "run.close_time, run.load, the keys of "
 			   "[output.*] sections and new output sections",
 			   section, key, value, had, why_not(section, key));
 }

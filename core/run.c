@@ -221,6 +221,32 @@ static int setup_time(js_run *r)
 	return JS_OK;
 }
 
+/* run.job_time and run.close_time: the wall time the loop may use. */
+static int setup_job_limit(js_run *r)
+{
+	const js_value *jt = js_params_get(r->run_p, "job_time");
+	const js_value *ct = js_params_get(r->run_p, "close_time");
+	r->job_limit = 0.0;
+	if (!jt->set) {
+		if (ct->set && ct->d > 0.0)
+			return js_diag_set(r->d, JS_ERR_CONFIG,
+					   "%s:%d: run.close_time: %g s given "
+					   "without run.job_time; expected "
+					   "job_time (s) as well, or no "
+					   "close_time",
+					   ct->file, ct->line, ct->d);
+		return JS_OK;
+	}
+	if (ct->d >= jt->d)
+		return js_diag_set(r->d, JS_ERR_CONFIG,
+				   "%s:%d: run.close_time: %g s leaves nothing "
+				   "of job_time %g s; expected close_time < "
+				   "job_time",
+				   ct->file, ct->line, ct->d, jt->d);
+	r->job_limit = jt->d - ct->d;
+	return JS_OK;
+}
+
 static int setup_output_dir(js_run *r)
 {
 	const char *dir = js_params_get(r->run_p, "output_dir")->str;
@@ -314,6 +340,7 @@ int js_run_setup_model(js_run *r)
 static int setup_core_sections(js_run *r)
 {
 	if (js_run_setup_model(r) != JS_OK || setup_time(r) != JS_OK ||
+	    setup_job_limit(r) != JS_OK ||
 	    js_run_setup_air(r) != JS_OK)
 		return r->d->status;
 	return JS_OK;

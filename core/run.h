@@ -111,7 +111,9 @@ struct js_run {
 	int in_loop, checkpoint_due;
 	double *y0;      /* state at the start of an adaptive step */
 	size_t y0_cap;
-	double wall_start;
+	double wall_start; /* wall clock at the program's start (main.c) */
+	double job_limit;  /* run.job_time - run.close_time, s; 0: none */
+	int time_up;       /* the loop stopped for job_limit */
 	unsigned long long steps_rejected;
 	double h_min, h_max;
 	js_bead_slot *beads; /* the plugins' per-bead components */

@@ -28,6 +28,13 @@ const js_param_decl js_run_decl[] = {
 	{"check_ranks", JS_PT_INT, "0", JS_DIM_NONE, JS_PF_MIN, 0, 0, NULL,
 	 "every this many steps, check that all MPI ranks hold identical "
 	 "state (0: never)"},
+	{"job_time", JS_PT_DOUBLE, "", JS_DIM_TIME, POS, 0, 0, NULL,
+	 "wall-clock seconds the batch job has (from the program's start): "
+	 "the run stops with a checkpoint and exit status 3 once less than "
+	 "close_time is left (default: no limit)"},
+	{"close_time", JS_PT_DOUBLE, "0", JS_DIM_TIME, JS_PF_MIN, 0, 0, NULL,
+	 "wall-clock seconds of job_time kept for writing the checkpoint and "
+	 "closing the files"},
 };
 const size_t js_run_ndecl = sizeof js_run_decl / sizeof js_run_decl[0];
 
