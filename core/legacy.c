@@ -60,6 +60,12 @@ enum slot {
 	S_POTENTIAL_TYPE,
 	S_POTENTIAL_FREQ,
 	S_POTENTIAL_TIME,
+	S_POTENTIAL_VECTOR,
+	S_POTENTIAL_PHASE,
+	S_LORENTZ,
+	S_MAGNETIC,
+	S_JOB_TIME,
+	S_CLOSE_TIME,
 	S_SURFACE,
 	S_TIMESTEP,
 	S_FINAL_TIME,
@@ -123,6 +129,12 @@ static const char *const slot_name[S_COUNT] = {
 	[S_POTENTIAL_TYPE] = "external potential type",
 	[S_POTENTIAL_FREQ] = "external potential frequency",
 	[S_POTENTIAL_TIME] = "external potential time",
+	[S_POTENTIAL_VECTOR] = "external potential vector",
+	[S_POTENTIAL_PHASE] = "external potential phase",
+	[S_LORENTZ] = "lorentz",
+	[S_MAGNETIC] = "magnetic field",
+	[S_JOB_TIME] = "job time",
+	[S_CLOSE_TIME] = "close time",
 	[S_SURFACE] = "surface tension",
 	[S_TIMESTEP] = "timestep",
 	[S_FINAL_TIME] = "final time",
@@ -159,7 +171,9 @@ enum kind {
 	K_FLAG, /* yes | no */
 	K_WORD, /* one of form.allowed */
 	K_KEYS, /* one or more observable keys */
-	K_REST  /* anything: the line is ignored */
+	K_REST, /* anything: the line is ignored */
+	K_VEC3, /* three numbers */
+	K_SPAN  /* a wall time: seconds, or a number and s|m|h|d, or indef */
 };
 
 enum {
@@ -218,6 +232,13 @@ static const form forms[] = {
 	{"external potential freq|frequency", S_POTENTIAL_FREQ, K_REAL, 0,
 	 NULL, NULL},
 	{"external potential time", S_POTENTIAL_TIME, K_REAL, 0, NULL, NULL},
+	{"external potential vector", S_POTENTIAL_VECTOR, K_VEC3, 0, NULL,
+	 NULL},
+	{"external potential phase", S_POTENTIAL_PHASE, K_REAL, 0, NULL, NULL},
+	{"lorentz", S_LORENTZ, K_FLAG, 0, NULL, NULL},
+	{"magnetic field", S_MAGNETIC, K_VEC3, 0, NULL, NULL},
+	{"job time", S_JOB_TIME, K_SPAN, 0, NULL, NULL},
+	{"close time", S_CLOSE_TIME, K_REAL, 0, NULL, NULL},
 	{"surface tension", S_SURFACE, K_REAL, 0, NULL, NULL},
 	{"timestep", S_TIMESTEP, K_REAL, 0, NULL, NULL},
 	{"final time", S_FINAL_TIME, K_REAL, 0, NULL, NULL},
@@ -262,10 +283,6 @@ static const form forms[] = {
 	{"cutoff", S_CUTOFF, K_REAL, 0, NULL, NULL},
 	{"cutoff points", S_CUTOFF, K_REAL, F_CUTOFF_POINTS, NULL, NULL},
 	/* Developer-build directives: the released original refuses them. */
-	{"lorentz", S_NONE, K_REST, F_IGNORE, "developer-only Lorentz force",
-	 NULL},
-	{"magnetic field", S_NONE, K_REST, F_IGNORE,
-	 "developer-only magnetic field", NULL},
 	{"variable mass", S_NONE, K_REST, F_IGNORE,
 	 "developer-only variable bead mass", NULL},
 	{"variable charge", S_NONE, K_REST, F_IGNORE,
@@ -304,6 +321,8 @@ typedef struct slot_val {
 	long i;              /* K_INT */
 	double x;            /* K_REAL */
 	char text[NUM_TEXT]; /* the value as C number text, or the word */
+	double vec[3];       /* K_VEC3 */
+	char vtext[3][NUM_TEXT];
 	char *list;          /* K_KEYS: space-separated, owned */
 } slot_val;
 
@@ -664,6 +683,11 @@ static const char *expected(const form *f, char *buf, size_t n)
 		return "yes or no";
 	case K_KEYS:
 		return "a list of observable keys";
+	case K_VEC3:
+		return "three numbers";
+	case K_SPAN:
+		return "a time in seconds, optionally followed by m, h or d, "
+		       "or indef";
 	case K_WORD: {
 		size_t k = 0;
 		const char *last = strrchr(f->allowed, '|');
@@ -819,6 +843,69 @@ static int read_keys(reader *r, int line, const form *f, int k,
 	return JS_OK;
 }
 
+/* Three numbers (a vector's x, y, z components). */
+static int read_vec3(reader *r, int line, const form *f, int k,
+		     const char *name, char **tok, int ntok, slot_val *sv,
+		     int *nused)
+{
+	for (int c = 0; c < 3; c++) {
+		if (k + c >= ntok) {
+			char exp[64];
+			return js_diag_set(r->d, JS_ERR_CONFIG,
+					   "%s:%d: '%s' needs %s (x y z); "
+					   "found %d",
+					   r->file, line, name,
+					   expected(f, exp, sizeof exp), c);
+		}
+		int rc = real_text(tok[k + c], sv->vtext[c], NUM_TEXT,
+				   &sv->vec[c]);
+		if (rc != 1)
+			return bad_value(r, line, f, k + c, name, tok, ntok,
+					 rc < 0);
+	}
+	*nused = 3;
+	return JS_OK;
+}
+
+/* A wall time as the development line reads it: seconds, or a number and
+ * a unit word m, h or d (written apart: '2d' is not a number), or indef
+ * (no limit, sv->yes = 0). sv->x and sv->text hold seconds. */
+static int read_span(reader *r, int line, const form *f, int k,
+		     const char *name, char **tok, int ntok, slot_val *sv,
+		     int *nused)
+{
+	char **val = tok + k;
+	int nval = ntok - k;
+	*nused = 1;
+	if (nval && strcmp(val[0], "indef") == 0) {
+		snprintf(sv->text, sizeof sv->text, "indef");
+		return JS_OK;
+	}
+	if (!nval)
+		return bad_value(r, line, f, k, name, tok, ntok, 0);
+	int rc = real_text(val[0], sv->text, sizeof sv->text, &sv->x);
+	if (rc != 1)
+		return bad_value(r, line, f, k, name, tok, ntok, rc < 0);
+	static const struct {
+		const char *word;
+		double s;
+	} units[] = {{"s", 1.0}, {"m", 60.0}, {"h", 3600.0}, {"d", 86400.0}};
+	for (size_t u = 0; nval > 1 && u < sizeof units / sizeof units[0];
+	     u++)
+		if (strcmp(val[1], units[u].word) == 0) {
+			sv->x *= units[u].s;
+			*nused = 2;
+		}
+	if (!(sv->x > 0.0))
+		return js_diag_set(r->d, JS_ERR_CONFIG,
+				   "%s:%d: '%s': %s is not a positive time; "
+				   "expected seconds > 0 (or indef)",
+				   r->file, line, name, val[0]);
+	sv->yes = 1;
+	double_text(sv->text, sizeof sv->text, sv->x);
+	return JS_OK;
+}
+
 /* The value tokens after the k words of f into *sv, as f's kind reads
  * them; *nused is the number of tokens taken. */
 static int read_value(reader *r, int line, const form *f, int k,
@@ -866,6 +953,10 @@ static int read_value(reader *r, int line, const form *f, int k,
 		break;
 	case K_KEYS:
 		return read_keys(r, line, f, k, name, tok, ntok, sv, nused);
+	case K_VEC3:
+		return read_vec3(r, line, f, k, name, tok, ntok, sv, nused);
+	case K_SPAN:
+		return read_span(r, line, f, k, name, tok, ntok, sv, nused);
 	}
 	return JS_OK;
 }
@@ -894,11 +985,11 @@ static int check_choice(reader *r, int line, const form *f,
 				   "(Heun), 3 (Runge-Kutta) or 4 (Platen); found "
 				   "%ld",
 				   r->file, line, sv->i);
-	if (f->slot == S_POTENTIAL_TYPE && (sv->i < 0 || sv->i > 2))
+	if (f->slot == S_POTENTIAL_TYPE && (sv->i < 0 || sv->i > 3))
 		return js_diag_set(r->d, JS_ERR_CONFIG,
 				   "%s:%d: 'external potential type' must be 0 "
-				   "(constant), 1 (square wave) or 2 (RC-filtered "
-				   "square wave); found %ld",
+				   "(constant), 1 (square wave), 2 (RC-filtered "
+				   "square wave) or 3 (rotating field); found %ld",
 				   r->file, line, sv->i);
 	return JS_OK;
 }
@@ -1080,6 +1171,43 @@ static void missing(reader *r, int *n, const char *what, int need_slot)
 	(*n)++;
 }
 
+static int rotating_field(const reader *r)
+{
+	return given(r, S_POTENTIAL_TYPE) && r->v[S_POTENTIAL_TYPE].i == 3;
+}
+
+/* The development line's rotating field and Lorentz force: 3-D only, and
+ * the potential vector only with the rotating field (the original stops
+ * otherwise, its warning 92). */
+static int check_field_3d(reader *r)
+{
+	long sys = r->v[S_SYSTEM].i;
+	if (given(r, S_POTENTIAL_VECTOR) && !rotating_field(r))
+		return js_diag_set(r->d, JS_ERR_CONFIG,
+				   "%s:%d: 'external potential vector' is read "
+				   "only with 'external potential type 3' (the "
+				   "rotating field); found type %ld",
+				   r->file, r->v[S_POTENTIAL_VECTOR].line,
+				   given(r, S_POTENTIAL_TYPE)
+					   ? r->v[S_POTENTIAL_TYPE].i
+					   : 0L);
+	if (rotating_field(r) && sys == 1)
+		return js_diag_set(r->d, JS_ERR_CONFIG,
+				   "%s:%d: 'external potential type 3' (field "
+				   "rotating in y and z) needs system 3 or 4; "
+				   "found system 1 (line %d)",
+				   r->file, r->v[S_POTENTIAL_TYPE].line,
+				   r->v[S_SYSTEM].line);
+	if (on(r, S_LORENTZ) && sys == 1)
+		return js_diag_set(r->d, JS_ERR_CONFIG,
+				   "%s:%d: 'lorentz yes' needs system 3 or 4 "
+				   "(in the 1-D model q v x B has no x "
+				   "component); found system 1 (line %d)",
+				   r->file, r->v[S_LORENTZ].line,
+				   r->v[S_SYSTEM].line);
+	return JS_OK;
+}
+
 static int check_input(reader *r)
 {
 	static const int mandatory[] = {
@@ -1134,6 +1262,15 @@ static int check_input(reader *r)
 			 r->v[S_POTENTIAL_TYPE].line);
 		missing(r, &n, what, S_NONE);
 	}
+	if (rotating_field(r) && !given(r, S_POTENTIAL_VECTOR)) {
+		snprintf(what, sizeof what,
+			 "'external potential vector' (needed by 'external "
+			 "potential type 3' at line %d)",
+			 r->v[S_POTENTIAL_TYPE].line);
+		missing(r, &n, what, S_NONE);
+	}
+	if (on(r, S_LORENTZ) && !given(r, S_MAGNETIC))
+		missing(r, &n, "'magnetic field'", S_LORENTZ);
 	if (n)
 		return r->d->status;
 
@@ -1145,6 +1282,8 @@ static int check_input(reader *r)
 				   r->file, a > b ? a : b, a, b);
 	}
 	long sys = r->v[S_SYSTEM].i;
+	if (check_field_3d(r) != JS_OK)
+		return r->d->status;
 	if (on(r, S_AIRDRAG) &&
 	    (sys != 4 || r->v[S_INTEGRATOR].i != 4))
 		return js_diag_set(r->d, JS_ERR_CONFIG,
@@ -1261,6 +1400,10 @@ static void emit_run(reader *r, emitter *e)
 	put_slot(e, "run", "timestep", S_TIMESTEP);
 	put_slot(e, "run", "print_time", S_PRINT_TIME);
 	put_slot(e, "run", "seed", S_SEED);
+	if (on(r, S_JOB_TIME)) {
+		put_slot(e, "run", "job_time", S_JOB_TIME);
+		put_slot(e, "run", "close_time", S_CLOSE_TIME);
+	}
 
 	put_slot(e, "jet", "initial_length", S_INITIAL_LENGTH);
 	put_slot(e, "jet", "resolution", S_RESOLUTION);
@@ -1287,12 +1430,28 @@ static void emit_run(reader *r, emitter *e)
 	    r->v[S_INTEGRATOR].line);
 }
 
-/* [field]: a potential in V with `units real`, 0 when none is given. */
-static void emit_field(reader *r, emitter *e)
+/* Type 3: the vector replaces the scalar potential (the original does not
+ * use the scalar for the field then), in V with `units real`. */
+static void emit_vector(reader *r, emitter *e)
+{
+	static const char *const keys[] = {"potential", "potential_y",
+					   "potential_z"};
+	const slot_val *v = &r->v[S_POTENTIAL_VECTOR];
+	for (int c = 0; c < 3; c++) {
+		char buf[NUM_TEXT];
+		if (real_units(r))
+			double_text(buf, sizeof buf, v->vec[c] / V_PER_STATV);
+		else
+			snprintf(buf, sizeof buf, "%s", v->vtext[c]);
+		put(e, "field", keys[c], buf, v->line);
+	}
+	put_slot(e, "field", "phase", S_POTENTIAL_PHASE);
+}
+
+/* The scalar potential, in V with `units real`, 0 when none is given. */
+static void emit_potential(reader *r, emitter *e, int pline)
 {
 	char buf[NUM_TEXT];
-	int pline = line_of(r, S_POTENTIAL, S_SYSTEM);
-	put(e, "field", "plugin", "static_field", pline);
 	if (!given(r, S_POTENTIAL))
 		put(e, "field", "potential", "0", pline);
 	else if (real_units(r)) {
@@ -1301,9 +1460,20 @@ static void emit_field(reader *r, emitter *e)
 	} else {
 		put_slot(e, "field", "potential", S_POTENTIAL);
 	}
+}
+
+/* [field]: the scalar potential, or the vector of the rotating field. */
+static void emit_field(reader *r, emitter *e)
+{
+	int pline = line_of(r, S_POTENTIAL, S_SYSTEM);
+	put(e, "field", "plugin", "static_field", pline);
+	if (!rotating_field(r))
+		emit_potential(r, e, pline);
 	put_slot(e, "field", "type", S_POTENTIAL_TYPE);
 	put_slot(e, "field", "frequency", S_POTENTIAL_FREQ);
 	put_slot(e, "field", "rise_time", S_POTENTIAL_TIME);
+	if (rotating_field(r))
+		emit_vector(r, e);
 }
 
 static void emit_coulomb(reader *r, emitter *e)
@@ -1347,6 +1517,14 @@ static void emit_other_forces(reader *r, emitter *e)
 		put_slot(e, "force.surface_tension", "tension", S_SURFACE);
 	if (on(r, S_GRAVITY))
 		put_section(e, "force.gravity", r->v[S_GRAVITY].line);
+	if (on(r, S_LORENTZ)) {
+		static const char *const keys[] = {"bx", "by", "bz"};
+		const slot_val *b = &r->v[S_MAGNETIC];
+		put(e, "force.lorentz", "plugin", "lorentz",
+		    r->v[S_LORENTZ].line);
+		for (int c = 0; c < 3; c++)
+			put(e, "force.lorentz", keys[c], b->vtext[c], b->line);
+	}
 
 	if (on(r, S_AIRDRAG)) {
 		/* the forces in the order and with the lines their keys gave
@@ -1434,6 +1612,32 @@ static void emit(reader *r, emitter *e)
 	emit_outputs(r, e);
 }
 
+/* The development line's directives that the original reads and does not
+ * use in this input. */
+static void warn_dropped_devline(reader *r)
+{
+	if (given(r, S_POTENTIAL_PHASE) && !rotating_field(r))
+		warnf(r, r->v[S_POTENTIAL_PHASE].line,
+		      "'external potential phase' has no effect without "
+		      "'external potential type 3' (the original applies it to "
+		      "the rotating field only); ignored");
+	if (rotating_field(r) && given(r, S_POTENTIAL))
+		notef(r, r->v[S_POTENTIAL].line,
+		      "'external potential' is not used for the field of "
+		      "'external potential type 3': the x component of "
+		      "'external potential vector' (line %d) is; the print key "
+		      "v shows that component",
+		      r->v[S_POTENTIAL_VECTOR].line);
+	if (given(r, S_MAGNETIC) && !on(r, S_LORENTZ))
+		warnf(r, r->v[S_MAGNETIC].line,
+		      "'magnetic field' has no effect without 'lorentz yes'; "
+		      "ignored");
+	if (given(r, S_CLOSE_TIME) && !on(r, S_JOB_TIME))
+		warnf(r, r->v[S_CLOSE_TIME].line,
+		      "'close time' has no effect without a 'job time' limit; "
+		      "ignored");
+}
+
 static void warn_dropped(reader *r)
 {
 	static const int perturb[] = {S_PERTURB_FREQ, S_PERTURB_AMPL};
@@ -1467,6 +1671,7 @@ static void warn_dropped(reader *r)
 	warn_unused(r, S_MULTISTEP, ms, 3, "without 'multiple step yes'");
 	warn_unused(r, S_REFINE, ref, 4,
 		    "without 'dynamic refinement yes'");
+	warn_dropped_devline(r);
 	if (!three_d && given(r, S_SURFACE) && r->v[S_SURFACE].x != 0)
 		warnf(r, r->v[S_SURFACE].line,
 		      "'surface tension' has no effect in the 1-D model "

@@ -617,14 +617,14 @@ static void test_mapping(void)
 	release(&r);
 
 	/* Developer-only and unimplemented directives: warned, ignored. */
-	convert_text(&r, BASE "lorentz yes\nmagnetic field 1 0 0\n"
+	convert_text(&r, BASE "wall yes\nmirror yes\n"
 			      "restart yes\nrestart no\nprint binary removed\n"
 			      "print binary 1.d-4 style 3\ndragvel yes type 2\n"
 			      "finish\n");
 	OK(&r);
-	WARNING(&r, ":13: warning: 'lorentz' (developer-only Lorentz force) "
-		    "is not implemented; ignored");
-	WARNING(&r, ":14: warning: 'magnetic field'");
+	WARNING(&r, ":13: warning: 'wall' (developer-only soft wall behind "
+		    "the nozzle) is not implemented; ignored");
+	WARNING(&r, ":14: warning: 'mirror'");
 	WARNING(&r, ":15: warning: 'restart' (restart from restart.dat) is "
 		    "not implemented; ignored");
 	CHECK(!strstr(r.warn, ":16:"), "'restart no' warned: %s", r.warn);
@@ -717,6 +717,120 @@ static void test_mapping(void)
 	release(&r);
 }
 
+/* The development line's rotating field, Lorentz force and batch limits
+ * (issue 17). */
+#define BASE3 "system 3\n" HEAD_NOSYS "viscosity 100.d0\n" BASE_TAIL
+
+static void test_devline(void)
+{
+	result r;
+
+	convert_text(&r, BASE3 "external potential 30.d0\n"
+			       "external potential type 3\n"
+			       "external potential vector 30 150.d0 -1.5d2\n"
+			       "external potential freq 2.5d4\n"
+			       "external potential phase 0.5\n"
+			       "lorentz yes\nmagnetic field 0 1.d3 -2\n"
+			       "job time 12 h\nclose time 600\nfinish\n");
+	OK(&r);
+	VALUE(&r, "field", "type", "3");
+	VALUE(&r, "field", "potential", "30");
+	VALUE(&r, "field", "potential_y", "150");
+	VALUE(&r, "field", "potential_z", "-1.5e2");
+	VALUE(&r, "field", "frequency", "2.5e4");
+	VALUE(&r, "field", "phase", "0.5");
+	LINE(&r, "field", "potential_y", 15);
+	VALUE(&r, "force.lorentz", "plugin", "lorentz");
+	VALUE(&r, "force.lorentz", "bx", "0");
+	VALUE(&r, "force.lorentz", "by", "1e3");
+	VALUE(&r, "force.lorentz", "bz", "-2");
+	LINE(&r, "force.lorentz", "bz", 19);
+	VALUE(&r, "run", "job_time", "43200");
+	VALUE(&r, "run", "close_time", "600");
+	WARNING(&r, ":13: note: 'external potential' is not used for the "
+		    "field of 'external potential type 3'");
+	release(&r);
+
+	/* units real: the vector in V */
+	convert_text(&r, BASE3 "units real\nexternal potential type 3\n"
+			       "external potential vector 299.792458 0 "
+			       "-599.584916\nexternal potential freq 1\n"
+			       "job time 30 m\nfinish\n");
+	OK(&r);
+	VALUE(&r, "field", "potential", "1");
+	VALUE(&r, "field", "potential_y", "0");
+	VALUE(&r, "field", "potential_z", "-2");
+	ABSENT(&r, "field", "phase");
+	VALUE(&r, "run", "job_time", "1800");
+	ABSENT(&r, "run", "close_time");
+	SECTION(&r, "force.lorentz", 0);
+	release(&r);
+
+	/* dropped with a word: the original reads them and does not use
+	 * them here */
+	convert_text(&r, BASE3 "external potential type 1\n"
+			       "external potential freq 10\n"
+			       "external potential phase 1\n"
+			       "magnetic field 1 2 3\njob time indef\n"
+			       "close time 5\nfinish\n");
+	OK(&r);
+	ABSENT(&r, "field", "phase");
+	SECTION(&r, "force.lorentz", 0);
+	ABSENT(&r, "run", "job_time");
+	ABSENT(&r, "run", "close_time");
+	WARNING(&r, ":15: warning: 'external potential phase' has no effect "
+		    "without 'external potential type 3'");
+	WARNING(&r, ":16: warning: 'magnetic field' has no effect without "
+		    "'lorentz yes'");
+	WARNING(&r, ":18: warning: 'close time' has no effect without a 'job "
+		    "time' limit");
+	release(&r);
+
+	convert_text(&r, BASE3 "external potential type 3\n"
+			       "external potential freq 10\nfinish\n");
+	ERROR(&r, "'external potential vector' (needed by 'external potential "
+		  "type 3' at line 13)");
+	release(&r);
+
+	convert_text(&r, BASE3 "external potential vector 1 2 3\nfinish\n");
+	ERROR(&r, ":13: 'external potential vector' is read only with "
+		  "'external potential type 3'");
+	release(&r);
+
+	convert_text(&r, BASE3 "external potential vector 1 2\nfinish\n");
+	ERROR(&r, ":13: 'external potential vector' needs three numbers (x y "
+		  "z); found 2");
+	release(&r);
+
+	convert_text(&r, BASE "external potential type 3\n"
+			      "external potential vector 1 2 3\n"
+			      "external potential freq 10\nfinish\n");
+	ERROR(&r, ":13: 'external potential type 3' (field rotating in y and "
+		  "z) needs system 3 or 4");
+	release(&r);
+
+	convert_text(&r, BASE3 "lorentz yes\nfinish\n");
+	ERROR(&r, "'magnetic field' (needed by 'lorentz yes' at line 13)");
+	release(&r);
+
+	convert_text(&r, BASE "lorentz yes\nmagnetic field 0 0 1\nfinish\n");
+	ERROR(&r, ":13: 'lorentz yes' needs system 3 or 4");
+	release(&r);
+
+	convert_text(&r, BASE3 "external potential type 4\nfinish\n");
+	ERROR(&r, "or 3 (rotating field); found 4");
+	release(&r);
+
+	convert_text(&r, BASE3 "job time 0\nfinish\n");
+	ERROR(&r, ":13: 'job time': 0 is not a positive time");
+	release(&r);
+
+	convert_text(&r, BASE3 "job time 2 weeks\nfinish\n");
+	ERROR(&r, ":13: 'job time' takes a time in seconds, optionally "
+		  "followed by m, h or d, or indef; unexpected 'weeks'");
+	release(&r);
+}
+
 int main(void)
 {
 	if (!mkdtemp(tmpdir)) {
@@ -737,6 +851,7 @@ int main(void)
 	test_reading_rules();
 	test_errors();
 	test_mapping();
+	test_devline();
 
 	char path[256];
 	for (int i = 1; i <= ninputs; i++) {

@@ -1,6 +1,7 @@
 """jetspin --convert prints the INI equivalent of an input.dat: running the
 INI and running the input.dat give identical output files (cases 1, 2 and
-3, shortened)."""
+3, shortened; the rotating-field bench of issue 17, bench/rotating, with
+the Lorentz force added)."""
 import os
 import shutil
 from jstest import SRC, Tally, run, tmpdir
@@ -11,13 +12,25 @@ SHORT = {"1": ["--set", "run.final_time=1e-3"],
          "3": ["--set", "run.final_time=2e-4", "--set", "run.print_time=1e-5",
                "--set", "output.xyz.every=5e-5"]}
 # cpu keys differ between any two runs; keep the rest of the lists
-STAT = {"1": "ts xs sts vxs", "2": "t x st vx n rc curc vc mfc", "3": "t x vn yz n curn curc"}
+SHORT["rot"] = SHORT["3"]
+STAT = {"1": "ts xs sts vxs", "2": "t x st vx n rc curc vc mfc", "3": "t x vn yz n curn curc",
+        "rot": "t x y z vn yz n curn curc"}
+DEVLINE = " lorentz yes\n magnetic field 0.d0 2.d3 -1.d3\n"
 for case, extra in SHORT.items():
-    src = os.path.join(SRC, "examples", "input-" + case, "input.dat")
     a, b = tmpdir("conv-a"), tmpdir("conv-b")
-    shutil.copy(src, a)
+    if case == "rot":
+        text = open(os.path.join(SRC, "bench", "rotating", "input.dat")).read()
+        src = os.path.join(a, "input.dat")
+        open(src, "w").write(text.replace(" Finish", DEVLINE + " Finish"))
+    else:
+        src = os.path.join(SRC, "examples", "input-" + case, "input.dat")
+        shutil.copy(src, a)
     code, ini, err = run(["--convert", src])
     t.check(code == 0, "case %s converts: %s" % (case, err))
+    if case == "rot":
+        for want in ("type = 3", "potential_y = 150", "[force.lorentz]", "by = 2e3",
+                     "job_time = 43200", "close_time = 600"):
+            t.check(want in ini, "case rot: '%s' not in the INI:\n%s" % (want, ini))
     open(os.path.join(b, "case.ini"), "w").write(ini)
     keys = ["--set", "output.statdat.keys=" + STAT[case]]
     ca, oa, ea = run(["input.dat"] + extra + keys, cwd=a)
