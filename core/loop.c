@@ -235,7 +235,8 @@ static int stop_on_time(js_run *r)
  * (r->time_up says which). Every rank must stop at the same step: under
  * MPI the ranks agree at poll steps only, every 256 steps or, when steps
  * are slow, about every 0.1 s of the root rank's wall time (it broadcasts
- * the next poll step), so that a SIGTERM that mpirun forwards is answered
+ * the next poll step; the second poll comes one step after the first),
+ * so that a SIGTERM that mpirun forwards is answered
  * before mpirun's SIGKILL follows (1 s). The root rank's clock decides the
  * time limit. */
 static int stop_requested(js_run *r)
@@ -252,7 +253,10 @@ static int stop_requested(js_run *r)
 		r->time_up = js_comm_any(&r->comm,
 					 r->comm.rank == 0 && time_is_up(r));
 	double now = js_wall_seconds();
-	unsigned long long every = 256;
+	/* the first poll is followed by one a step later, which measures
+	 * the step time: slow steps are polled every 0.1 s from the start,
+	 * so that a time limit is not overrun by 256 of them */
+	unsigned long long every = r->last_poll_wall > 0.0 ? 256 : 1;
 	if (r->last_poll_wall > 0.0 && step > r->last_poll_step) {
 		double per = (now - r->last_poll_wall) /
 			     (double)(step - r->last_poll_step);
