@@ -28,7 +28,8 @@ static int h_error(js_ctx *ctx, js_status st, const char *fmt, ...)
 
 static void h_vlog(js_ctx *ctx, const char *what, const char *fmt, va_list ap)
 {
-	FILE *out = ctx->run->log;
+	js_progress_clear(ctx->run);
+	FILE *out = *what ? js_run_warn_stream(ctx->run) : ctx->run->log;
 	if (!out)
 		return;
 	fprintf(out, "%s[%s] ", what, ctx->section);

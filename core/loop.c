@@ -227,25 +227,6 @@ static int stop_requested(js_run *r)
 	return stop;
 }
 
-/* One line on stderr, rewritten twice a second: jet time, beads, speed,
- * time left. */
-static void progress(js_run *r, double *last, double wall0)
-{
-	double now = js_wall_seconds();
-	if (now - *last < 0.5)
-		return;
-	*last = now;
-	const js_jet *j = &r->jet;
-	double done = j->t / r->t_end, el = now - wall0;
-	double eta = done > 0 ? el * (1.0 - done) / done : 0.0;
-	double rate = el > 0 ? (double)j->nstep / el : 0.0;
-	fprintf(stderr,
-		"\r\033[K  t = %.6g s (%5.1f%%)  %zu beads  %.3g steps/s  "
-		"ETA %.0f s",
-		j->t * r->units.t0, 100.0 * done, j->n - 1, rate, eta);
-	fflush(stderr);
-}
-
 /* The signed distance to the nearest event of the nozzle or the collector
  * (>= 0 once one is due); -inf when neither has events. */
 static double event_distance(js_run *r)
@@ -333,7 +314,7 @@ typedef struct loop_state {
 	long long next_print_step;  /* fixed steps: step of the next print */
 	unsigned long long nprint;  /* adaptive: index of the next print */
 	double eps;                 /* time tolerance of the end */
-	double wall0, wall_progress;
+	double wall0;
 } loop_state;
 
 /* The schedule of a fresh run (and its t = 0 outputs), or the one that
@@ -343,7 +324,8 @@ static int loop_start(js_run *r, loop_state *ls)
 	js_jet *j = &r->jet;
 	const js_integrator_ops *io = r->integrator->plugin->ops;
 	ls->adaptive = (io->flags & JS_INT_ADAPTIVE) != 0;
-	ls->wall0 = ls->wall_progress = js_wall_seconds();
+	ls->wall0 = js_wall_seconds();
+	js_progress_start(r);
 	ls->eps = 1e-12 * r->t_end;
 	r->obs.wall_start = r->obs.wall_last = ls->wall0;
 	int rc = JS_OK;
@@ -479,9 +461,15 @@ static int record_step(js_run *r, loop_state *ls, double h_done,
 		ls->next_print_step += r->print_every;
 		ls->nprint++;
 	}
-	int rc = write_due(r, at_print);
+	/* a log row: the progress line leaves the terminal first and is
+	 * drawn again below the row */
 	if (at_print)
+		js_progress_clear(r);
+	int rc = write_due(r, at_print);
+	if (at_print) {
 		js_obs_reset_interval(r);
+		js_progress_update(r, 1);
+	}
 	if (rc == JS_OK && r->checkpoint_due) {
 		r->checkpoint_due = 0;
 		rc = js_checkpoint_write(r, r->checkpoint_name);
@@ -523,7 +511,7 @@ int js_run_loop(js_run *r)
 			break;
 		}
 		if (r->progress && (r->jet.nstep & 255u) == 0)
-			progress(r, &ls.wall_progress, ls.wall0);
+			js_progress_update(r, 0);
 		if (loop_done(r, &ls))
 			break;
 		rc = loop_step(r, &ls);
@@ -531,8 +519,7 @@ int js_run_loop(js_run *r)
 	r->in_loop = 0;
 	/* Files written so far stay valid whatever stopped the run. */
 	int rc_close = close_outputs(r);
-	if (r->progress)
-		fputs("\r\033[K", stderr);
+	js_progress_clear(r);
 	summary(r, js_wall_seconds() - ls.wall0);
 	if (rc == JS_OK && rc_close == JS_OK && r->host_misuse)
 		rc = r->d->status;

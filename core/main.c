@@ -143,9 +143,13 @@ int main(int argc, char **argv)
 		goto done;
 	}
 	if (!config && !legacy && !restart) {
-		usage(stderr);
-		rc = JS_ERR_CONFIG;
-		goto done;
+		/* nothing to run: the usage is the whole message */
+		if (run.comm.rank == 0)
+			usage(stderr);
+		free(sets);
+		js_run_free(&run);
+		js_comm_finalize(&run.comm);
+		return 2;
 	}
 	FILE *warn = run.comm.rank == 0 ? stderr : NULL;
 	rc = restart  ? js_checkpoint_load(&run, restart, &d)
@@ -164,7 +168,9 @@ int main(int argc, char **argv)
 		rc = js_sweep_run(&run.cfg, &run.comm, argv[0], &d);
 		goto done;
 	}
-	run.log = run.comm.rank == 0 ? stdout : NULL;
+	/* --quiet: errors and warnings only, both on stderr */
+	run.log = run.comm.rank == 0 && !run.quiet ? stdout : NULL;
+	run.warn = run.comm.rank == 0 ? (run.quiet ? stderr : stdout) : NULL;
 	run.progress = run.comm.rank == 0 && !run.quiet && isatty(2);
 	struct sigaction sa;
 	memset(&sa, 0, sizeof sa);

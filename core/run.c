@@ -212,8 +212,8 @@ static int setup_time(js_run *r)
 	 * taken at the same kind of instant in every run. */
 	r->print_time = (double)r->print_every * r->dt;
 	if (fabs(ptime / dt->d - (double)r->print_every) >
-	    1e-6 * (double)r->print_every && r->log)
-		fprintf(r->log,
+	    1e-6 * (double)r->print_every && js_run_warn_stream(r))
+		fprintf(js_run_warn_stream(r),
 			"warning: run.print_time %g s is not a whole number "
 			"of time steps; printing every %lld steps (%g s)\n",
 			ptime, r->print_every,

@@ -60,6 +60,16 @@ struct js_system {
 	unsigned long long chain; /* js_eval.chain: resizes so far */
 };
 
+/* The progress line (progress.c): recent samples of the wall clock and
+ * the jet time, for a rate measured where the run now is. */
+#define JS_PROGRESS_RING 32
+typedef struct js_progress {
+	double wall[JS_PROGRESS_RING], t[JS_PROGRESS_RING];
+	int head, count;
+	int shown; /* the line is on the terminal now */
+	double last;
+} js_progress;
+
 struct js_run {
 	js_config cfg;
 	js_registry reg;
@@ -101,7 +111,9 @@ struct js_run {
 	size_t ngroups;
 
 	FILE *log; /* the terminal log (stdout on rank 0, NULL elsewhere) */
+	FILE *warn; /* warnings: the log, or stderr with --quiet; NULL: log */
 	int progress; /* a progress line on stderr */
+	js_progress prog;
 	js_stream *streams;
 	size_t nstreams;
 	void *restart;   /* checkpoint contents awaiting js_checkpoint_apply */
@@ -167,6 +179,12 @@ void js_system_normals(js_system *s, unsigned long long draw, double *out,
 		       size_t per_entry);
 
 double js_wall_seconds(void);
+/* progress.c: the terminal's progress line */
+void js_progress_start(js_run *r);
+void js_progress_update(js_run *r, int force);
+void js_progress_clear(js_run *r);
+/* where warnings go: run->warn, else the log (NULL: nowhere) */
+FILE *js_run_warn_stream(js_run *r);
 
 /* For the plugin test kit (testkit/): make_eval of system.c, and the
  * set-up of one section of run.c (bind and validate, create, free, the

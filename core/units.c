@@ -58,8 +58,9 @@ int js_units_from_jet(js_run *r, js_diag *d)
 					   "element's worth",
 					   res->file, res->line, res->d, L);
 		u->lstep = L / (double)npoints;
-		if (fabs(u->lstep - res->d) > 1e-12 * res->d && r->log)
-			fprintf(r->log,
+		if (fabs(u->lstep - res->d) > 1e-12 * res->d &&
+		    js_run_warn_stream(r))
+			fprintf(js_run_warn_stream(r),
 				"warning: jet.resolution: %g cm does not "
 				"divide initial_length %g cm; using %.10g cm "
 				"(%ld elements)\n",
