@@ -144,21 +144,29 @@ int js_config_set(js_config *c, const char *section, const char *key,
 	return JS_OK;
 }
 
-int js_config_override(js_config *c, const char *section, const char *key,
-		       const char *value, js_diag *d)
+int js_config_override_at(js_config *c, const char *section, const char *key,
+			  const char *value, const char *origin, js_diag *d)
 {
+	const char *file = js_config_file(c, origin);
+	if (!file)
+		return js_diag_set(d, JS_ERR_NOMEM, "out of memory");
 	js_cfg_entry *e = js_config_find(c, section, key);
 	if (!e)
-		return js_config_set(c, section, key, value, "(override)", 0,
-				     d);
+		return js_config_set(c, section, key, value, file, 0, d);
 	char *v = dup_str(value);
 	if (!v)
 		return js_diag_set(d, JS_ERR_NOMEM, "out of memory");
 	free(e->value);
 	e->value = v;
-	e->file = "(override)";
+	e->file = file;
 	e->line = 0;
 	return JS_OK;
+}
+
+int js_config_override(js_config *c, const char *section, const char *key,
+		       const char *value, js_diag *d)
+{
+	return js_config_override_at(c, section, key, value, "(override)", d);
 }
 
 int js_config_copy(js_config *dst, const js_config *src, const char *skip,
@@ -260,6 +268,18 @@ static int on_value(void *user, const char *raw_section, const char *name,
 			     st->line, st->d) == JS_OK;
 }
 
+/* "run]": a header that lost its '[' (no '=', not a comment, ends in
+ * ']'); inih would take it for a key and the message would name the line
+ * after it. */
+static int headless(const char *p)
+{
+	size_t len = strcspn(p, "\r\n");
+	while (len && (p[len - 1] == ' ' || p[len - 1] == '\t'))
+		len--;
+	return len > 1 && p[len - 1] == ']' && *p != ';' && *p != '#' &&
+	       !memchr(p, '=', len) && !memchr(p, ':', len);
+}
+
 /* Sections with no keys never reach the handler, and a section header that
  * repeats must be caught at the header, so scan the headers first. */
 static int scan_headers(js_config *c, FILE *fp, const char *file, js_diag *d)
@@ -271,6 +291,12 @@ static int scan_headers(js_config *c, FILE *fp, const char *file, js_diag *d)
 		char *p = buf;
 		while (*p == ' ' || *p == '\t')
 			p++;
+		if (*p != '[' && headless(p))
+			return js_diag_set(d, JS_ERR_CONFIG,
+					   "%s:%d: section header without '[': "
+					   "expected '[%.*s'",
+					   file, line, (int)strcspn(p, "\r\n"),
+					   p);
 		if (*p != '[')
 			continue;
 		char *end = strchr(p, ']');

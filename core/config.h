@@ -52,6 +52,10 @@ int js_config_set(js_config *c, const char *section, const char *key,
 		  const char *value, const char *file, int line, js_diag *d);
 
 /* Replaces or adds a value (command-line overrides, sweeps). */
+/* The same, naming where the value came from (messages print the origin
+ * instead of file:line; "--set ARG" for the command line, see diag.c) */
+int js_config_override_at(js_config *c, const char *section, const char *key,
+			  const char *value, const char *origin, js_diag *d);
 int js_config_override(js_config *c, const char *section, const char *key,
 		       const char *value, js_diag *d);
 

@@ -4,6 +4,18 @@
 #include <stdio.h>
 #include <string.h>
 
+/* A value given on the command line has the origin "--set ARG" and line 0
+ * (js_config_override_at); the messages print every origin as file:line,
+ * and a line 0 of an argument means nothing: "--set a.b=1:0: " reads
+ * "--set a.b=1: ". */
+static void drop_line_of_argument(char *msg)
+{
+	char *at = strstr(msg, "--set ");
+	char *zero = at ? strstr(at, ":0: ") : NULL;
+	if (zero)
+		memmove(zero, zero + 2, strlen(zero + 2) + 1);
+}
+
 int js_diag_vset(js_diag *d, int st, const char *fmt, va_list ap)
 {
 	if (!d)
@@ -12,6 +24,7 @@ int js_diag_vset(js_diag *d, int st, const char *fmt, va_list ap)
 		return d->status;
 	d->status = st;
 	vsnprintf(d->msg, sizeof d->msg, fmt, ap);
+	drop_line_of_argument(d->msg);
 	return st;
 }
 

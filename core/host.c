@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "jetcore.h"
+#include "params.h"
 #include "run.h"
 
 int js_registry_add(js_registry *r, const js_plugin *p);
@@ -218,6 +219,70 @@ static const unsigned char *h_sys_kinds(js_system *s)
 	return s->kinds;
 }
 
+/* The list value of the instance that holds `key` (the keys a user
+ * wrote), for the file:line of a refusal; NULL if none does. */
+static const js_value *value_listing(const js_ctx *ctx, const char *key)
+{
+	const js_params *p = ctx->params;
+	for (size_t i = 0; p && i < p->n; i++)
+		for (size_t k = 0; k < p->v[i].nitems; k++)
+			if (!strcmp(p->v[i].items[k], key))
+				return &p->v[i];
+	return NULL;
+}
+
+/* The nearest print key (core or per-bead component) within 2 edits. */
+static const char *nearest_key(const js_run *r, const char *key)
+{
+	const char *best = NULL;
+	size_t bd = 3;
+	for (int i = 0; i < JS_OBS_COUNT; i++) {
+		size_t e = js_edit_distance(key, js_obs_table[i].key);
+		if (e < bd)
+			bd = e, best = js_obs_table[i].key;
+	}
+	for (size_t k = 0; k < r->nbeads; k++) {
+		size_t e = js_edit_distance(key, r->beads[k].decl->name);
+		if (e < bd)
+			bd = e, best = r->beads[k].decl->name;
+	}
+	return best;
+}
+
+static int unknown_key(js_ctx *ctx, const char *key)
+{
+	const js_value *v = value_listing(ctx, key);
+	const js_cfg_section *cs =
+	    js_config_find_section(&ctx->run->cfg, ctx->section);
+	const char *near = nearest_key(ctx->run, key);
+	/* a value of the file, or of a --set (line 0, named by diag.c) */
+	int own = v && (v->line || !strncmp(v->file, "--set ", 6));
+	const char *pname = "keys";
+	for (size_t i = 0; v && i < ctx->params->n; i++)
+		if (&ctx->params->v[i] == v)
+			pname = ctx->params->decl[i].key;
+	char hint[96] = "", all[600] = "";
+	if (near)
+		snprintf(hint, sizeof hint, "did you mean '%s'? ", near);
+	size_t len = 0;
+	for (int i = 0; i < JS_OBS_COUNT && len < sizeof all; i++)
+		len += (size_t)snprintf(all + len, sizeof all - len, "%s%s",
+					i ? " " : "", js_obs_table[i].key);
+	for (size_t k = 0; k < ctx->run->nbeads && len < sizeof all; k++)
+		len += (size_t)snprintf(all + len, sizeof all - len, " %s",
+					ctx->run->beads[k].decl->name);
+	return js_diag_set(ctx->run->d, JS_ERR_CONFIG,
+			   "%s:%d: %s.%s: unknown print key '%s'; %sexpected "
+			   "one of: %s",
+			   own	? v->file
+			   : cs ? cs->file
+				: "(config)",
+			   own	? v->line
+			   : cs ? cs->line
+				: 0,
+			   ctx->section, pname, key, hint, all);
+}
+
 /* Print keys: the core's ids, then JS_OBS_COUNT + k for the plugins'
  * component k. */
 static int h_obs_find(js_ctx *ctx, const char *key, js_obs_key *k)
@@ -229,8 +294,7 @@ static int h_obs_find(js_ctx *ctx, const char *key, js_obs_key *k)
 		return JS_OK;
 	}
 	if (id < 0)
-		return h_error(ctx, JS_ERR_CONFIG, "unknown output key '%s'",
-			       key);
+		return unknown_key(ctx, key);
 	js_obs_request(&ctx->run->obs, id);
 	k->id = id;
 	return JS_OK;

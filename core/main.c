@@ -64,7 +64,9 @@ static int apply_set(js_config *cfg, const char *arg, int restart, js_diag *d)
 	snprintf(key, sizeof key, "%.*s", (int)(eq - dot - 1), dot + 1);
 	if (restart && js_restart_check_set(cfg, sec, key, eq + 1, d) != JS_OK)
 		return d->status;
-	return js_config_override(cfg, sec, key, eq + 1, d);
+	char origin[600];
+	snprintf(origin, sizeof origin, "--set %s", arg);
+	return js_config_override_at(cfg, sec, key, eq + 1, origin, d);
 }
 
 int main(int argc, char **argv)

@@ -242,8 +242,30 @@ static int split_words(js_params *p, js_value *v, const char *text)
 	return JS_OK;
 }
 
+/* "viscosity = 20 # comment": '#' starts a comment only at the start of a
+ * line, so the value is "20 # comment"; a refusal of it says so. */
+static void comment_hint(const char *text, js_diag *d)
+{
+	if (d->status != JS_OK && strchr(text, '#'))
+		js_diag_append(d, " (an inline comment starts with ';', as in "
+				  "'key = 20 ; comment': '#' starts a comment "
+				  "only at the start of a line)");
+}
+
+static int convert_text(js_params *p, js_value *v, const js_param_decl *dc,
+			const char *text, const char *where, js_diag *d);
+
 static int convert(js_params *p, js_value *v, const js_param_decl *dc,
 		   const char *text, const char *where, js_diag *d)
+{
+	int rc = convert_text(p, v, dc, text, where, d);
+	if (rc != JS_OK)
+		comment_hint(text, d);
+	return rc;
+}
+
+static int convert_text(js_params *p, js_value *v, const js_param_decl *dc,
+			const char *text, const char *where, js_diag *d)
 {
 	const char *sec = p->section;
 	char range[128];

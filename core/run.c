@@ -221,12 +221,20 @@ static int setup_time(js_run *r)
 	return JS_OK;
 }
 
-static int setup_output_dir(js_run *r)
+static int name_output_dir(js_run *r)
 {
 	const char *dir = js_params_get(r->run_p, "output_dir")->str;
 	r->output_dir = dup_str(dir);
 	if (!r->output_dir)
 		return js_diag_set(r->d, JS_ERR_NOMEM, "out of memory");
+	return JS_OK;
+}
+
+/* After every plugin accepted its settings: a refused run creates
+ * nothing. */
+static int make_output_dir(js_run *r)
+{
+	const char *dir = r->output_dir;
 	if (r->comm.rank != 0)
 		return JS_OK;
 	const js_value *v = js_params_get(r->run_p, "output_dir");
@@ -570,7 +578,7 @@ int js_run_setup(js_run *r, const char *argv0, js_diag *d)
 	    setup_jet(r) != JS_OK ||
 	    check_output_periods(r, outs, nouts) != JS_OK ||
 	    check_output_files(r, outs, nouts) != JS_OK || interrupted(r) ||
-	    setup_output_dir(r) != JS_OK) {
+	    name_output_dir(r) != JS_OK) {
 		for (size_t k = 0; k < nouts; k++)
 			free_ctx(outs[k]);
 		free(outs);
@@ -581,7 +589,8 @@ int js_run_setup(js_run *r, const char *argv0, js_diag *d)
 	for (size_t k = 0; k < r->noutputs; k++)
 		if (create_ctx(r, r->outputs[k]) != JS_OK || interrupted(r))
 			return d->status;
-	return JS_OK;
+	/* only now: an output that refuses its keys leaves no folder */
+	return make_output_dir(r);
 }
 
 void js_run_free(js_run *r)

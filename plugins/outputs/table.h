@@ -35,7 +35,9 @@ static inline int js_table_init(js_table *t, const js_host *host, js_ctx *ctx,
 	t->nkeys = k->nitems;
 	if (!t->nkeys)
 		return host->error(ctx, JS_ERR_CONFIG,
-				   "keys: give at least one print key");
+				   "%s:%d: keys: empty; give at least one "
+				   "print key (t x n ...)",
+				   k->file, k->line);
 	t->keys = calloc(t->nkeys, sizeof *t->keys);
 	if (!t->keys)
 		return host->error(ctx, JS_ERR_NOMEM, "out of memory");

@@ -21,7 +21,8 @@ def case(name, text, pattern, line=None):
             "%s: message %r does not match %r" % (name, err.strip(), pattern))
     if line is not None:
         t.check(("case.ini:%d:" % line) in err, "%s: message names line %d: %r" % (name, line, err.strip()))
-    t.check(not os.path.exists(out) or not os.listdir(out), "%s: no output written" % name)
+    # a refused run creates nothing, not even the folder
+    t.check(not os.path.exists(out), "%s: no output folder created" % name)
 
 
 def line_of(text, needle):
@@ -82,7 +83,20 @@ case("points and resolution", txt, r"give exactly one of resolution and points")
 txt = sub("model = 1d", "model = 2d")
 case("bad model", txt, r"run\.model: '2d' is not allowed; expected one of 1d\|3d")
 txt = BASE + "\n[output.log2]\nplugin = log\nkeys = ts nosuchkey\n"
-case("unknown print key", txt, r"unknown output key 'nosuchkey'")
+case("unknown print key", txt, r"output\.log2\.keys: unknown print key 'nosuchkey'; "
+     r"expected one of: t ts x", line_of(txt, "nosuchkey"))
+txt = BASE + "\n[output.log2]\nplugin = log\nkeys = ts curm\n"
+case("misspelt print key", txt, r"unknown print key 'curm'; did you mean 'curn'\?",
+     line_of(txt, "curm"))
+txt = BASE + "\n[output.log2]\nplugin = log\nkeys =\n"
+case("empty print keys", txt, r"keys: empty; give at least one print key",
+     len(txt.splitlines()))
+txt = sub("viscosity = 100", "viscosity = 100 # Pa s?")
+case("inline comment", txt, r"jet\.viscosity: '100 # Pa s\?' is not a finite number; .*"
+     r"an inline comment starts with ';'", line_of(txt, "viscosity"))
+txt = sub("[jet]", "jet]")
+case("header without '['", txt, r"section header without '\[': expected '\[jet\]'",
+     line_of(txt, "jet]"))
 txt = sub("[force.viscoelastic]", "[force.viscoelastic]\nfoo")
 case("key without value", txt, r"cannot parse this line|no value", line_of(txt, "foo"))
 txt = "viscosity = 1\n" + BASE
@@ -102,4 +116,14 @@ if os.geteuid() != 0:
 code, so, err = run(["--config", os.path.join(SRC, "configs", "case1.ini"),
                      "--set", "run.output_dir=/proc/jetspin-cannot-exist"])
 t.check(code == 2 and "run.output_dir: cannot create" in err, "uncreatable output folder: %d %r" % (code, err))
+# a --set value is named by its argument, not by "(override):0"
+for arg, pat in (("jet.viscosity=abc", r"--set jet\.viscosity=abc: jet\.viscosity: 'abc' is not"),
+                 ("jet.viscossity=3", r"--set jet\.viscossity=3: jet\.viscossity: unknown key; "
+                  r"did you mean 'viscosity'"),
+                 ("output.statdat.keys=t xx", r"--set output\.statdat\.keys=t xx: "
+                  r"output\.statdat\.keys: unknown print key 'xx'")):
+    code, so, err = run(["--config", os.path.join(SRC, "configs", "case1.ini"),
+                         "--set", "run.output_dir=" + os.path.join(d, "set"), "--set", arg])
+    t.check(code == 2 and re.search(pat, err) and "(override)" not in err and ":0:" not in err,
+            "--set %s: %d %r" % (arg, code, err))
 t.finish()
