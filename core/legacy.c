@@ -1434,6 +1434,30 @@ static void emit(reader *r, emitter *e)
 	emit_outputs(r, e);
 }
 
+/* A directive only version 1.21 has, with no --legacy version: the run
+ * takes the manual's choices (version 1.20's) where the versions differ,
+ * which such an input was not written for. Said once, at the first. */
+static void warn_version(reader *r)
+{
+	static const int v121[] = {S_KV,	  S_MULTISTEP,	    S_PDB_FRAME,
+				   S_POTENTIAL_TYPE, S_REFINE_ANCHOR,
+				   S_MAX_DISPL,	  S_PRIMARY_CUTOFF};
+	if (js_config_find(r->cfg, "run", "profile"))
+		return;
+	int first = -1;
+	for (size_t k = 0; k < sizeof v121 / sizeof *v121; k++)
+		if (given(r, v121[k]) &&
+		    (first < 0 || r->v[v121[k]].line < r->v[first].line))
+			first = v121[k];
+	if (first >= 0)
+		warnf(r, r->v[first].line,
+		      "'%s' is a version-1.21 directive, but the run takes "
+		      "the manual's (version 1.20) choices where the versions "
+		      "differ; 'jetspin --legacy 1.21 %s' runs it with "
+		      "version 1.21's (docs/legacy-directives.md)",
+		      slot_name[first], r->file);
+}
+
 static void warn_dropped(reader *r)
 {
 	static const int perturb[] = {S_PERTURB_FREQ, S_PERTURB_AMPL};
@@ -1530,6 +1554,7 @@ int js_legacy_read_stream(js_config *cfg, FILE *fp, const char *name,
 		rc = check_input(r);
 	if (rc == JS_OK) {
 		warn_dropped(r);
+		warn_version(r);
 		emitter e = {r, JS_OK};
 		emit(r, &e);
 		rc = e.rc;

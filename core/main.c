@@ -18,6 +18,8 @@ static void usage(FILE *f)
 		"[--quiet]\n"
 		"       jetspin [--legacy] input.dat     run a JETSPIN input "
 		"file\n"
+		"       jetspin --legacy 1.20|1.21 input.dat  ... with that "
+		"version's choices\n"
 		"       jetspin --restart FILE [--set ...]  continue from a "
 		"checkpoint\n"
 		"       jetspin --convert input.dat      print it as INI\n"
@@ -81,6 +83,7 @@ int main(int argc, char **argv)
 	}
 	js_config_init(&run.cfg);
 	const char *config = NULL, *legacy = NULL, *restart = NULL;
+	const char *profile = NULL; /* --legacy 1.20|1.21 */
 	int convert = 0, list = 0, reference = 0, rc = JS_OK;
 	const char *describe = NULL;
 	const char **sets = calloc((size_t)argc, sizeof *sets);
@@ -90,6 +93,10 @@ int main(int argc, char **argv)
 		int more = i + 1 < argc;
 		if (!strcmp(a, "--config") && more)
 			config = argv[++i];
+		else if (!strcmp(a, "--legacy") && more &&
+			 (!strcmp(argv[i + 1], "1.20") ||
+			  !strcmp(argv[i + 1], "1.21")))
+			profile = argv[++i];
 		else if (!strcmp(a, "--legacy") && more)
 			legacy = argv[++i];
 		else if (!strcmp(a, "--restart") && more)
@@ -144,7 +151,7 @@ int main(int argc, char **argv)
 								    stdout);
 		goto done;
 	}
-	if (!config && !legacy && !restart) {
+	if (!config && !legacy && !restart && !profile) {
 		/* nothing to run: the usage is the whole message */
 		if (run.comm.rank == 0)
 			usage(stderr);
@@ -154,7 +161,25 @@ int main(int argc, char **argv)
 		return 2;
 	}
 	FILE *warn = run.comm.rank == 0 ? stderr : NULL;
-	rc = restart  ? js_checkpoint_load(&run, restart, &d)
+	if (profile && !legacy) {
+		js_diag_set(&d, JS_ERR_CONFIG,
+			    "--legacy %s: give the input file after it "
+			    "(jetspin --legacy %s input.dat); an INI case "
+			    "takes [run] profile = %s",
+			    profile, profile, profile);
+		rc = d.status;
+		goto done;
+	}
+	/* first, so that the reader knows the version asked for (and the
+	 * converted INI carries it) */
+	if (profile) {
+		char origin[64];
+		snprintf(origin, sizeof origin, "--legacy %s", profile);
+		rc = js_config_override_at(&run.cfg, "run", "profile", profile,
+					   origin, &d);
+	}
+	if (rc == JS_OK)
+		rc = restart ? js_checkpoint_load(&run, restart, &d)
 	     : config ? js_config_read_ini(&run.cfg, config, &d)
 		      : js_legacy_read(&run.cfg, legacy, warn, &d);
 	for (size_t k = 0; rc == JS_OK && k < nsets; k++)

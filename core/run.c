@@ -568,7 +568,7 @@ int js_run_setup(js_run *r, const char *argv0, js_diag *d)
 	r->d = d;
 	js_registry_init(&r->reg, &js_host_table);
 	if (setup_core_sections(r) != JS_OK || load_plugins(r, argv0) != JS_OK ||
-	    check_section_names(r) != JS_OK)
+	    check_section_names(r) != JS_OK || js_profile_apply(r) != JS_OK)
 		return d->status;
 	js_ctx **outs = NULL;
 	size_t nouts = 0;

@@ -114,6 +114,8 @@ struct js_run {
 	FILE *warn; /* warnings: the log, or stderr with --quiet; NULL: log */
 	int progress; /* a progress line on stderr */
 	js_progress prog;
+	const char *profile;   /* run.profile (profile.c) */
+	char profile_set[1024]; /* the choices it set, one "  sec.key = v" a line */
 	js_stream *streams;
 	size_t nstreams;
 	void *restart;   /* checkpoint contents awaiting js_checkpoint_apply */
@@ -179,6 +181,8 @@ void js_system_normals(js_system *s, unsigned long long draw, double *out,
 		       size_t per_entry);
 
 double js_wall_seconds(void);
+/* profile.c: run.profile's choices, set where the user wrote none */
+int js_profile_apply(js_run *r);
 /* progress.c: the terminal's progress line */
 void js_progress_start(js_run *r);
 void js_progress_update(js_run *r, int force);

@@ -25,6 +25,13 @@ const js_param_decl js_run_decl[] = {
 	 "folder for every output file (created if missing)"},
 	{"load", JS_PT_LIST, "", JS_DIM_NONE, 0, 0, 0, NULL,
 	 "extra plugin modules (.so files) to load, space separated"},
+	{"profile", JS_PT_CHOICE, "manual", JS_DIM_NONE, 0, 0, 0,
+	 "manual|1.20|1.21",
+	 "manual: every plugin's default (the manual's model); 1.20, 1.21: "
+	 "the original version's choices where the versions differ (Coulomb "
+	 "softening and pair mass, release velocity, system-4 tension only, "
+	 "lift, Kelvin-Voigt law, air drag direction, nozzle velocity), each "
+	 "where no key is written; the log lists them"},
 	{"check_ranks", JS_PT_INT, "0", JS_DIM_NONE, JS_PF_MIN, 0, 0, NULL,
 	 "every this many steps, check that all MPI ranks hold identical "
 	 "state (0: never)"},
