@@ -9,6 +9,22 @@ code, so, err = run(["--list-plugins"])
 for name in ("static_field", "coulomb_direct", "viscoelastic", "euler", "heun", "rk4",
              "fixed", "plane", "log", "statdat"):
     t.check(code == 0 and name in so, "--list-plugins lists %s" % name)
+# README's layout names every plugin of each folder, and only those
+import re as _re
+readme = open(os.path.join(SRC, "README.md")).read()
+layout = readme.split("## Layout", 1)[1].split("```")[1]
+said = {}
+for m in _re.finditer(r"^plugins/(\w+)/\s+(.*(?:\n {19}.*)*)", layout, _re.M):
+    words = _re.sub(r"\([^)]*\)", "", m.group(2)).replace(",", " ").split()
+    said[m.group(1)] = set(words)
+found = {}
+for line in so.splitlines():
+    w = line.split()
+    if len(w) >= 2 and not line.startswith(" "):
+        found.setdefault(w[0] + "s", set()).add(w[1])
+t.check(said == found, "README's layout lists the plugins of --list-plugins: README %r, found %r"
+        % ({k: sorted(v - found.get(k, set())) for k, v in said.items()},
+           {k: sorted(v - said.get(k, set())) for k, v in found.items()}))
 code, so, err = run(["--describe", "viscoelastic"])
 t.check(code == 0 and "yield_stress" in so and "g cm^-1 s^-2" in so, "--describe shows keys and units")
 # units by CGS dimensions (tests/plugins/units_probe.c): the unit text in
