@@ -324,6 +324,7 @@ static int setup_core_sections(js_run *r)
 	if (js_run_setup_model(r) != JS_OK || setup_time(r) != JS_OK ||
 	    js_run_setup_air(r) != JS_OK)
 		return r->d->status;
+	js_plausible_jet(r);
 	return JS_OK;
 }
 

@@ -181,6 +181,8 @@ void js_system_normals(js_system *s, unsigned long long draw, double *out,
 		       size_t per_entry);
 
 double js_wall_seconds(void);
+/* plausible.c: warnings for [jet] values in a likely wrong unit */
+void js_plausible_jet(js_run *r);
 /* profile.c: run.profile's choices, set where the user wrote none */
 int js_profile_apply(js_run *r);
 /* progress.c: the terminal's progress line */

@@ -36,8 +36,18 @@ static int create(const js_host *host, js_ctx *ctx, const js_params *p,
 	if (!f)
 		return host->error(ctx, JS_ERR_NOMEM, "out of memory");
 	const js_units *u = host->units(ctx);
-	double V = host->param(p, "potential")->d;
+	const js_value *pv = host->param(p, "potential");
+	double V = pv->d;
 	f->V = V;
+	/* 1000 statV is 300 kV, beyond any electrospinning set-up: a value in
+	 * volts, most likely (9 kV is 30.02 statV) */
+	if (fabs(V) > 1000.0)
+		host->warn(ctx,
+			   "%s%s%.0d: potential = %g statV is %g kV, not a "
+			   "plausible value; if it is in volts, write %.10g "
+			   "(statV, the CGS unit: 1 statV = 299.792458 V)",
+			   pv->file, pv->line ? ":" : "", pv->line, V, V * 0.299792458,
+			   V / 299.792458);
 	/* evaluation order of the original, so the logs agree digit for digit */
 	f->phi = ((u->q0 * V) * (u->mu * u->mu)) /
 		 (((u->h * u->L0) * u->m0) * (u->G * u->G));

@@ -45,6 +45,13 @@ static int st_create(const js_host *host, js_ctx *ctx, const js_params *p,
 	self->host = host;
 	self->ctx = ctx;
 	const double alpha = v->d;
+	/* liquids have 15 to 500 g s^-2 (dyn/cm); 0.021 is N/m, 21 g s^-2 */
+	if (alpha > 0.0 && alpha < 1.0)
+		host->warn(ctx,
+			   "%s%s%.0d: tension = %g g s^-2 is not a plausible "
+			   "value; if it is in N m^-1, write %g (g s^-2 = "
+			   "dyn cm^-1, the CGS unit)",
+			   v->file, v->line ? ":" : "", v->line, alpha, alpha * 1000.0);
 	/* evaluation order of spec Appendix A */
 	self->A = (alpha * (u->mu * u->mu)) / (u->m0 * (u->G * u->G));
 	const double ren = (((alpha * M_PI) * (u->mu * u->mu)) *

@@ -126,4 +126,20 @@ for arg, pat in (("jet.viscosity=abc", r"--set jet\.viscosity=abc: jet\.viscosit
                          "--set", "run.output_dir=" + os.path.join(d, "set"), "--set", arg])
     t.check(code == 2 and re.search(pat, err) and "(override)" not in err and ":0:" not in err,
             "--set %s: %d %r" % (arg, code, err))
+# legal values in a likely wrong unit: a warning with the CGS value, the run goes on
+demo = os.path.join(SRC, "configs", "demo.ini")
+short = ["--set", "run.final_time=1e-7", "--set", "run.print_time=1e-7",
+         "--set", "run.output_dir=" + os.path.join(d, "plausible")]
+for arg, pat in (("jet.density_mass=839", r"jet\.density_mass = 839 g cm\^-3 is not a plausible "
+                  r"value; if it is in kg m\^-3, write 0\.839"),
+                 ("jet.collector_distance=0.16", r"jet\.collector_distance = 0\.16 cm .* in m, write 16"),
+                 ("field.potential=9000", r"potential = 9000 statV is 2698\.13 kV, .* in volts, "
+                  r"write 30\.02076857"),
+                 ("force.surface_tension.tension=0.021", r"tension = 0\.021 g s\^-2 .* in N m\^-1, "
+                  r"write 21")):
+    code, so, err = run(["--config", demo, "--set", arg] + short)
+    t.check(code == 0 and re.search(r"warning: .*--set " + re.escape(arg) + ": " + pat, so),
+            "plausibility warning for %s: %d %r" % (arg, code, [l for l in so.splitlines() if "warn" in l]))
+code, so, err = run(["--config", demo] + short)
+t.check(code == 0 and "plausible" not in so + err, "no plausibility warning on the demo case")
 t.finish()
