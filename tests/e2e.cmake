@@ -51,3 +51,10 @@ foreach(bad bad_abi abi1 no_entry missing_symbol dup_name bad_ops forbidden
 endforeach()
 # A module that references a symbol nothing defines must link anyway.
 target_link_options(tp_missing_symbol PRIVATE -Wl,--allow-shlib-undefined)
+
+# The output files in the readers people use (ASE, MDAnalysis, Open Babel);
+# skipped (exit 77) where a reader is not installed.
+foreach(reader ase mdanalysis openbabel)
+  js_script_test(reader_${reader} check_readers.py ${reader})
+  set_tests_properties(reader_${reader} PROPERTIES SKIP_RETURN_CODE 77)
+endforeach()

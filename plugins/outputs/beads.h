@@ -35,6 +35,7 @@ typedef struct js_bead {
 	double radius;     /* cm */
 	double stress;     /* g cm^-1 s^-2, of the element to the upstream bead */
 	double charge;     /* statC */
+	double mass;       /* g */
 	js_bead_kind kind;
 	size_t row;        /* index in the jet */
 } js_bead;
@@ -86,6 +87,7 @@ static inline int js_beads_fill(js_beads *s, const js_jet *jet,
 		b->vz = d3 ? v.vz[i] * vu : 0.0;
 		b->stress = v.st[i] * u->G;
 		b->charge = jet->q[i] * u->q0;
+		b->mass = jet->m[i] * u->m0;
 		b->radius = u->a0;
 		if (i < nr) {
 			size_t up = i + 1 < ne ? i + 1 : n - 1;

@@ -3,13 +3,16 @@
  * (the blocked bead, not yet part of the jet, left out), all values CGS.
  *
  * Each frame is a count line, a comment line of key=value pairs
- *     Properties=species:S:1:pos:R:3:radius:R:1:stress:R:1:velo:R:3:charge:R:1
- *     Time=<s> Step=<n>
+ *     Properties=species:S:1:pos:R:3:radius:R:1:stress:R:1:velo:R:3:charge:R:1:
+ *                masses:R:1:momenta:R:3 Time=<s> Step=<n>
  * (one line) and one line per bead from the leading one to the nozzle:
  * species, x y z (cm), radius of the element to the upstream bead (cm),
- * its stress (g cm^-1 s^-2), vx vy vz (cm s^-1), charge (statC). OVITO maps
- * pos, velo, radius and charge to its Position, Velocity, Radius and Charge
- * properties, so the beads are drawn at the size of the jet.
+ * its stress (g cm^-1 s^-2), vx vy vz (cm s^-1), charge (statC), mass (g)
+ * and momentum m v (g cm s^-1). OVITO maps pos, velo, radius and charge to
+ * its Position, Velocity, Radius and Charge properties, so the beads are
+ * drawn at the size of the jet; ASE keeps velo as a bare array and computes
+ * get_velocities() as momenta / masses, hence the two last columns (its
+ * get_masses() then gives the beads' masses in g).
  * The species tells beads apart with real element symbols, since ASE
  * refuses any other: C a free bead, O a bead collected (frozen on the
  * collector), N the nozzle. In 1-D y, z, vy and vz are 0. The plugins'
@@ -77,7 +80,7 @@ static int write_frame(void *self, const js_jet *jet)
 	}
 	fprintf(x->f,
 		"%zu\nProperties=species:S:1:pos:R:3:radius:R:1:stress:R:1:"
-		"velo:R:3:charge:R:1",
+		"velo:R:3:charge:R:1:masses:R:1:momenta:R:3",
 		x->beads.n);
 	for (size_t k = 0; k < x->comps.n; k++)
 		fprintf(x->f, ":%s:R:1", x->comps.info[k].name);
@@ -87,9 +90,11 @@ static int write_frame(void *self, const js_jet *jet)
 		const js_bead *b = &x->beads.b[i];
 		fprintf(x->f,
 			"%c %17.10e %17.10e %17.10e %17.10e %17.10e %17.10e "
-			"%17.10e %17.10e %17.10e",
+			"%17.10e %17.10e %17.10e %17.10e %17.10e %17.10e "
+			"%17.10e",
 			species[b->kind], b->x, b->y, b->z, b->radius, b->stress,
-			b->vx, b->vy, b->vz, b->charge);
+			b->vx, b->vy, b->vz, b->charge, b->mass,
+			b->mass * b->vx, b->mass * b->vy, b->mass * b->vz);
 		for (size_t k = 0; k < x->comps.n; k++)
 			fprintf(x->f, " %17.10e",
 				js_out_comp(&x->comps, jet, k, b->row));

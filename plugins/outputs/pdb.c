@@ -7,10 +7,13 @@
  * Atoms run from the leading bead to the nozzle; the blocked bead (not yet
  * part of the jet) is left out, so every bond is an element of the chain.
  *
- * Coordinates are cm times `rescale` (format f8.2: use rescale = 100 or
- * 1000 to resolve a thin jet). The original multiplies by L0 twice when a
- * rescale f is given (f L0^2, in no unit) and by L0 (cm) when none is; here
- * the factor is f in every case, consistent with the xyz outputs. */
+ * Coordinates are cm times `rescale`, written f8.3 as the format has them:
+ * the default 100 resolves 1e-5 cm (the sideways offsets near the nozzle
+ * are 1e-3 cm) and holds +-99.99 cm; a longer jet gets 10, 1, .... The original multiplies by L0 twice
+ * when a rescale f is given (f L0^2, in no unit) and by L0 (cm) when none
+ * is; here the factor is f in every case, consistent with the xyz outputs.
+ * A coordinate that does not fit the 8 columns stops the run with the
+ * rescale to use, instead of shifting every column after it. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -19,6 +22,9 @@
 
 #include "beads.h"
 #include "outfile.h"
+
+/* the largest |coordinate| f8.3 holds */
+#define JS_PDB_MAX 9999.9995
 
 typedef struct pdb {
 	const js_host *host;
@@ -32,9 +38,11 @@ typedef struct pdb {
 static const js_param_decl params[] = {
 	{"every", JS_PT_DOUBLE, NULL, JS_DIM_TIME, JS_PF_MIN | JS_PF_MIN_OPEN,
 	 0, 0, NULL, "interval between frames; frame k is written at t = k every"},
-	{"rescale", JS_PT_DOUBLE, "1", JS_DIM_NONE, JS_PF_MIN | JS_PF_MIN_OPEN,
+	{"rescale", JS_PT_DOUBLE, "", JS_DIM_NONE, JS_PF_MIN | JS_PF_MIN_OPEN,
 	 0, 0, NULL,
-	 "factor applied to the coordinates in cm (written with 2 decimals)"},
+	 "factor applied to the coordinates in cm, written with 3 decimals in "
+	 "8 columns; default the largest of 100, 10, 1, ... with which the "
+	 "collector distance fits (100: 1e-5 cm resolution up to 99.99 cm)"},
 };
 
 static int create(const js_host *host, js_ctx *ctx, const js_params *p,
@@ -47,39 +55,72 @@ static int create(const js_host *host, js_ctx *ctx, const js_params *p,
 	d->host = host;
 	d->ctx = ctx;
 	d->u = host->units(ctx);
-	d->rescale = host->param(p, "rescale")->d;
 	d->every = host->param(p, "every")->s;
+	const js_value *rs = host->param(p, "rescale");
+	double h = d->u->H * d->u->L0; /* the collector bounds x */
+	d->rescale = rs->set ? rs->d : 100.0;
+	while (!rs->set && h * d->rescale >= JS_PDB_MAX)
+		d->rescale /= 10.0;
+	if (h * d->rescale >= JS_PDB_MAX)
+		return host->error(ctx, JS_ERR_CONFIG,
+				   "%s:%d: rescale: %g times the collector "
+				   "distance %g cm does not fit the 8 columns "
+				   "of a PDB coordinate (< %g); expected "
+				   "rescale < %g",
+				   rs->file, rs->line, d->rescale, h,
+				   JS_PDB_MAX, JS_PDB_MAX / h);
 	return js_out_path(host, ctx, d->dir, sizeof d->dir, "%s",
 			   host->output_dir(ctx));
 }
 
-/* ATOM, serial i5, name "C", ALA, residue number = serial i5, x y z 3f8.2;
- * no header, TER or END (as the original). */
+/* ATOM records in the columns of the PDB format (serial i5, name " C",
+ * residue ALA numbered like the atom, x y z 3f8.3, occupancy, B factor,
+ * element "C" in columns 77-78, read by Open Babel and VMD alike), then
+ * CONECT records for the chain's bonds (i, i+1), so that a reader draws
+ * the N - 1 elements instead of guessing bonds from distances. */
+static int fits(const pdb *d)
+{
+	for (size_t i = 0; i < d->beads.n; i++) {
+		const js_bead *b = &d->beads.b[i];
+		if (fabs(b->y * d->rescale) >= JS_PDB_MAX ||
+		    fabs(b->z * d->rescale) >= JS_PDB_MAX)
+			return 0;
+	}
+	return 1;
+}
+
 static void write_pdb(const pdb *d, FILE *f)
 {
 	for (size_t i = 0; i < d->beads.n; i++) {
 		const js_bead *b = &d->beads.b[i];
-		fprintf(f, "ATOM  %5zu  C   ALA %5zu    %8.2f%8.2f%8.2f\n", i + 1,
-			i + 1, b->x * d->rescale, b->y * d->rescale,
-			b->z * d->rescale);
+		fprintf(f,
+			"ATOM  %5zu  C   ALA A%4zu    %8.3f%8.3f%8.3f  1.00  "
+			"0.00           C\n",
+			i + 1, (i + 1) % 10000, b->x * d->rescale,
+			b->y * d->rescale, b->z * d->rescale);
 	}
+	for (size_t i = 1; i < d->beads.n; i++)
+		fprintf(f, "CONECT%5zu%5zu\n", i, i + 1);
+	fputs("END\n", f);
 }
 
-/* The title block, !NATOM with one carbon per bead (segment PROT, residue
- * ALA numbered like the atom, left-adjusted in at least 3 characters),
- * a blank line, !NBOND with the bonds (1,2) ... (N-1,N), 8 integers per
- * line. */
+/* The header "PSF", the title block (!NTITLE and its one REMARKS line, as
+ * the format and MDAnalysis need), !NATOM with one carbon per bead
+ * (segment PROT, residue ALA numbered like the atom), a blank line,
+ * !NBOND with the bonds (1,2) ... (N-1,N), 8 integers per line. */
 static void write_psf(const pdb *d, FILE *f)
 {
 	size_t n = d->beads.n;
-	fprintf(f, "PSF\n\n       1 !TITLE\n\n\n%8zu !NATOM\n", n);
+	fprintf(f, "PSF\n\n       1 !NTITLE\n REMARKS jetspin jet, one bead "
+		   "per atom, coordinates in the pdb file\n\n%8zu !NATOM\n",
+		n);
 	for (size_t i = 1; i <= n; i++)
 		fprintf(f,
-			"%8zu PROT %-3zu  ALA  C    C      0.000000        "
-			"12.0110  %10d\n",
-			i, i, 0);
+			"%8zu PROT %-4zu ALA  C    C      0.000000       "
+			"12.0110           0\n",
+			i, i);
 	size_t nb = n ? n - 1 : 0;
-	fprintf(f, "\n%8zu !NBOND\n", nb);
+	fprintf(f, "\n%8zu !NBOND: bonds\n", nb);
 	for (size_t k = 0; k < nb; k++) {
 		fprintf(f, "%8zu%8zu", k + 1, k + 2);
 		if (k % 4 == 3 || k + 1 == nb)
@@ -108,6 +149,14 @@ static int write_frame(void *self, const js_jet *jet)
 		return JS_OK; /* the original writes no frame at t = 0 */
 	if (js_beads_fill(&d->beads, jet, d->u) != JS_OK)
 		return d->host->error(d->ctx, JS_ERR_NOMEM, "out of memory");
+	if (!fits(d))
+		return d->host->error(d->ctx, JS_ERR,
+				      "t = %g s: a bead lies farther than "
+				      "%g cm from the axis, beyond the 8 "
+				      "columns of a PDB coordinate; lower "
+				      "rescale (now %g)",
+				      jet->t * d->u->t0, JS_PDB_MAX / d->rescale,
+				      d->rescale);
 	long number = lround(jet->t / d->every);
 	char path[JS_PATH_MAX];
 	int rc = js_out_path(d->host, d->ctx, path, sizeof path,

@@ -19,6 +19,7 @@ typedef struct xyz {
 	size_t maxnum;
 	double scale; /* internal length -> written unit */
 	double t0;
+	int warned; /* the jet outgrew maxnum: said once */
 } xyz;
 
 static const js_param_decl params[] = {
@@ -58,6 +59,17 @@ static int write_frame(void *self, const js_jet *jet)
 		int rc = x->host->open_output(x->ctx, x->name, &x->f, NULL);
 		if (rc != JS_OK)
 			return rc;
+	}
+	size_t beads = jet->n - (jet->blocked != JS_NONE ? 1 : 0);
+	if (beads > x->maxnum && !x->warned) {
+		x->warned = 1;
+		x->host->warn(x->ctx,
+			      "t = %g s: the jet has %zu beads (nozzle "
+			      "included), more than maxnum = %zu: %s keeps "
+			      "the %zu from the leading bead; raise maxnum to "
+			      "keep them all",
+			      jet->t * x->t0, beads, x->maxnum, x->name,
+			      x->maxnum);
 	}
 	fprintf(x->f, "%10zu\nframe at time %20.10g %10llu\n", x->maxnum,
 		jet->t * x->t0, jet->nstep);

@@ -239,8 +239,9 @@ def read_extxyz(path, label):
         ncol = sum(p[2] for p in props)
         if len(frames) == 0:
             t.check(len(words) % 3 == 0 and [p[0] for p in props] ==
-                    ["species", "pos", "radius", "stress", "velo", "charge"] and ncol == 10,
-                    "%s: Properties names species pos radius stress velo charge (%s)"
+                    ["species", "pos", "radius", "stress", "velo", "charge", "masses", "momenta"]
+                    and ncol == 14,
+                    "%s: Properties names species pos radius stress velo charge masses momenta (%s)"
                     % (label, kv["Properties"]))
         atoms, bad = [], 0
         for line in lines[i + 2:i + 2 + n]:
@@ -389,10 +390,13 @@ def check_png(path, label, size=None):
 # ---- PDB / PSF as spec §7.4 describes them ------------------------------------------------
 
 def spec_psf(n):
-    s = "PSF\n\n       1 !TITLE\n\n\n%8d !NATOM\n" % n
+    """The PSF the format (and MDAnalysis's reader) needs: '!NTITLE' with its
+    count of title lines, then !NATOM and !NBOND."""
+    s = ("PSF\n\n       1 !NTITLE\n REMARKS jetspin jet, one bead per atom, "
+         "coordinates in the pdb file\n\n%8d !NATOM\n" % n)
     for i in range(1, n + 1):
-        s += "%8d PROT %-3d  ALA  C    C      0.000000        12.0110  %10d\n" % (i, i, 0)
-    s += "\n%8d !NBOND\n" % (n - 1)
+        s += "%8d PROT %-4d ALA  C    C      0.000000       12.0110           0\n" % (i, i)
+    s += "\n%8d !NBOND: bonds\n" % (n - 1)
     ints = []
     for k in range(1, n):
         ints += [k, k + 1]
@@ -401,7 +405,10 @@ def spec_psf(n):
     return s
 
 
-PDB_LINE = re.compile(r"^ATOM  ([ \d]{5})  C   ALA ([ \d]{5})    ([ \-\d.]{8})([ \-\d.]{8})([ \-\d.]{8})$")
+# the PDB columns: serial 7-11, name 13-16, residue 18-20, chain 22, residue
+# number 23-26, x y z 31-54 (f8.3), occupancy, B factor, element 77-78
+PDB_LINE = re.compile(r"^ATOM  ([ \d]{5})  C   ALA A([ \d]{4})    ([ \-\d.]{8})([ \-\d.]{8})"
+                      r"([ \-\d.]{8})  1\.00  0\.00           C$")
 
 
 def check_pdb(out, number, atoms, scale, label):
@@ -410,18 +417,23 @@ def check_pdb(out, number, atoms, scale, label):
                    "%s: frame%06d.pdb and .psf exist" % (label, number)):
         return
     lines = read(base + ".pdb").split("\n")
-    t.check(lines[-1] == "" and len(lines) - 1 == len(atoms),
-            "%s: frame%06d.pdb has %d ATOM lines, expected %d" % (label, number, len(lines) - 1, len(atoms)))
+    n = len(atoms)
+    conect = ["CONECT%5d%5d" % (k, k + 1) for k in range(1, n)]
+    t.check(lines[n:] == conect + ["END", ""],
+            "%s: frame%06d.pdb has %d ATOM lines, then %d CONECT and END: %r"
+            % (label, number, n, n - 1, lines[n:n + 2]))
     ok = True
     for k, (line, a) in enumerate(zip(lines, atoms)):
         m = PDB_LINE.match(line)
         ok = ok and bool(m) and int(m.group(1)) == k + 1 and int(m.group(2)) == k + 1
         if m:
             for c in range(3):
-                ok = ok and abs(float(m.group(3 + c)) - a["pos"][c] * scale) <= 0.0051
-    t.check(ok, "%s: frame%06d.pdb lines follow §7.4 with the beads' positions x %g" % (label, number, scale))
-    t.check(read(base + ".psf") == spec_psf(len(atoms)),
-            "%s: frame%06d.psf is the §7.4 PSF of %d atoms" % (label, number, len(atoms)))
+                # written with 3 decimals: half a unit of the last one
+                ok = ok and abs(float(m.group(3 + c)) - a["pos"][c] * scale) <= 0.00051
+    t.check(ok, "%s: frame%06d.pdb lines follow the PDB columns with the beads' positions x %g"
+            % (label, number, scale))
+    t.check(read(base + ".psf") == spec_psf(n),
+            "%s: frame%06d.psf is the PSF of %d atoms" % (label, number, n))
 
 
 def read_xyz_frame(path):
@@ -448,6 +460,11 @@ t.check(all(f["atoms"][-1]["species"] == "N" and
         "%s: species C/O for the jet, N for the last atom (the nozzle)" % label)
 t.check(all(a["radius"] > 0 and a["charge"] > 0 for f in frames for a in f["atoms"]),
         "%s: radii and charges positive" % label)
+# ASE's get_velocities() is momenta / masses: they must give velo back
+# (the columns are written with 11 digits: 1e-9 relative)
+t.check(all(a["masses"] > 0 and close([p / a["masses"] for p in a["momenta"]], a["velo"], 1e-9)
+            for f in frames for a in f["atoms"]),
+        "%s: extxyz momenta / masses = velo" % label)
 if frames:
     golden(frames[0]["text"], "demo3d_frame0.extxyz")
 
@@ -532,7 +549,7 @@ for (time, name), f in zip(pvd, frames):
                 "%s: %s has 2 points with y = z = 0" % (label, name))
 golden(read(os.path.join(out, "vtk", "jet_000000.vtp")), "case1_jet_000000.vtp")
 golden(read(os.path.join(out, "jet.pvd")), "case1_jet.pvd")
-check_pdb(out, 1, frames[1]["atoms"] if len(frames) > 1 else [], 1.0, label)
+check_pdb(out, 1, frames[1]["atoms"] if len(frames) > 1 else [], 10.0, label)  # the default rescale for a 200 cm collector
 golden(read(os.path.join(out, "frame000001.pdb")), "case1_frame000001.pdb", exact=True)
 golden(read(os.path.join(out, "frame000001.psf")), "case1_frame000001.psf", exact=True)
 check_png(os.path.join(out, "jet.png"), label, (1200, 500))
@@ -562,4 +579,14 @@ code, so, err = run(["--config", cfg, "--quiet", "--set", "run.output_dir=" + re
 t.check(code == 2 and "cannot run gnuplot" in err,
         "gnuplot with shell syntax: refused as a program that does not exist (%d, %r)" % (code, err.strip()))
 t.check(not os.path.exists(pwned), "gnuplot = ...: the rest of the line was run by a shell")
+# traj.xyz keeps maxnum atoms per frame: a longer jet is warned about once, with its count
+d = tmpdir("maxnum")
+code, so, err = run(["--config", os.path.join(SRC, "configs", "demo.ini"), "--set", "run.final_time=1e-3",
+                     "--set", "output.xyz.maxnum=5", "--set", "output.xyz.every=2e-4",
+                     "--set", "run.output_dir=" + os.path.join(d, "o")])
+warns = [l for l in so.splitlines() if "more than maxnum" in l]
+t.check(code == 0 and len(warns) == 1 and
+        re.search(r"warning: \[output\.xyz\] t = 0\.0004 s: the jet has 8 beads \(nozzle included\), "
+                  r"more than maxnum = 5: traj\.xyz keeps the 5 from the leading bead", warns[0]),
+        "traj.xyz past maxnum: one warning with the count: %r" % warns)
 t.finish()
