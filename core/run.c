@@ -212,8 +212,8 @@ static int setup_time(js_run *r)
 	 * taken at the same kind of instant in every run. */
 	r->print_time = (double)r->print_every * r->dt;
 	if (fabs(ptime / dt->d - (double)r->print_every) >
-	    1e-6 * (double)r->print_every && r->log)
-		fprintf(r->log,
+	    1e-6 * (double)r->print_every && js_run_warn_stream(r))
+		fprintf(js_run_warn_stream(r),
 			"warning: run.print_time %g s is not a whole number "
 			"of time steps; printing every %lld steps (%g s)\n",
 			ptime, r->print_every,
@@ -247,12 +247,20 @@ static int setup_job_limit(js_run *r)
 	return JS_OK;
 }
 
-static int setup_output_dir(js_run *r)
+static int name_output_dir(js_run *r)
 {
 	const char *dir = js_params_get(r->run_p, "output_dir")->str;
 	r->output_dir = dup_str(dir);
 	if (!r->output_dir)
 		return js_diag_set(r->d, JS_ERR_NOMEM, "out of memory");
+	return JS_OK;
+}
+
+/* After every plugin accepted its settings: a refused run creates
+ * nothing. */
+static int make_output_dir(js_run *r)
+{
+	const char *dir = r->output_dir;
 	if (r->comm.rank != 0)
 		return JS_OK;
 	const js_value *v = js_params_get(r->run_p, "output_dir");
@@ -343,6 +351,7 @@ static int setup_core_sections(js_run *r)
 	    setup_job_limit(r) != JS_OK ||
 	    js_run_setup_air(r) != JS_OK)
 		return r->d->status;
+	js_plausible_jet(r);
 	return JS_OK;
 }
 
@@ -587,7 +596,7 @@ int js_run_setup(js_run *r, const char *argv0, js_diag *d)
 	r->d = d;
 	js_registry_init(&r->reg, &js_host_table);
 	if (setup_core_sections(r) != JS_OK || load_plugins(r, argv0) != JS_OK ||
-	    check_section_names(r) != JS_OK)
+	    check_section_names(r) != JS_OK || js_profile_apply(r) != JS_OK)
 		return d->status;
 	js_ctx **outs = NULL;
 	size_t nouts = 0;
@@ -597,7 +606,7 @@ int js_run_setup(js_run *r, const char *argv0, js_diag *d)
 	    setup_jet(r) != JS_OK ||
 	    check_output_periods(r, outs, nouts) != JS_OK ||
 	    check_output_files(r, outs, nouts) != JS_OK || interrupted(r) ||
-	    setup_output_dir(r) != JS_OK) {
+	    name_output_dir(r) != JS_OK) {
 		for (size_t k = 0; k < nouts; k++)
 			free_ctx(outs[k]);
 		free(outs);
@@ -608,7 +617,8 @@ int js_run_setup(js_run *r, const char *argv0, js_diag *d)
 	for (size_t k = 0; k < r->noutputs; k++)
 		if (create_ctx(r, r->outputs[k]) != JS_OK || interrupted(r))
 			return d->status;
-	return JS_OK;
+	/* only now: an output that refuses its keys leaves no folder */
+	return make_output_dir(r);
 }
 
 void js_run_free(js_run *r)

@@ -17,6 +17,8 @@ js_script_test(out_of_tree_plugin check_oot_plugin.py)
 js_script_test(bead_state check_bead_state.py)
 js_script_test(plugin_errors check_plugin_errors.py)
 js_script_test(cli check_cli.py)
+js_script_test(terminal check_terminal.py)
+js_script_test(legacy_profile check_profile.py)
 js_script_test(case2_log check_case2.py)
 js_script_test(case3_log check_case3.py)
 js_script_test(restart check_restart.py)
@@ -51,3 +53,10 @@ foreach(bad bad_abi abi1 no_entry missing_symbol dup_name bad_ops forbidden
 endforeach()
 # A module that references a symbol nothing defines must link anyway.
 target_link_options(tp_missing_symbol PRIVATE -Wl,--allow-shlib-undefined)
+
+# The output files in the readers people use (ASE, MDAnalysis, Open Babel);
+# skipped (exit 77) where a reader is not installed.
+foreach(reader ase mdanalysis openbabel)
+  js_script_test(reader_${reader} check_readers.py ${reader})
+  set_tests_properties(reader_${reader} PROPERTIES SKIP_RETURN_CODE 77)
+endforeach()
