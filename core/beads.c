@@ -65,6 +65,53 @@ static int add_slot(js_run *r, js_ctx *c, const js_bead_decl *dcl)
 	return JS_OK;
 }
 
+int js_derived_lookup(const js_run *r, const char *name)
+{
+	for (size_t k = 0; k < r->nderived; k++)
+		if (!strcmp(r->derived[k].decl->name, name))
+			return (int)k;
+	return -1;
+}
+
+static int add_derived(js_run *r, js_ctx *c, const js_derived_decl *dcl)
+{
+	const char *where = c->section;
+	if (c->plugin->kind != JS_PLUGIN_FORCE)
+		return js_diag_set(r->d, JS_ERR_PLUGIN,
+				   "[%s] %s: only force plugins can declare "
+				   "derived per-bead quantities: they come "
+				   "from the derive op",
+				   where, c->plugin->name);
+	if (!valid_name(dcl->name))
+		return js_diag_set(r->d, JS_ERR_PLUGIN,
+				   "[%s] %s: derived quantity name '%s' is not "
+				   "[a-z][a-z0-9_]*",
+				   where, c->plugin->name,
+				   dcl->name ? dcl->name : "(null)");
+	int k = js_derived_lookup(r, dcl->name);
+	if (k >= 0)
+		return js_diag_set(r->d, JS_ERR_CONFIG,
+				   "[%s] %s: derived quantity '%s' is derived "
+				   "by [%s] too; one plugin may derive it",
+				   where, c->plugin->name, dcl->name,
+				   r->derived[k].owner->section);
+	js_derived_slot *s =
+		realloc(r->derived, (r->nderived + 1) * sizeof *s);
+	if (!s)
+		return js_diag_set(r->d, JS_ERR_NOMEM, "out of memory");
+	r->derived = s;
+	r->derived[r->nderived++] = (js_derived_slot){dcl, c};
+	return JS_OK;
+}
+
+/* Plugins built for minor 0 have neither the derived list nor the ops. */
+int js_ctx_has_derive(const js_ctx *c)
+{
+	return c->plugin->kind == JS_PLUGIN_FORCE &&
+	       c->plugin->abi_minor >= 1 &&
+	       ((const js_force_ops *)c->plugin->ops)->derive != NULL;
+}
+
 static int collect_ctx(js_run *r, js_ctx *c)
 {
 	if (!c)
@@ -72,6 +119,16 @@ static int collect_ctx(js_run *r, js_ctx *c)
 	for (size_t k = 0; k < c->plugin->nbeads; k++)
 		if (add_slot(r, c, &c->plugin->beads[k]) != JS_OK)
 			return r->d->status;
+	if (c->plugin->abi_minor < 1)
+		return JS_OK;
+	for (size_t k = 0; k < c->plugin->nderived; k++)
+		if (add_derived(r, c, &c->plugin->derived[k]) != JS_OK)
+			return r->d->status;
+	if (c->plugin->nderived && !js_ctx_has_derive(c))
+		return js_diag_set(r->d, JS_ERR_PLUGIN,
+				   "[%s] %s: declares derived quantities but "
+				   "has no derive op",
+				   c->section, c->plugin->name);
 	return JS_OK;
 }
 
@@ -106,6 +163,11 @@ void js_beads_drop_instance(js_run *r, const js_ctx *c)
 		k++;
 	}
 	r->nbeads = k;
+	k = 0;
+	for (size_t i = 0; i < r->nderived; i++)
+		if (r->derived[i].owner != c)
+			r->derived[k++] = r->derived[i];
+	r->nderived = k;
 }
 
 void js_beads_free(js_run *r)
@@ -113,6 +175,9 @@ void js_beads_free(js_run *r)
 	free(r->beads);
 	r->beads = NULL;
 	r->nbeads = 0;
+	free(r->derived);
+	r->derived = NULL;
+	r->nderived = 0;
 }
 
 int js_beads_lookup(const js_run *r, const char *name)

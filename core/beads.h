@@ -19,6 +19,19 @@ typedef struct js_bead_slot {
 	char label[64]; /* column header: "name (unit)" */
 } js_bead_slot;
 
+/* ABI 2.1: a per-bead quantity a force derives at each evaluation
+ * (js_derived_decl); its index in r->derived is its js_eval.derived id. */
+typedef struct js_derived_slot {
+	const js_derived_decl *decl;
+	js_ctx *owner;
+} js_derived_slot;
+
+/* 1 if the instance is a force with a derive op (built for minor >= 1). */
+int js_ctx_has_derive(const js_ctx *c);
+
+/* Index of the derived quantity `name`, or -1. */
+int js_derived_lookup(const js_run *r, const char *name);
+
 /* Collects the components of the run's bound instances (before any
  * create): checks names, uniqueness and kinds. Errors: JS_ERR_CONFIG. */
 int js_beads_collect(js_run *r, js_ctx *const *extra, size_t nextra);

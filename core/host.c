@@ -303,6 +303,15 @@ static void h_bead_info(js_ctx *ctx, size_t index, js_bead_info *out)
 	out->owner = s->owner->section;
 }
 
+static int h_derived_find(js_ctx *ctx, const char *name, int *id)
+{
+	int k = name ? js_derived_lookup(ctx->run, name) : -1;
+	if (k < 0)
+		return 0;
+	*id = k;
+	return 1;
+}
+
 static int h_bead_set_initial(js_ctx *ctx, js_bead_comp b, double value)
 {
 	js_run *r = ctx->run;
@@ -405,6 +414,7 @@ const js_host js_host_table = {
 	.air = h_air,
 	.ckpt_write = h_ckpt_write,
 	.ckpt_read = h_ckpt_read,
+	.derived_find = h_derived_find,
 };
 
 /* ---- one table per plugin kind ------------------------------------------- */

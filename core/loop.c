@@ -18,6 +18,8 @@ static int after_change(js_run *r)
 	return JS_OK;
 }
 
+static int force_updates(js_run *r);
+
 static const char *comp_name(const js_run *r, size_t c)
 {
 	static const char *const n1[] = {"x", "vx", "stress"};
@@ -357,7 +359,9 @@ static int loop_start(js_run *r, loop_state *ls)
 		js_obs_reset_interval(r);
 		js_obs_start(r);
 		r->obs.nprints = 0;
-		rc = write_due(r, 1);
+		rc = force_updates(r);
+		if (rc == JS_OK)
+			rc = write_due(r, 1);
 		for (size_t k = 0; k < r->noutputs; k++)
 			r->outputs[k]->next_write = r->outputs[k]->every;
 		ls->next_print_step = r->print_every;
@@ -454,6 +458,22 @@ static int check_step(js_run *r)
 			   j->nstep, j->t * r->units.t0);
 }
 
+/* ABI 2.1: forces set their carried per-bead components from the stored
+ * state (js_force_ops.update). */
+static int force_updates(js_run *r)
+{
+	for (size_t k = 0; k < r->nforces; k++) {
+		js_ctx *c = r->forces[k];
+		const js_force_ops *o = c->plugin->ops;
+		if (c->plugin->abi_minor < 1 || !o->update)
+			continue;
+		int rc = o->update(c->self, &r->jet);
+		if (rc != JS_OK)
+			return rc;
+	}
+	return JS_OK;
+}
+
 /* After a step: insertion and release at the nozzle, collection. */
 static int chain_events(js_run *r)
 {
@@ -501,6 +521,8 @@ static int loop_step(js_run *r, loop_state *ls)
 		rc = check_step(r);
 	if (rc == JS_OK)
 		rc = chain_events(r);
+	if (rc == JS_OK)
+		rc = force_updates(r);
 	if (rc == JS_OK)
 		rc = record_step(r, ls, h_done, at_print);
 	return rc;

@@ -51,6 +51,10 @@ const js_obs_info js_obs_table[JS_OBS_COUNT] = {
 	[JS_OBS_NMS] = {"nms", "nms", "steps per far-field Coulomb update", 0},
 	[JS_OBS_ERMS] = {"erms", "erms (dyne)", "error of the far-field Coulomb model", 0},
 	[JS_OBS_V] = {"v", "v (statV)", "applied potential", 0},
+	[JS_OBS_CPC] = {"cpc", "cpc", "mean polymer fraction of the beads on the collector (evaporation)", 0},
+	[JS_OBS_DRC] = {"drc", "drc (cm)", "mean dry radius of the beads on the collector (evaporation)", 0},
+	[JS_OBS_EVF] = {"evf", "evf", "evaporated fraction of the solvent in the jet (evaporation)", 0},
+	[JS_OBS_MUT] = {"mut", "mut", "viscosity ratio mu/mu0 of the leading free bead (evaporation)", 0},
 };
 
 int js_obs_lookup(const char *key)
@@ -228,6 +232,10 @@ double js_obs_value(js_run *r, int id)
 	case JS_OBS_NMS: return force_value(r, "nms");
 	case JS_OBS_ERMS: return force_value(r, "erms");
 	case JS_OBS_V: return force_value(r, "v");
+	case JS_OBS_CPC: return force_value(r, "cpc");
+	case JS_OBS_DRC: return force_value(r, "drc");
+	case JS_OBS_EVF: return force_value(r, "evf");
+	case JS_OBS_MUT: return force_value(r, "mut");
 	case JS_OBS_COUNT: break;
 	}
 	return NAN;

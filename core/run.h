@@ -58,6 +58,10 @@ struct js_system {
 	size_t work_cap;
 	double *scratch; /* a stage copy for constraints, size cap */
 	unsigned long long chain; /* js_eval.chain: resizes so far */
+	/* stage mass and volume and the derived quantities, when some force
+	 * derives (ABI 2.1): each cap long */
+	double *d_mfac, *d_madd, *d_vfac, *d_m, *d_vol, *d_vals;
+	double **d_ptr;
 };
 
 struct js_run {
@@ -116,6 +120,8 @@ struct js_run {
 	double h_min, h_max;
 	js_bead_slot *beads; /* the plugins' per-bead components */
 	size_t nbeads;
+	js_derived_slot *derived; /* quantities forces derive (ABI 2.1) */
+	size_t nderived;
 	/* MPI: the next step at which the ranks agree on a stop signal, and
 	 * the previous poll (loop.c) */
 	unsigned long long next_poll, last_poll_step;
@@ -171,7 +177,7 @@ double js_wall_seconds(void);
 /* For the plugin test kit (testkit/): make_eval of system.c, and the
  * set-up of one section of run.c (bind and validate, create, free, the
  * air velocity the forces agree on). */
-void js_system_eval(js_system *s, double t, const double *y, js_eval *ev,
+int js_system_eval(js_system *s, double t, const double *y, js_eval *ev,
 		    js_geometry *g);
 int js_run_bind_section(js_run *r, const char *sec, js_ctx **out);
 int js_run_create_ctx(js_run *r, js_ctx *c);

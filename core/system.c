@@ -44,6 +44,13 @@ void js_system_free(js_system *s)
 	free(s->free_mask);
 	free(s->role);
 	free(s->scratch);
+	free(s->d_mfac);
+	free(s->d_madd);
+	free(s->d_vfac);
+	free(s->d_m);
+	free(s->d_vol);
+	free(s->d_vals);
+	free(s->d_ptr);
 	memset(s, 0, sizeof *s);
 }
 
@@ -56,6 +63,37 @@ static unsigned char column_kind(const js_run *r, size_t c)
 			       : JS_KIND_CARRIED;
 	return c < d ? JS_KIND_POSITION
 		     : c < 2 * d ? JS_KIND_VELOCITY : JS_KIND_STRESS;
+}
+
+/* The derive buffers (ABI 2.1) for cap beads, when some force derives. */
+static int derive_reserve(js_system *s, size_t cap)
+{
+	const js_run *r = s->run;
+	int any = 0;
+	for (size_t k = 0; k < r->nforces; k++)
+		any |= js_ctx_has_derive(r->forces[k]);
+	if (!any)
+		return JS_OK;
+	double **bufs[] = {&s->d_mfac, &s->d_madd, &s->d_vfac, &s->d_m,
+			   &s->d_vol};
+	for (size_t b = 0; b < sizeof bufs / sizeof bufs[0]; b++) {
+		double *p = realloc(*bufs[b], cap * sizeof *p);
+		if (!p)
+			return JS_ERR_NOMEM;
+		*bufs[b] = p;
+	}
+	size_t nd = r->nderived ? r->nderived : 1;
+	double *v = realloc(s->d_vals, nd * cap * sizeof *v);
+	if (!v)
+		return JS_ERR_NOMEM;
+	s->d_vals = v;
+	double **ptr = realloc(s->d_ptr, nd * sizeof *ptr);
+	if (!ptr)
+		return JS_ERR_NOMEM;
+	s->d_ptr = ptr;
+	for (size_t k = 0; k < nd; k++)
+		ptr[k] = v + k * cap;
+	return JS_OK;
 }
 
 int js_system_resize(js_system *s)
@@ -86,6 +124,9 @@ int js_system_resize(js_system *s)
 			return JS_ERR_NOMEM;
 		s->work_cap = cap;
 	}
+	/* every resize: the testkit may have added a deriving force */
+	if (derive_reserve(s, s->work_cap) != JS_OK)
+		return JS_ERR_NOMEM;
 	s->size = nc * n;
 	/* every call follows a change of the chain (or its creation) */
 	s->chain++;
@@ -106,8 +147,44 @@ int js_system_resize(js_system *s)
 	return JS_OK;
 }
 
-static void make_eval(js_system *s, double t, const double *y, js_eval *ev,
-		      js_geometry *g)
+/* ABI 2.1: the forces' derive ops on the stage, then the stage's mass and
+ * volume from their factors (m = m_core * factors + additions). */
+static int derive_stage(js_system *s, js_eval *ev)
+{
+	js_run *r = s->run;
+	const js_jet *j = &r->jet;
+	const size_t n = j->n;
+	for (size_t i = 0; i < n; i++) {
+		s->d_mfac[i] = 1.0;
+		s->d_madd[i] = 0.0;
+		s->d_vfac[i] = 1.0;
+	}
+	ev->derived = (const double *const *)s->d_ptr;
+	js_derive_out out = {n, s->d_mfac, s->d_madd, s->d_vfac, NULL};
+	for (size_t k = 0; k < r->nforces; k++) {
+		js_ctx *c = r->forces[k];
+		if (!js_ctx_has_derive(c))
+			continue;
+		size_t first = 0;
+		while (first < r->nderived && r->derived[first].owner != c)
+			first++;
+		out.own = s->d_ptr + (first < r->nderived ? first : 0);
+		int rc = ((const js_force_ops *)c->plugin->ops)
+				 ->derive(c->self, ev, &out);
+		if (rc != JS_OK)
+			return rc;
+	}
+	for (size_t i = 0; i < n; i++) {
+		s->d_m[i] = j->m[i] * s->d_mfac[i] + s->d_madd[i];
+		s->d_vol[i] = j->vol[i] * s->d_vfac[i];
+	}
+	ev->m = s->d_m;
+	ev->vol = s->d_vol;
+	return JS_OK;
+}
+
+static int make_eval(js_system *s, double t, const double *y, js_eval *ev,
+		     js_geometry *g)
 {
 	js_run *r = s->run;
 	const js_jet *j = &r->jet;
@@ -122,14 +199,21 @@ static void make_eval(js_system *s, double t, const double *y, js_eval *ev,
 	ev->vol = j->vol;
 	ev->role = s->role;
 	ev->free = s->free_mask;
-	ev->g = g;
 	ev->u = &r->units;
 	ev->blocked = j->blocked;
 	ev->qc = s->qc;
 	ev->nstep = j->nstep;
 	ev->chain = s->chain;
+	ev->derived = NULL;
+	ev->g = NULL;
+	if (s->d_m) {
+		int rc = derive_stage(s, ev);
+		if (rc != JS_OK)
+			return rc;
+	}
+	ev->g = g;
 	js_geom_in gin = {j->dim,	  j->n,		 j->blocked,
-			  j->vol,	  r->units.a0s, r->air_vx,
+			  ev->vol,	  r->units.a0s, r->air_vx,
 			  r->needs};
 	js_geom_compute(&s->geom, &gin, &ev->s, g);
 	/* Frozen beads neither feel nor exert Coulomb forces. */
@@ -140,6 +224,7 @@ static void make_eval(js_system *s, double t, const double *y, js_eval *ev,
 		if (no->blocked_charge)
 			s->qc[j->blocked] *= no->blocked_charge(r->nozzle->self, ev);
 	}
+	return JS_OK;
 }
 
 /* Every rank ends with all rows of what forces computed: accelerations,
@@ -171,7 +256,9 @@ int js_system_rhs(js_system *s, double t, const double *y, double *f)
 	size_t n = j->n;
 	js_eval ev;
 	js_geometry g;
-	make_eval(s, t, y, &ev, &g);
+	int rc0 = make_eval(s, t, y, &ev, &g);
+	if (rc0 != JS_OK)
+		return rc0;
 	memset(f, 0, s->size * sizeof *f);
 	js_state_view d = js_view_of(f, n, j->dim);
 	/* dx/dt = v */
@@ -254,7 +341,9 @@ int js_system_noise(js_system *s, double t, const double *y, double *b)
 	size_t n = j->n;
 	js_eval ev;
 	js_geometry g;
-	make_eval(s, t, y, &ev, &g);
+	int rc0 = make_eval(s, t, y, &ev, &g);
+	if (rc0 != JS_OK)
+		return rc0;
 	memset(b, 0, s->size * sizeof *b);
 	js_state_view bv = js_view_of(b, n, j->dim);
 	size_t lo, hi;
@@ -341,8 +430,8 @@ void js_system_normals(js_system *s, unsigned long long draw, double *out,
 
 /* The evaluation rhs and noise hand to the forces, for the plugin test kit
  * (testkit/): the same roles, charges and geometry as in a run. */
-void js_system_eval(js_system *s, double t, const double *y, js_eval *ev,
-		    js_geometry *g)
+int js_system_eval(js_system *s, double t, const double *y, js_eval *ev,
+		   js_geometry *g)
 {
-	make_eval(s, t, y, ev, g);
+	return make_eval(s, t, y, ev, g);
 }

@@ -530,7 +530,10 @@ int js_tk_eval(js_tk *tk, const js_eval **ev)
 	if (roles_stale(tk) && resize_system(tk) != JS_OK)
 		return tk->diag.status;
 	refresh_needs(tk);
-	js_system_eval(&r->sys, r->jet.t, r->jet.state, &tk->ev, &tk->g);
+	int rc = js_system_eval(&r->sys, r->jet.t, r->jet.state, &tk->ev,
+				&tk->g);
+	if (rc != JS_OK)
+		return rc;
 	*ev = &tk->ev;
 	return JS_OK;
 }

@@ -167,7 +167,31 @@ typedef struct js_eval {
 	 * stays the same. Both equal on every rank. */
 	unsigned long long nstep;
 	unsigned long long chain;
+	/* ABI 2.1: the per-bead quantities that forces derive from this stage
+	 * (js_force_ops.derive): derived[id] holds n values, id from
+	 * host->derived_find. NULL when no force of the run derives any. When
+	 * some force has a derive op, m and vol above are the stage's: the
+	 * core's mass and element volume times the factors and plus the
+	 * additions the derive ops gave (js_derive_out), and the geometry's
+	 * radius comes from that volume. */
+	const double *const *derived;
 } js_eval;
+
+/* ABI 2.1: what a force's derive op writes, for every row 0..n-1 (not a
+ * rank's rows only: every force may read any row). The core sets the
+ * factors to 1 and the additions to 0 before the first derive op of an
+ * evaluation, so several plugins compose: the mass forces see is
+ * m_i = m_core,i * (product of mass_factor) + (sum of mass_add), the
+ * volume vol_core,i * (product of vol_factor). A plugin multiplies or adds,
+ * never overwrites. own[k] is the plugin's k-th declared derived quantity
+ * (js_plugin.derived), which it must write on every row. */
+typedef struct js_derive_out {
+	size_t n;
+	double *mass_factor; /* multiplies the core's bead mass */
+	double *mass_add;    /* internal mass added after the factors */
+	double *vol_factor;  /* multiplies the core's element volume */
+	double *const *own;
+} js_derive_out;
 
 /* Forces add to d->vx.. (accelerations), for a rheology to d->st (stress
  * rate), and for a plugin's integrated per-bead component to its column
@@ -204,6 +228,19 @@ typedef struct js_force_ops {
 	 * "Plugin state in checkpoints" above struct js_host). */
 	int (*save)(void *self, js_ckpt *ck);
 	int (*load)(void *self, js_ckpt *ck);
+	/* ABI 2.1, optional (read only from plugins built for minor >= 1).
+	 * derive: called at every evaluation, once on every rank, before the
+	 * geometry and before any accel, with ev->m and ev->vol the core's own
+	 * (stored) mass and volume and ev->g == NULL; writes rows 0..n-1 of
+	 * `out` (js_derive_out) from the stage state. It must not depend on
+	 * other plugins' derive results (their order is the config's). */
+	int (*derive)(void *self, const js_eval *ev, js_derive_out *out);
+	/* update: after every step's chain events (and before the first
+	 * outputs at t = 0), on every rank: the force may set the values of
+	 * the carried per-bead components it declared (jet.h) from the stored
+	 * state, e.g. a quantity for the per-bead outputs. It changes nothing
+	 * else of the jet. */
+	int (*update)(void *self, js_jet *jet);
 } js_force_ops;
 
 /* ---- integrators --------------------------------------------------------- */
@@ -344,6 +381,16 @@ typedef struct js_bead_info {
 	const char *owner; /* the section of the instance that declared it */
 } js_bead_info;
 
+/* ABI 2.1: a per-bead quantity a force derives from each stage
+ * (js_force_ops.derive) for other plugins, found by name with
+ * host->derived_find (e.g. the viscosity ratio that the viscoelastic force
+ * applies when some plugin derives it). Values are internal; names are
+ * [a-z][a-z0-9_]* and unique in a run. */
+typedef struct js_derived_decl {
+	const char *name;
+	const char *doc;
+} js_derived_decl;
+
 /* ---- the descriptor -------------------------------------------------------- */
 
 typedef struct js_plugin {
@@ -359,6 +406,10 @@ typedef struct js_plugin {
 	 * for forces); NULL and 0 for none */
 	const js_bead_decl *beads;
 	size_t nbeads;
+	/* ABI 2.1: per-bead quantities a force derives at each evaluation
+	 * (js_derived_decl); read only from plugins built for minor >= 1 */
+	const js_derived_decl *derived;
+	size_t nderived;
 } js_plugin;
 
 /* Deprecated: write the three fields by name instead, as every built-in
@@ -579,6 +630,12 @@ struct js_host {
 	 * end. */
 	int (*ckpt_write)(js_ckpt *ck, const void *data, size_t bytes);
 	int (*ckpt_read)(js_ckpt *ck, void *data, size_t bytes);
+	/* ABI 2.1: a derived per-bead quantity (js_derived_decl) by name:
+	 * returns 1 and sets *id (the index into js_eval.derived) if some
+	 * force of the run derives `name`, 0 if none does (not an error: a
+	 * plugin applies the quantity when present). Every derived quantity
+	 * is known before the first create; call it at set-up. */
+	int (*derived_find)(js_ctx *ctx, const char *name, int *id);
 };
 
 /* Every module exports this. */

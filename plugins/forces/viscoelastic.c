@@ -10,6 +10,13 @@
  * sign-preserving power keeps Herschel-Bulkley finite in compression, where
  * the original's pow(negative, n) gives NaN. The original's Kelvin-Voigt law
  * lacks the -eps^2 term of d eps/dt (kv_form = original drops it).
+ *
+ * When some plugin derives viscosity_ratio r_mu = mu/mu0 and
+ * relaxation_ratio r_th = theta/theta0 per element (evaporation), the laws
+ * take them as the original's development line does:
+ *   d sigma/dt = (Y + r_mu visc(eps) - sigma) / r_th   (Maxwell, HB)
+ *   d sigma/dt = Y + (r_mu / r_th) eps + r_mu d eps/dt  (Kelvin-Voigt)
+ * with the stress still in units of G0.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -20,6 +27,7 @@
 typedef struct visco {
 	double Fve, Y, K, nidx;
 	int hb, kv, kv_original, tension_only;
+	int ratios, id_mu, id_th; /* derived rheology ratios are present */
 } visco;
 
 static const js_param_decl params[] = {
@@ -61,6 +69,8 @@ static int create(const js_host *host, js_ctx *ctx, const js_params *p,
 			       pow(u->t0, v->nidx - 1.0)
 		     : 1.0;
 	v->tension_only = host->param(p, "tension_only")->b;
+	v->ratios = host->derived_find(ctx, "viscosity_ratio", &v->id_mu) &&
+		    host->derived_find(ctx, "relaxation_ratio", &v->id_th);
 	if (!v->hb && (host->param(p, "hb_index")->line ||
 		       host->param(p, "hb_consistency")->line)) {
 		free(v);
@@ -70,6 +80,38 @@ static int create(const js_host *host, js_ctx *ctx, const js_params *p,
 	}
 	*self = v;
 	return JS_OK;
+}
+
+/* The viscous part of the Maxwell and Herschel-Bulkley laws. */
+static inline double viscous(const visco *v, double eps)
+{
+	return v->hb ? v->K * copysign(pow(fabs(eps), v->nidx), eps) : eps;
+}
+
+/* Maxwell and Herschel-Bulkley stress rates; non-elements have dv = 0 and
+ * len = 1. */
+static void stress_rates(const visco *v, const js_eval *ev, js_state_view *d,
+			 size_t lo, size_t hi)
+{
+	const js_geometry *g = ev->g;
+	const double *st = ev->s.st;
+	for (size_t i = lo; i < hi; i++) {
+		double eps = g->dv[i] / g->len[i];
+		d->st[i] += (v->Y + viscous(v, eps)) - st[i];
+	}
+}
+
+/* The same with the derived ratios mu/mu0 and theta/theta0. */
+static void stress_rates_ratios(const visco *v, const js_eval *ev,
+				js_state_view *d, size_t lo, size_t hi)
+{
+	const js_geometry *g = ev->g;
+	const double *st = ev->s.st, *mu = ev->derived[v->id_mu],
+		     *th = ev->derived[v->id_th];
+	for (size_t i = lo; i < hi; i++) {
+		double eps = g->dv[i] / g->len[i];
+		d->st[i] += ((v->Y + mu[i] * viscous(v, eps)) - st[i]) / th[i];
+	}
 }
 
 static int accel(void *self, const js_eval *ev, js_state_view *d, size_t lo,
@@ -96,13 +138,14 @@ static int accel(void *self, const js_eval *ev, js_state_view *d, size_t lo,
 			d->vy[i] += -f_up * g->ty[i] + f_dn * g->ty[dn];
 			d->vz[i] += -f_up * g->tz[i] + f_dn * g->tz[dn];
 		}
-		/* strain rate of element i; non-elements have dv = 0, len = 1 */
-		double eps = g->dv[i] / len[i];
-		double visc = v->hb ? v->K * copysign(pow(fabs(eps), v->nidx), eps)
-				    : eps;
-		/* Kelvin-Voigt rates need the total accelerations: after_accel */
-		d->st[i] += v->kv ? 0.0 : (v->Y + visc) - st[i];
 	}
+	/* Kelvin-Voigt rates need the total accelerations: after_accel */
+	if (v->kv)
+		return JS_OK;
+	if (v->ratios)
+		stress_rates_ratios(v, ev, d, lo, hi);
+	else
+		stress_rates(v, ev, d, lo, hi);
 	return JS_OK;
 }
 
@@ -128,7 +171,13 @@ static int after_accel(void *self, const js_eval *ev, js_state_view *d,
 			      (d->vz[i] - d->vz[up]) * g->tz[i];
 		double eps = g->dv[i] / g->len[i];
 		double deps = da / g->len[i] - (v->kv_original ? 0.0 : eps * eps);
-		d->st[i] += v->Y + eps + deps;
+		if (v->ratios) {
+			double mu = ev->derived[v->id_mu][i];
+			double th = ev->derived[v->id_th][i];
+			d->st[i] += v->Y + (mu / th) * eps + mu * deps;
+		} else {
+			d->st[i] += v->Y + eps + deps;
+		}
 	}
 	return JS_OK;
 }
