@@ -57,10 +57,14 @@ static int add_slot(js_run *r, js_ctx *c, const js_bead_decl *dcl)
 	s->column = (r->dim == 1 ? 3 : 7) + (int)r->nbeads;
 	s->initial = dcl->initial;
 	const char *unit = js_dim_unit(dcl->dim);
-	if (*unit)
+	if (*unit) {
 		snprintf(s->label, sizeof s->label, "%s(%s)", dcl->name, unit);
-	else
+		snprintf(s->clabel, sizeof s->clabel, "%s_collected(%s)",
+			 dcl->name, unit);
+	} else {
 		snprintf(s->label, sizeof s->label, "%s", dcl->name);
+		snprintf(s->clabel, sizeof s->clabel, "%s_collected", dcl->name);
+	}
 	r->nbeads++;
 	return JS_OK;
 }
@@ -95,8 +99,7 @@ static int add_derived(js_run *r, js_ctx *c, const js_derived_decl *dcl)
 				   "by [%s] too; one plugin may derive it",
 				   where, c->plugin->name, dcl->name,
 				   r->derived[k].owner->section);
-	js_derived_slot *s =
-		realloc(r->derived, (r->nderived + 1) * sizeof *s);
+	js_derived_slot *s = realloc(r->derived, (r->nderived + 1) * sizeof *s);
 	if (!s)
 		return js_diag_set(r->d, JS_ERR_NOMEM, "out of memory");
 	r->derived = s;
@@ -194,6 +197,27 @@ void js_beads_init_row(js_run *r, size_t at)
 	for (size_t k = 0; k < r->nbeads; k++)
 		j->state[(size_t)r->beads[k].column * j->n + at] =
 		    r->beads[k].initial;
+}
+
+int js_beads_lookup_collected(const js_run *r, const char *key)
+{
+	static const char tail[] = "_collected";
+	size_t n = strlen(key), t = sizeof tail - 1;
+	if (n <= t || strcmp(key + n - t, tail) != 0)
+		return -1;
+	for (size_t k = 0; k < r->nbeads; k++) {
+		const js_bead_decl *d = r->beads[k].decl;
+		if ((d->flags & JS_BEAD_EXTENSIVE) && strlen(d->name) == n - t &&
+		    !strncmp(d->name, key, n - t))
+			return (int)k;
+	}
+	return -1;
+}
+
+double js_beads_collected(const js_run *r, size_t k)
+{
+	return r->beads[k].removed *
+	       js_units_scale(&r->units, r->beads[k].decl->dim);
 }
 
 double js_beads_observe(const js_run *r, size_t k)

@@ -17,6 +17,8 @@ typedef struct js_bead_slot {
 	int column;	/* nbase + index */
 	double initial; /* internal units */
 	char label[64]; /* column header: "name (unit)" */
+	char clabel[80]; /* the same of NAME_collected */
+	double removed; /* extensive: sum removed at the collector (internal) */
 } js_bead_slot;
 
 /* ABI 2.1: a per-bead quantity a force derives at each evaluation
@@ -52,5 +54,10 @@ void js_beads_init_row(js_run *r, size_t at);
 /* The print key of component k: the sum over the jet's beads (extensive)
  * or their mean (intensive), nozzle excluded, CGS. */
 double js_beads_observe(const js_run *r, size_t k);
+
+/* The print key NAME_collected of an extensive component: its index, or
+ * -1; and its value, the sum removed at the collector since t = 0, CGS. */
+int js_beads_lookup_collected(const js_run *r, const char *key);
+double js_beads_collected(const js_run *r, size_t k);
 
 #endif

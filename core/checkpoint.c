@@ -124,7 +124,7 @@ static void obs_io(buf *b, js_obs *o, int write)
 	double *d[] = {&o->ins_q, &o->ins_m, &o->rem_q, &o->rem_m, &o->rem_v,
 		       &o->rem_sv, &o->rem_r, &o->sum_vn, &o->sum_lp, &o->sum_w, &o->mxst,
 		       &o->mxsx, &o->t_last_print, &o->rel_v, &o->rel_v_prev,
-		       &o->lp_prev};
+		       &o->lp_prev, &o->mass_in, &o->mass_out};
 	unsigned long long *u[] = {&o->nrem, &o->nsteps, &o->removed_total,
 				   &o->nref, &o->nprints};
 	for (size_t k = 0; k < sizeof d / sizeof d[0]; k++) {
@@ -187,6 +187,8 @@ int js_checkpoint_write(js_run *r, const char *name)
 	put(&b, j->vol, j->n * sizeof(double));
 	put(&b, j->frozen, j->n);
 	obs_io(&b, &r->obs, 1);
+	for (size_t k = 0; k < r->nbeads; k++)
+		put_f64(&b, r->beads[k].removed);
 	put_f64(&b, r->h_next);
 	put_u64(&b, r->steps_rejected);
 	put_u64(&b, r->sys.nrhs);
@@ -402,6 +404,8 @@ int js_checkpoint_apply(js_run *r)
 	get(b, j->vol, n * sizeof(double));
 	get(b, j->frozen, n);
 	obs_io(b, &r->obs, 0);
+	for (size_t k = 0; k < r->nbeads; k++)
+		r->beads[k].removed = get_f64(b);
 	r->h_next = get_f64(b);
 	r->steps_rejected = get_u64(b);
 	r->sys.nrhs = get_u64(b);

@@ -147,6 +147,7 @@ static int h_jet_insert(js_ctx *ctx, js_jet *jet, size_t at)
 	js_beads_init_row(r, at);
 	r->obs.ins_m += 1.0;
 	r->obs.ins_q += 1.0;
+	r->obs.mass_in += 1.0;
 	return JS_OK;
 }
 
@@ -170,6 +171,11 @@ static int h_jet_remove_leading(js_ctx *ctx, js_jet *jet)
 	double l = sqrt(l2);
 	o->rem_q += jet->q[0];
 	o->rem_m += jet->m[0];
+	o->mass_out += jet->m[0];
+	for (size_t k = 0; k < r->nbeads; k++)
+		if (r->beads[k].decl->flags & JS_BEAD_EXTENSIVE)
+			r->beads[k].removed +=
+				js_bead_values(jet, (js_bead_comp){r->beads[k].column})[0];
 	o->rem_v += jet->dim == 3 ? sqrt(speed2) : v.vx[0];
 	o->rem_sv += sqrt(dv2) / l;
 	o->rem_r += sqrt(jet->vol[0] / (M_PI * l));
@@ -227,6 +233,11 @@ static int h_obs_find(js_ctx *ctx, const char *key, js_obs_key *k)
 		k->id = JS_OBS_COUNT + b;
 		return JS_OK;
 	}
+	b = id < 0 ? js_beads_lookup_collected(ctx->run, key) : -1;
+	if (b >= 0) {
+		k->id = JS_OBS_COUNT + (int)ctx->run->nbeads + b;
+		return JS_OK;
+	}
 	if (id < 0)
 		return h_error(ctx, JS_ERR_CONFIG, "unknown output key '%s'",
 			       key);
@@ -237,6 +248,10 @@ static int h_obs_find(js_ctx *ctx, const char *key, js_obs_key *k)
 
 static double h_obs_value(js_ctx *ctx, js_obs_key k)
 {
+	size_t nb = ctx->run->nbeads;
+	if (k.id >= JS_OBS_COUNT + (int)nb)
+		return js_beads_collected(ctx->run,
+					  (size_t)k.id - JS_OBS_COUNT - nb);
 	if (k.id >= JS_OBS_COUNT)
 		return js_beads_observe(ctx->run, (size_t)(k.id - JS_OBS_COUNT));
 	return js_obs_value(ctx->run, k.id);
@@ -260,9 +275,11 @@ static int h_gather_rows(js_ctx *ctx, double *a, size_t n)
 
 static const char *h_obs_label(js_ctx *ctx, js_obs_key k)
 {
-	if (k.id >= JS_OBS_COUNT &&
-	    (size_t)(k.id - JS_OBS_COUNT) < ctx->run->nbeads)
+	size_t nb = ctx->run->nbeads;
+	if (k.id >= JS_OBS_COUNT && (size_t)(k.id - JS_OBS_COUNT) < nb)
 		return ctx->run->beads[k.id - JS_OBS_COUNT].label;
+	if (k.id >= JS_OBS_COUNT && (size_t)(k.id - JS_OBS_COUNT) < 2 * nb)
+		return ctx->run->beads[(size_t)k.id - JS_OBS_COUNT - nb].clabel;
 	return (k.id >= 0 && k.id < JS_OBS_COUNT) ? js_obs_table[k.id].label
 						  : "?";
 }

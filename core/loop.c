@@ -359,6 +359,9 @@ static int loop_start(js_run *r, loop_state *ls)
 		js_obs_reset_interval(r);
 		js_obs_start(r);
 		r->obs.nprints = 0;
+		r->obs.mass_in = 0.0;
+		for (size_t i = 0; i + 1 < j->n; i++)
+			r->obs.mass_in += j->m[i];
 		rc = force_updates(r);
 		if (rc == JS_OK)
 			rc = write_due(r, 1);

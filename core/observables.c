@@ -54,6 +54,9 @@ const js_obs_info js_obs_table[JS_OBS_COUNT] = {
 	[JS_OBS_CPC] = {"cpc", "cpc", "mean polymer fraction of the beads on the collector (evaporation)", 0},
 	[JS_OBS_DRC] = {"drc", "drc (cm)", "mean dry radius of the beads on the collector (evaporation)", 0},
 	[JS_OBS_EVF] = {"evf", "evf", "evaporated fraction of the solvent in the jet (evaporation)", 0},
+	[JS_OBS_MJET] = {"mjet", "mjet (g)", "mass of the beads in the jet (nozzle excluded, as inserted: no evaporation)", 0},
+	[JS_OBS_MCOL] = {"mcol", "mcol (g)", "mass removed at the collector since t = 0", 0},
+	[JS_OBS_MINS] = {"mins", "mins (g)", "mass of the initial jet and of every inserted bead since t = 0", 0},
 	[JS_OBS_MUT] = {"mut", "mut", "viscosity ratio mu/mu0 of the leading free bead (evaporation)", 0},
 };
 
@@ -119,6 +122,15 @@ void js_obs_accumulate(js_run *r, double w)
 				o->mxsx = v.x[i];
 			}
 	}
+}
+
+/* Sum of the core's bead masses, nozzle excluded. */
+static double jet_mass(const js_jet *j)
+{
+	double s = 0.0;
+	for (size_t i = 0; i + 1 < j->n; i++)
+		s += j->m[i];
+	return s;
 }
 
 void js_obs_start(js_run *r)
@@ -236,6 +248,9 @@ double js_obs_value(js_run *r, int id)
 	case JS_OBS_DRC: return force_value(r, "drc");
 	case JS_OBS_EVF: return force_value(r, "evf");
 	case JS_OBS_MUT: return force_value(r, "mut");
+	case JS_OBS_MJET: return jet_mass(j) * u->m0;
+	case JS_OBS_MCOL: return o->mass_out * u->m0;
+	case JS_OBS_MINS: return o->mass_in * u->m0;
 	case JS_OBS_COUNT: break;
 	}
 	return NAN;

@@ -21,7 +21,7 @@ typedef enum js_obs_id {
 	JS_OBS_SVC, JS_OBS_MFN, JS_OBS_MFC, JS_OBS_RC, JS_OBS_RRR, JS_OBS_LP,
 	JS_OBS_RLP, JS_OBS_NREF, JS_OBS_ANGL, JS_OBS_MXST, JS_OBS_MXSX,
 	JS_OBS_NMS, JS_OBS_ERMS, JS_OBS_V, JS_OBS_CPC, JS_OBS_DRC, JS_OBS_EVF,
-	JS_OBS_MUT, JS_OBS_COUNT
+	JS_OBS_MUT, JS_OBS_MJET, JS_OBS_MCOL, JS_OBS_MINS, JS_OBS_COUNT
 } js_obs_id;
 
 typedef struct js_obs_info {
@@ -46,6 +46,8 @@ typedef struct js_obs {
 	double rel_v;                     /* |v| of the last released bead */
 	double rel_v_prev, lp_prev;       /* at the end of the previous step */
 	unsigned long long removed_total; /* beads removed since t = 0 */
+	double mass_in, mass_out; /* since t = 0: initial jet + inserted,
+				     removed at the collector (internal) */
 	unsigned long long nref;
 	double wall_start, wall_last, cpu_last;
 	unsigned long long nprints;
