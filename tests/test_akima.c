@@ -115,7 +115,7 @@ static void mock_note_refinement(js_ctx *ctx)
 /* The plugins' per-bead components the mock run has (test_components):
  * columns after the core's 7, as js_jet_alloc lays them out. */
 static size_t mock_ncomps;
-static const unsigned mock_comp_flags[2] = {JS_BEAD_EXTENSIVE, 0};
+static unsigned mock_comp_flags[2] = {JS_BEAD_EXTENSIVE, 0};
 
 static size_t mock_bead_count(js_ctx *ctx)
 {
@@ -643,6 +643,64 @@ static void test_components(void)
 	CHECK(cl[j.n - 1] == last_l && cf[j.n - 1] == last_f,
 	      "components: the nozzle row changed");
 	mock_ncomps = 0;
+	js_jet_free(&j);
+	rm_free(&r);
+}
+
+/* JS_BEAD_BOUNDED: a drying jet's lost solvent, per element volume between
+ * 0 and a floor that many elements sit at (a plateau the spline would
+ * overshoot): every new density stays within the old range to rounding,
+ * and the sum holds. */
+static void test_bounded(void)
+{
+	const size_t N = 24;
+	remesher r;
+	rm_init(&r, 3);
+	param_set(&r.par, "threshold", 2.0 * LSTEP_CM);
+	CHECK(rm_create(&r) == JS_OK, "bounded: create");
+	js_jet j;
+	mock_ncomps = 1;
+	mock_comp_flags[0] = JS_BEAD_EXTENSIVE | JS_BEAD_BOUNDED;
+	CHECK(js_jet_alloc(&j, 3, 1, N) == JS_OK, "bounded: alloc");
+	CHECK(js_jet_set_count(&j, N) == JS_OK, "bounded: count");
+	memset(j.state, 0, (size_t)j.ncomp * N * sizeof(double));
+	js_state_view v = js_jet_view(&j);
+	double *cl = js_bead_values(&j, (js_bead_comp){7});
+	const double V0s = case5_units().V0s, el = 3.1 * LS, top = 0.9;
+	for (size_t i = 0; i < N; i++) {
+		double d = (double)i;
+		v.x[i] = el * (double)(N - 1 - i);
+		v.y[i] = 0.3 * el * sin(0.7 * d);
+		v.vx[i] = 0.1;
+		j.vol[i] = V0s * (1.0 + 0.05 * d);
+		j.frozen[i] = 0;
+		j.q[i] = j.m[i] = 1.0;
+		/* the leading half at the floor, then a steep fall to 0 */
+		double dens = i < N / 2 ? top : top * exp(-2.0 * (d - N / 2));
+		cl[i] = dens * j.vol[i];
+	}
+	double sum0 = 0.0, sum1 = 0.0, worst = 0.0;
+	for (size_t i = 0; i + 1 < N; i++)
+		sum0 += cl[i];
+	CHECK(step(&r, &j) == 1, "bounded: no remesh");
+	cl = js_bead_values(&j, (js_bead_comp){7});
+	for (size_t i = 0; i + 1 < j.n; i++) {
+		sum1 += cl[i];
+		worst = fmax(worst, cl[i] / j.vol[i] / top - 1.0);
+		worst = fmax(worst, -cl[i] / j.vol[i] / top);
+	}
+	double e_sum = fabs(sum1 - sum0) / sum0;
+	printf("bounded: %zu -> %zu beads; largest excursion beyond the old "
+	       "range %.1e (of the floor); sum drift %.1e\n",
+	       N, j.n, worst, e_sum);
+	CHECK(j.n > N, "bounded: the jet gained no bead");
+	/* measured: 0 and 7.8e-16; without JS_BEAD_BOUNDED the same jet
+	 * leaves the range by 9.9e-10 */
+	CHECK(worst < 1e-15, "bounded: a density left the old range by %g",
+	      worst);
+	CHECK(e_sum < 1e-15, "bounded: the sum moved by %g", e_sum);
+	mock_ncomps = 0;
+	mock_comp_flags[0] = JS_BEAD_EXTENSIVE;
 	js_jet_free(&j);
 	rm_free(&r);
 }
@@ -1311,6 +1369,7 @@ int main(int argc, char **argv)
 		test_curves();
 		test_straight();
 		test_components();
+		test_bounded();
 		test_conservation();
 		test_volume_loss();
 		test_kinks();

@@ -351,7 +351,12 @@ enum {
 	JS_BEAD_INTEGRATED = 1u,
 	/* extensive: a remesher conserves its sums (like mass and charge);
 	 * otherwise intensive: interpolated (like the stress) */
-	JS_BEAD_EXTENSIVE = 2u
+	JS_BEAD_EXTENSIVE = 2u,
+	/* ABI 2.1, with JS_BEAD_EXTENSIVE: a remesher keeps every new
+	 * element's density (value per element volume) within the range of
+	 * the old densities it replaces, besides conserving the sum (a
+	 * drying jet's lost solvent never passes its floor) */
+	JS_BEAD_BOUNDED = 4u
 };
 
 /* One per-bead component, declared in a descriptor's `beads`. The core

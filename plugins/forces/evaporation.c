@@ -80,7 +80,8 @@ static const js_param_decl params[] = {
 };
 
 static const js_bead_decl beads[] = {
-    {"solvent_lost", EV_VOLUME, JS_BEAD_INTEGRATED | JS_BEAD_EXTENSIVE, 0.0,
+    {"solvent_lost", EV_VOLUME,
+     JS_BEAD_INTEGRATED | JS_BEAD_EXTENSIVE | JS_BEAD_BOUNDED, 0.0,
      "solvent volume the element has lost to evaporation"},
     {"polymer_fraction", JS_DIM_NONE, 0, 0.0,
      "polymer mass fraction cp = cp0 V0 / V of the element"},

@@ -252,6 +252,45 @@ static void conserve(double *w, const double *basis, size_t n, double total)
 		w[big] += total - sum_c(w, n);
 }
 
+static double clamp(double y, double lo, double hi)
+{
+	return y < lo ? lo : y > hi ? hi : y;
+}
+
+/* Extensive plugin components: w_j = d_j V_j with every density d_j in
+ * [dlo, dhi] (the range of the old densities), their sum made `total` by
+ * moving each d_j towards the bound the residual points to, in proportion
+ * to its room, so that no density leaves the old range (a drying jet's
+ * solvent loss stays within its floor) beyond rounding. When the room
+ * cannot take the residual (the new volumes differ), the plain scaling. */
+static void conserve_bounded(double *w, const double *vol, size_t n,
+			     double total, double dlo, double dhi)
+{
+	double res = total - sum_c(w, n), room = 0.0;
+	const double bound = res > 0.0 ? dhi : dlo;
+	for (size_t j = 0; j < n; j++)
+		room += bound * vol[j] - w[j];
+	if (!(res != 0.0 && isfinite(room) && fabs(room) >= fabs(res) &&
+	      room != 0.0)) {
+		if (res != 0.0)
+			conserve(w, vol, n, total);
+		return;
+	}
+	const double f = res / room;
+	size_t big = 0;
+	double best = -1.0;
+	for (size_t j = 0; j < n; j++) {
+		double r = bound * vol[j] - w[j];
+		w[j] += f * r;
+		if (fabs(r) > best) {
+			best = fabs(r);
+			big = j;
+		}
+	}
+	for (int pass = 0; pass < 2; pass++)
+		w[big] += total - sum_c(w, n);
+}
+
 /* One interpolant through (x[i], y[i]): Akima from 5 knots (its minimum),
  * linear below that, a constant for one knot. x strictly increasing. */
 typedef struct ak_fit {
@@ -568,6 +607,8 @@ static int remesh_components(const ak_self *s, const js_jet *jet,
 		host->bead_info(s->ctx, c, &w->comps[c]);
 		const double *val = js_bead_values(jet, w->comps[c].bead);
 		const int ext = (w->comps[c].flags & JS_BEAD_EXTENSIVE) != 0;
+		const int bounded =
+			ext && (w->comps[c].flags & JS_BEAD_BOUNDED) != 0;
 		for (size_t m = 0; m < me; m++) {
 			size_t r = w->erow[m];
 			ky[m] = ext ? val[r] / jet->vol[r] : val[r];
@@ -580,12 +621,17 @@ static int remesh_components(const ak_self *s, const js_jet *jet,
 		double *out = w->ecomp + c * E;
 		for (size_t j = 0; j < E; j++) {
 			out[j] = fit_eval_ext(&f, 0.5 * (w->ps[j] + w->ps[j + 1]));
+			if (bounded)
+				out[j] = clamp(out[j], f.ymin, f.ymax);
 			if (ext)
 				out[j] *= w->evol[j];
 		}
-		fit_free(&f);
-		if (ext)
+		if (bounded)
+			conserve_bounded(out, w->evol, E, sum_c(val + ro, nr),
+					 f.ymin, f.ymax);
+		else if (ext)
 			conserve(out, w->evol, E, sum_c(val + ro, nr));
+		fit_free(&f);
 		for (size_t j = 0; j < E; j++)
 			if (!isfinite(out[j]))
 				return JS_ERR;
