@@ -87,6 +87,16 @@ enum slot {
 	S_PRIMARY_CUTOFF,
 	S_MAX_DISPL,
 	S_CUTOFF,
+	S_EVAP,
+	S_EVAP_POLYMER,
+	S_EVAP_AIRVISC,
+	S_EVAP_TEMP,
+	S_EVAP_HUMIDITY,
+	S_EVAP_B,
+	S_EVAP_M,
+	S_EVAP_TEV,
+	S_EVAP_DIFF,
+	S_EVAP_CEQ,
 	S_COUNT
 };
 
@@ -144,6 +154,16 @@ static const char *const slot_name[S_COUNT] = {
 	[S_REFINE_EVERY] = "dynamic refinement every",
 	[S_REFINE_START] = "dynamic refinement start",
 	[S_REFINE_ANCHOR] = "dynamic refinement anchor",
+	[S_EVAP] = "evaporation",
+	[S_EVAP_POLYMER] = "evaporation polymer frac",
+	[S_EVAP_AIRVISC] = "evaporation airviscosity",
+	[S_EVAP_TEMP] = "evaporation temperature",
+	[S_EVAP_HUMIDITY] = "evaporation umidity",
+	[S_EVAP_B] = "evaporation bconstant",
+	[S_EVAP_M] = "evaporation mconstant",
+	[S_EVAP_TEV] = "evaporation tconstant",
+	[S_EVAP_DIFF] = "evaporation diffusivity",
+	[S_EVAP_CEQ] = "evaporation relumidity",
 	[S_DRAGVEL] = "dragvel",
 	[S_MULTISTEP] = "multiple step",
 	[S_MULTISTEP_EVERY] = "multiple step every",
@@ -251,6 +271,17 @@ static const form forms[] = {
 	 NULL, NULL},
 	{"dynam|dynamic refin|refinement anchor", S_REFINE_ANCHOR, K_REAL, 0,
 	 NULL, NULL},
+	{"evaporation", S_EVAP, K_FLAG, 0, NULL, NULL},
+	{"evaporation polymer frac|fraction", S_EVAP_POLYMER, K_REAL, 0, NULL,
+	 NULL},
+	{"evaporation airviscosity", S_EVAP_AIRVISC, K_REAL, 0, NULL, NULL},
+	{"evaporation temperature", S_EVAP_TEMP, K_REAL, 0, NULL, NULL},
+	{"evaporation umidity", S_EVAP_HUMIDITY, K_REAL, 0, NULL, NULL},
+	{"evaporation bconstant", S_EVAP_B, K_REAL, 0, NULL, NULL},
+	{"evaporation mconstant", S_EVAP_M, K_REAL, 0, NULL, NULL},
+	{"evaporation tconstant", S_EVAP_TEV, K_REAL, 0, NULL, NULL},
+	{"evaporation diffusivity", S_EVAP_DIFF, K_REAL, 0, NULL, NULL},
+	{"evaporation relumidity", S_EVAP_CEQ, K_REAL, 0, NULL, NULL},
 	{"restart", S_NONE, K_WORD, F_IGNORE, "restart from restart.dat",
 	 "yes|reset|no"},
 	{"dragvel", S_DRAGVEL, K_FLAG, 0, NULL, NULL},
@@ -1101,6 +1132,12 @@ static int check_input(reader *r)
 		{S_MULTISTEP, S_PRIMARY_CUTOFF},
 		{S_REFINE, S_REFINE_EVERY},
 		{S_REFINE, S_REFINE_THRESHOLD},
+		{S_EVAP, S_EVAP_POLYMER},
+		{S_EVAP, S_EVAP_AIRVISC},
+		{S_EVAP, S_EVAP_TEMP},
+		{S_EVAP, S_EVAP_HUMIDITY},
+		{S_EVAP, S_EVAP_B},
+		{S_EVAP, S_EVAP_M},
 	};
 	int n = 0;
 	char what[128];
@@ -1339,6 +1376,39 @@ static void emit_viscoelastic(reader *r, emitter *e)
 	}
 }
 
+/* `evaporation yes`: [force.evaporation], and the air's viscosity in [air]
+ * unless `airdrag yes` gave it (the two must then agree: jetspin has one
+ * air). */
+static void emit_evaporation(reader *r, emitter *e)
+{
+	if (!on(r, S_EVAP))
+		return;
+	const char *sec = "force.evaporation";
+	put_slot(e, sec, "polymer_fraction", S_EVAP_POLYMER);
+	put_slot(e, sec, "temperature", S_EVAP_TEMP);
+	put_slot(e, sec, "relative_humidity", S_EVAP_HUMIDITY);
+	put_slot(e, sec, "b_constant", S_EVAP_B);
+	put_slot(e, sec, "m_constant", S_EVAP_M);
+	put_slot(e, sec, "relaxation_exponent", S_EVAP_TEV);
+	put_slot(e, sec, "diffusivity", S_EVAP_DIFF);
+	put_slot(e, sec, "saturation_ratio", S_EVAP_CEQ);
+	if (!on(r, S_AIRDRAG)) {
+		put_slot(e, "air", "viscosity", S_EVAP_AIRVISC);
+		return;
+	}
+	if (e->rc == JS_OK &&
+	    r->v[S_AIRDRAG_VISCOSITY].x != r->v[S_EVAP_AIRVISC].x)
+		e->rc = js_diag_set(r->d, JS_ERR_CONFIG,
+				    "%s:%d: 'evaporation airviscosity %s' "
+				    "differs from 'airdrag airviscosity %s' "
+				    "(line %d): jetspin has one air ([air] "
+				    "viscosity); give the same value",
+				    r->file, r->v[S_EVAP_AIRVISC].line,
+				    r->v[S_EVAP_AIRVISC].text,
+				    r->v[S_AIRDRAG_VISCOSITY].text,
+				    r->v[S_AIRDRAG_VISCOSITY].line);
+}
+
 /* Surface tension (3-D only), gravity, and the air: `airdrag yes` brings
  * the drag, the lift and the noise, which share the air's properties. */
 static void emit_other_forces(reader *r, emitter *e)
@@ -1366,6 +1436,7 @@ static void emit_other_forces(reader *r, emitter *e)
 		put_slot(e, "air", "viscosity", S_AIRDRAG_VISCOSITY);
 		put_slot(e, "air", "velocity", S_AIRDRAG_VELOCITY);
 	}
+	emit_evaporation(r, e);
 }
 
 /* The events: [nozzle] (a perturbation only in 3-D), [collector],
@@ -1467,6 +1538,10 @@ static void warn_dropped(reader *r)
 	warn_unused(r, S_MULTISTEP, ms, 3, "without 'multiple step yes'");
 	warn_unused(r, S_REFINE, ref, 4,
 		    "without 'dynamic refinement yes'");
+	static const int evap[] = {S_EVAP_POLYMER, S_EVAP_AIRVISC, S_EVAP_TEMP,
+				   S_EVAP_HUMIDITY, S_EVAP_B,	   S_EVAP_M,
+				   S_EVAP_TEV,	   S_EVAP_DIFF,	   S_EVAP_CEQ};
+	warn_unused(r, S_EVAP, evap, 9, "without 'evaporation yes'");
 	if (!three_d && given(r, S_SURFACE) && r->v[S_SURFACE].x != 0)
 		warnf(r, r->v[S_SURFACE].line,
 		      "'surface tension' has no effect in the 1-D model "
