@@ -97,6 +97,10 @@ enum slot {
 	S_EVAP_TEV,
 	S_EVAP_DIFF,
 	S_EVAP_CEQ,
+	S_VM,
+	S_VM_DIST,
+	S_VM_RADIUS,
+	S_VM_DENSITY,
 	S_COUNT
 };
 
@@ -164,6 +168,10 @@ static const char *const slot_name[S_COUNT] = {
 	[S_EVAP_TEV] = "evaporation tconstant",
 	[S_EVAP_DIFF] = "evaporation diffusivity",
 	[S_EVAP_CEQ] = "evaporation relumidity",
+	[S_VM] = "variable mass",
+	[S_VM_DIST] = "variable mass npdist",
+	[S_VM_RADIUS] = "variable mass npradius",
+	[S_VM_DENSITY] = "variable mass npmass",
 	[S_DRAGVEL] = "dragvel",
 	[S_MULTISTEP] = "multiple step",
 	[S_MULTISTEP_EVERY] = "multiple step every",
@@ -297,8 +305,12 @@ static const form forms[] = {
 	 NULL},
 	{"magnetic field", S_NONE, K_REST, F_IGNORE,
 	 "developer-only magnetic field", NULL},
-	{"variable mass", S_NONE, K_REST, F_IGNORE,
-	 "developer-only variable bead mass", NULL},
+	{"variable mass", S_VM, K_FLAG, 0, NULL, NULL},
+	{"variable mass npdist", S_VM_DIST, K_REAL, 0, NULL, NULL},
+	{"variable mass npradius", S_VM_RADIUS, K_REAL, 0, NULL, NULL},
+	{"variable mass npmass", S_VM_DENSITY, K_REAL, 0, NULL, NULL},
+	{"variable mass deviation|correlation|typemass|lenprobmassa", S_NONE,
+	 K_REST, F_IGNORE, "version 1.20's random bead masses", NULL},
 	{"variable charge", S_NONE, K_REST, F_IGNORE,
 	 "developer-only variable bead charge", NULL},
 	{"wall", S_NONE, K_REST, F_IGNORE,
@@ -1138,6 +1150,9 @@ static int check_input(reader *r)
 		{S_EVAP, S_EVAP_HUMIDITY},
 		{S_EVAP, S_EVAP_B},
 		{S_EVAP, S_EVAP_M},
+		{S_VM, S_VM_DIST},
+		{S_VM, S_VM_RADIUS},
+		{S_VM, S_VM_DENSITY},
 	};
 	int n = 0;
 	char what[128];
@@ -1437,6 +1452,11 @@ static void emit_other_forces(reader *r, emitter *e)
 		put_slot(e, "air", "velocity", S_AIRDRAG_VELOCITY);
 	}
 	emit_evaporation(r, e);
+	if (on(r, S_VM)) {
+		put_slot(e, "force.particles", "spacing", S_VM_DIST);
+		put_slot(e, "force.particles", "radius", S_VM_RADIUS);
+		put_slot(e, "force.particles", "density", S_VM_DENSITY);
+	}
 }
 
 /* The events: [nozzle] (a perturbation only in 3-D), [collector],
@@ -1542,6 +1562,8 @@ static void warn_dropped(reader *r)
 				   S_EVAP_HUMIDITY, S_EVAP_B,	   S_EVAP_M,
 				   S_EVAP_TEV,	   S_EVAP_DIFF,	   S_EVAP_CEQ};
 	warn_unused(r, S_EVAP, evap, 9, "without 'evaporation yes'");
+	static const int vm[] = {S_VM_DIST, S_VM_RADIUS, S_VM_DENSITY};
+	warn_unused(r, S_VM, vm, 3, "without 'variable mass yes'");
 	if (!three_d && given(r, S_SURFACE) && r->v[S_SURFACE].x != 0)
 		warnf(r, r->v[S_SURFACE].line,
 		      "'surface tension' has no effect in the 1-D model "

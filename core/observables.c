@@ -57,6 +57,8 @@ const js_obs_info js_obs_table[JS_OBS_COUNT] = {
 	[JS_OBS_MJET] = {"mjet", "mjet (g)", "mass of the beads in the jet (nozzle excluded, as inserted: no evaporation)", 0},
 	[JS_OBS_MCOL] = {"mcol", "mcol (g)", "mass removed at the collector since t = 0", 0},
 	[JS_OBS_MINS] = {"mins", "mins (g)", "mass of the initial jet and of every inserted bead since t = 0", 0},
+	[JS_OBS_NPI] = {"npi", "npi", "particles placed in the jet since t = 0 (particles)", 0},
+	[JS_OBS_MPI] = {"mpi", "mpi (g)", "mass the placed particles added since t = 0 (particles)", 0},
 	[JS_OBS_MUT] = {"mut", "mut", "viscosity ratio mu/mu0 of the leading free bead (evaporation)", 0},
 };
 
@@ -248,6 +250,8 @@ double js_obs_value(js_run *r, int id)
 	case JS_OBS_DRC: return force_value(r, "drc");
 	case JS_OBS_EVF: return force_value(r, "evf");
 	case JS_OBS_MUT: return force_value(r, "mut");
+	case JS_OBS_NPI: return force_value(r, "npi");
+	case JS_OBS_MPI: return force_value(r, "mpi");
 	case JS_OBS_MJET: return jet_mass(j) * u->m0;
 	case JS_OBS_MCOL: return o->mass_out * u->m0;
 	case JS_OBS_MINS: return o->mass_in * u->m0;

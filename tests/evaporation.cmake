@@ -8,3 +8,4 @@ set_tests_properties(test_evaporation PROPERTIES
   ENVIRONMENT "JS_BINARY_DIR=${PROJECT_BINARY_DIR}")
 add_dependencies(test_evaporation js_evaporation js_viscoelastic)
 js_script_test(evaporation check_evaporation.py)
+js_script_test(particles check_particles.py)

@@ -1,0 +1,100 @@
+"""Particle-laden jets (the particles force, docs/model.md "Particles"):
+the demo's jet over a 0.3 cm gap with a particle of r = 1e-4 cm and
+rho_p = 5 g/cm^3 every 0.04 cm of inserted jet (the issue's 0.5 cm would
+place none in this short run: the spacing only sets how many). Checks:
+without remeshing, the particle count on every bead is a whole number and
+the count in the jet plus the collected count equals the number placed,
+exactly, which is one on every second new bead (l_step = 0.02 cm); with
+the akima remesher the total mass (solution and particles, in the jet and
+collected) equals the inserted mass to 1e-14 relative and the count
+balances to rounding; a restart continues bit for bit; `variable mass`
+converts."""
+import os
+from jstest import SRC, Tally, read_table, run, tmpdir
+
+t = Tally()
+work = tmpdir("particles")
+T = 2e-3
+KEYS = ("t n nref mjet mcol mins particles particles_collected npi particle_mass "
+        "particle_mass_collected mpi")
+BASE = ["--config", os.path.join(SRC, "configs", "demo.ini"),
+        "--set", "run.final_time=%g" % T, "--set", "run.print_time=5e-5",
+        "--set", "jet.collector_distance=0.3", "--set", "field.potential=2.25",
+        "--set", "force.particles.spacing=0.04", "--set", "force.particles.radius=1e-4",
+        "--set", "force.particles.density=5", "--set", "output.statdat.keys=" + KEYS,
+        "--set", "output.extxyz.every=%g" % (T / 4)]
+
+
+def table(out):
+    hdr, rows = read_table(os.path.join(out, "statout.dat"))
+    return {k: [r[i] for r in rows] for i, k in enumerate(hdr)}
+
+
+def case(name, extra):
+    out = os.path.join(work, name)
+    code, _, err = run(BASE + ["--set", "run.output_dir=" + out] + extra)
+    t.check(code == 0, "%s: exit %d: %s" % (name, code, err[-800:]))
+    return out, table(out)
+
+
+# no remeshing: whole particles, an exact count
+out, c = case("plain", [])
+m_bead = c["mins"][0] / c["n"][0]  # one bead of the undeformed jet, g
+seen = [round(m / m_bead) for m in c["mins"]]  # the initial bead and the inserted ones
+exact = all(a + b == p for a, b, p in zip(c["particles"], c["particles_collected"], c["npi"]))
+t.check(exact, "particles in the jet + collected = placed, exactly, at every print")
+t.check(all(p == n // 2 for p, n in zip(c["npi"], seen)),
+        "one particle every second new bead: %s placed on %s beads"
+        % (c["npi"][-1], seen[-1]))
+t.check(c["particles_collected"][-1] > 0 and c["npi"][-1] >= 10,
+        "particles reached the collector (%g of %g)" % (c["particles_collected"][-1], c["npi"][-1]))
+whole = True
+for line in open(os.path.join(out, "traj.extxyz")):
+    if "Properties=" in line:
+        props = line.split("Properties=")[1].split()[0].split(":")
+        col, k = None, 0
+        for nm, wd in zip(props[0::3], [int(x) for x in props[2::3]]):
+            if nm == "particles":
+                col = k
+            k += wd
+    elif len(line.split()) > 5 and col is not None:
+        v = float(line.split()[col])
+        whole &= v == round(v)
+t.check(whole, "every bead carries a whole number of particles")
+
+# the remesher on: the sums hold
+out, c = case("remesh", ["--set", "remesh.plugin=akima", "--set", "remesh.threshold=0.03"])
+tot = [a + b + x + y for a, b, x, y in zip(c["mjet"], c["mcol"], c["particle_mass"],
+                                           c["particle_mass_collected"])]
+ins = [m + p for m, p in zip(c["mins"], c["mpi"])]
+bal = max(abs(a - b) / b for a, b in zip(tot, ins))
+cnt = max(abs(a + b - p) for a, b, p in zip(c["particles"], c["particles_collected"], c["npi"]))
+print("remesh: %d remeshes, mass balance %.2e, count balance %.2e of %g particles"
+      % (c["nref"][-1], bal, cnt, c["npi"][-1]))
+t.check(c["nref"][-1] > 0, "the remesher ran")
+# measured: 4.6e-16 and 5.3e-15
+t.check(bal < 5e-15, "jet + collected - inserted mass: %.2e" % bal)
+t.check(cnt < 5e-14, "particle count balance: %.2e" % cnt)
+
+# restart halfway: the same bytes
+half = os.path.join(work, "half")
+code, _, err = run(BASE + ["--set", "remesh.plugin=akima", "--set", "remesh.threshold=0.03",
+                           "--set", "run.output_dir=" + half, "--set", "run.final_time=%g" % (T / 2),
+                           "--set", "output.checkpoint.every=%g" % (T / 2)])
+t.check(code == 0, "half: %s" % err[-400:])
+code, _, err = run(["--restart", os.path.join(half, "checkpoint.jsck"), "--set", "run.final_time=%g" % T])
+t.check(code == 0, "restart: %s" % err[-400:])
+t.check(open(os.path.join(out, "statout.dat"), "rb").read() ==
+        open(os.path.join(half, "statout.dat"), "rb").read(), "restart: statout.dat identical")
+
+# legacy
+dat = os.path.join(work, "input.dat")
+src = open(os.path.join(SRC, "examples", "input-3", "input.dat")).read()
+src = src.replace(" Finish", " variable mass yes\n variable mass npdist 0.5d0\n"
+                  " variable mass npradius 1.d-4\n variable mass npmass 5.d0\n Finish")
+open(dat, "w").write(src)
+code, ini, err = run(["--convert", dat])
+t.check(code == 0 and "[force.particles]" in ini and "spacing = 0.5" in ini
+        and "radius = 1.d-4" in ini.replace("1e-4", "1.d-4") or "radius = 1e-4" in ini,
+        "variable mass converts: %s" % (err[-300:] or ini[-300:]))
+t.finish()
