@@ -95,6 +95,6 @@ src = src.replace(" Finish", " variable mass yes\n variable mass npdist 0.5d0\n"
 open(dat, "w").write(src)
 code, ini, err = run(["--convert", dat])
 t.check(code == 0 and "[force.particles]" in ini and "spacing = 0.5" in ini
-        and "radius = 1.d-4" in ini.replace("1e-4", "1.d-4") or "radius = 1e-4" in ini,
+        and ("radius = 1e-4" in ini or "radius = 1.d-4" in ini),
         "variable mass converts: %s" % (err[-300:] or ini[-300:]))
 t.finish()
