@@ -169,22 +169,53 @@ static inline double volume_ratio(const evap *e, double L, double V0)
 	return fmax(r, e->floor_ratio);
 }
 
-static int derive(void *self, const js_eval *ev, js_derive_out *out)
+/* The ratios of rows [0, n): with x = ln(V/V0), cp^m - cp0^m =
+ * cp0^m (e^(-m x) - 1) and theta/theta0 = e^(-tev x), which is V0/V for
+ * Yarin's tev = 1 (one exponential less a bead). */
+static void ratios(const evap *e, const double *L, const double *V0,
+		   js_derive_out *out)
 {
-	const evap *e = self;
-	const double *L = js_bead_stage(&ev->s, e->lost), *V0 = ev->vol;
 	double *vr = out->own[0], *mu = out->own[1], *th = out->own[2];
-	const double ln10B = M_LN10 * e->B;
+	const double kmu = M_LN10 * e->B * e->cp0m;
 	for (size_t i = 0; i < out->n; i++) {
 		double r = volume_ratio(e, L[i], V0[i]);
-		double cp = e->cp0 / r;
 		vr[i] = r;
-		mu[i] = exp(ln10B * (pow(cp, e->m) - e->cp0m));
-		th[i] = pow(r, -e->tev);
+		mu[i] = exp(kmu * (exp(-e->m * log(r)) - 1.0));
 		out->mass_factor[i] *= r;
 		out->vol_factor[i] *= r;
 	}
+	if (e->tev == 1.0)
+		for (size_t i = 0; i < out->n; i++)
+			th[i] = 1.0 / vr[i];
+	else
+		for (size_t i = 0; i < out->n; i++)
+			th[i] = exp(-e->tev * log(vr[i]));
+}
+
+static int derive(void *self, const js_eval *ev, js_derive_out *out)
+{
+	const evap *e = self;
+	ratios(e, js_bead_stage(&ev->s, e->lost), ev->vol, out);
 	return JS_OK;
+}
+
+/* x^(1/3) for x >= 0 without a library call, so that the rate loop
+ * vectorises: Kahan's exponent-third first guess (within 6 %), then three
+ * Halley steps y <- y (y^3 + 2x) / (2y^3 + x), each cubing the relative
+ * error (6e-2 -> 2e-4 -> 1e-11 -> rounding); 0 for x = 0. */
+static inline double cube_root(double x)
+{
+	union {
+		double d;
+		unsigned long long u;
+	} b = {x};
+	b.u = b.u / 3u + 0x2a9f7893782da1ceull;
+	double y = b.d;
+	for (int k = 0; k < 3; k++) {
+		double y3 = y * y * y;
+		y *= (y3 + 2.0 * x) / (2.0 * y3 + x);
+	}
+	return x > 0.0 ? y : 0.0;
 }
 
 static int accel(void *self, const js_eval *ev, js_state_view *d, size_t lo,
@@ -201,11 +232,11 @@ static int accel(void *self, const js_eval *ev, js_state_view *d, size_t lo,
 		double v2 = vx[i] * vx[i];
 		if (three)
 			v2 += vy[i] * vy[i] + vz[i] * vz[i];
-		double a = sqrt(V[i] / (M_PI * l));
-		double re = e->two_over_nu * a * sqrt(v2);
+		/* Re = (2/nu) sqrt(V v^2 / (pi l)) */
+		double re = e->two_over_nu * sqrt(V[i] * v2 / (M_PI * l));
 		/* solid beads stop: a select, not a branch on the rate */
 		double on = vr[i] > e->floor_ratio ? 1.0 : 0.0;
-		rate[i] += on * (e->k * cbrt(re) * l);
+		rate[i] += on * (e->k * cube_root(re) * l);
 	}
 	return JS_OK;
 }
