@@ -17,7 +17,22 @@ typedef struct js_bead_slot {
 	int column;	/* nbase + index */
 	double initial; /* internal units */
 	char label[64]; /* column header: "name (unit)" */
+	char clabel[80]; /* the same of NAME_collected */
+	double removed; /* extensive: sum removed at the collector (internal) */
 } js_bead_slot;
+
+/* ABI 2.1: a per-bead quantity a force derives at each evaluation
+ * (js_derived_decl); its index in r->derived is its js_eval.derived id. */
+typedef struct js_derived_slot {
+	const js_derived_decl *decl;
+	js_ctx *owner;
+} js_derived_slot;
+
+/* 1 if the instance is a force with a derive op (built for minor >= 1). */
+int js_ctx_has_derive(const js_ctx *c);
+
+/* Index of the derived quantity `name`, or -1. */
+int js_derived_lookup(const js_run *r, const char *name);
 
 /* Collects the components of the run's bound instances (before any
  * create): checks names, uniqueness and kinds. Errors: JS_ERR_CONFIG. */
@@ -39,5 +54,10 @@ void js_beads_init_row(js_run *r, size_t at);
 /* The print key of component k: the sum over the jet's beads (extensive)
  * or their mean (intensive), nozzle excluded, CGS. */
 double js_beads_observe(const js_run *r, size_t k);
+
+/* The print key NAME_collected of an extensive component: its index, or
+ * -1; and its value, the sum removed at the collector since t = 0, CGS. */
+int js_beads_lookup_collected(const js_run *r, const char *key);
+double js_beads_collected(const js_run *r, size_t k);
 
 #endif

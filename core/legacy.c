@@ -93,6 +93,20 @@ enum slot {
 	S_PRIMARY_CUTOFF,
 	S_MAX_DISPL,
 	S_CUTOFF,
+	S_EVAP,
+	S_EVAP_POLYMER,
+	S_EVAP_AIRVISC,
+	S_EVAP_TEMP,
+	S_EVAP_HUMIDITY,
+	S_EVAP_B,
+	S_EVAP_M,
+	S_EVAP_TEV,
+	S_EVAP_DIFF,
+	S_EVAP_CEQ,
+	S_VM,
+	S_VM_DIST,
+	S_VM_RADIUS,
+	S_VM_DENSITY,
 	S_COUNT
 };
 
@@ -156,6 +170,20 @@ static const char *const slot_name[S_COUNT] = {
 	[S_REFINE_EVERY] = "dynamic refinement every",
 	[S_REFINE_START] = "dynamic refinement start",
 	[S_REFINE_ANCHOR] = "dynamic refinement anchor",
+	[S_EVAP] = "evaporation",
+	[S_EVAP_POLYMER] = "evaporation polymer frac",
+	[S_EVAP_AIRVISC] = "evaporation airviscosity",
+	[S_EVAP_TEMP] = "evaporation temperature",
+	[S_EVAP_HUMIDITY] = "evaporation umidity",
+	[S_EVAP_B] = "evaporation bconstant",
+	[S_EVAP_M] = "evaporation mconstant",
+	[S_EVAP_TEV] = "evaporation tconstant",
+	[S_EVAP_DIFF] = "evaporation diffusivity",
+	[S_EVAP_CEQ] = "evaporation relumidity",
+	[S_VM] = "variable mass",
+	[S_VM_DIST] = "variable mass npdist",
+	[S_VM_RADIUS] = "variable mass npradius",
+	[S_VM_DENSITY] = "variable mass npmass",
 	[S_DRAGVEL] = "dragvel",
 	[S_MULTISTEP] = "multiple step",
 	[S_MULTISTEP_EVERY] = "multiple step every",
@@ -272,6 +300,17 @@ static const form forms[] = {
 	 NULL, NULL},
 	{"dynam|dynamic refin|refinement anchor", S_REFINE_ANCHOR, K_REAL, 0,
 	 NULL, NULL},
+	{"evaporation", S_EVAP, K_FLAG, 0, NULL, NULL},
+	{"evaporation polymer frac|fraction", S_EVAP_POLYMER, K_REAL, 0, NULL,
+	 NULL},
+	{"evaporation airviscosity", S_EVAP_AIRVISC, K_REAL, 0, NULL, NULL},
+	{"evaporation temperature", S_EVAP_TEMP, K_REAL, 0, NULL, NULL},
+	{"evaporation umidity", S_EVAP_HUMIDITY, K_REAL, 0, NULL, NULL},
+	{"evaporation bconstant", S_EVAP_B, K_REAL, 0, NULL, NULL},
+	{"evaporation mconstant", S_EVAP_M, K_REAL, 0, NULL, NULL},
+	{"evaporation tconstant", S_EVAP_TEV, K_REAL, 0, NULL, NULL},
+	{"evaporation diffusivity", S_EVAP_DIFF, K_REAL, 0, NULL, NULL},
+	{"evaporation relumidity", S_EVAP_CEQ, K_REAL, 0, NULL, NULL},
 	{"restart", S_NONE, K_WORD, F_IGNORE, "restart from restart.dat",
 	 "yes|reset|no"},
 	{"dragvel", S_DRAGVEL, K_FLAG, 0, NULL, NULL},
@@ -283,8 +322,12 @@ static const form forms[] = {
 	{"cutoff", S_CUTOFF, K_REAL, 0, NULL, NULL},
 	{"cutoff points", S_CUTOFF, K_REAL, F_CUTOFF_POINTS, NULL, NULL},
 	/* Developer-build directives: the released original refuses them. */
-	{"variable mass", S_NONE, K_REST, F_IGNORE,
-	 "developer-only variable bead mass", NULL},
+	{"variable mass", S_VM, K_FLAG, 0, NULL, NULL},
+	{"variable mass npdist", S_VM_DIST, K_REAL, 0, NULL, NULL},
+	{"variable mass npradius", S_VM_RADIUS, K_REAL, 0, NULL, NULL},
+	{"variable mass npmass", S_VM_DENSITY, K_REAL, 0, NULL, NULL},
+	{"variable mass deviation|correlation|typemass|lenprobmassa", S_NONE,
+	 K_REST, F_IGNORE, "version 1.20's random bead masses", NULL},
 	{"variable charge", S_NONE, K_REST, F_IGNORE,
 	 "developer-only variable bead charge", NULL},
 	{"wall", S_NONE, K_REST, F_IGNORE,
@@ -1229,6 +1272,15 @@ static int check_input(reader *r)
 		{S_MULTISTEP, S_PRIMARY_CUTOFF},
 		{S_REFINE, S_REFINE_EVERY},
 		{S_REFINE, S_REFINE_THRESHOLD},
+		{S_EVAP, S_EVAP_POLYMER},
+		{S_EVAP, S_EVAP_AIRVISC},
+		{S_EVAP, S_EVAP_TEMP},
+		{S_EVAP, S_EVAP_HUMIDITY},
+		{S_EVAP, S_EVAP_B},
+		{S_EVAP, S_EVAP_M},
+		{S_VM, S_VM_DIST},
+		{S_VM, S_VM_RADIUS},
+		{S_VM, S_VM_DENSITY},
 	};
 	int n = 0;
 	char what[128];
@@ -1509,6 +1561,39 @@ static void emit_viscoelastic(reader *r, emitter *e)
 	}
 }
 
+/* `evaporation yes`: [force.evaporation], and the air's viscosity in [air]
+ * unless `airdrag yes` gave it (the two must then agree: jetspin has one
+ * air). */
+static void emit_evaporation(reader *r, emitter *e)
+{
+	if (!on(r, S_EVAP))
+		return;
+	const char *sec = "force.evaporation";
+	put_slot(e, sec, "polymer_fraction", S_EVAP_POLYMER);
+	put_slot(e, sec, "temperature", S_EVAP_TEMP);
+	put_slot(e, sec, "relative_humidity", S_EVAP_HUMIDITY);
+	put_slot(e, sec, "b_constant", S_EVAP_B);
+	put_slot(e, sec, "m_constant", S_EVAP_M);
+	put_slot(e, sec, "relaxation_exponent", S_EVAP_TEV);
+	put_slot(e, sec, "diffusivity", S_EVAP_DIFF);
+	put_slot(e, sec, "saturation_ratio", S_EVAP_CEQ);
+	if (!on(r, S_AIRDRAG)) {
+		put_slot(e, "air", "viscosity", S_EVAP_AIRVISC);
+		return;
+	}
+	if (e->rc == JS_OK &&
+	    r->v[S_AIRDRAG_VISCOSITY].x != r->v[S_EVAP_AIRVISC].x)
+		e->rc = js_diag_set(r->d, JS_ERR_CONFIG,
+				    "%s:%d: 'evaporation airviscosity %s' "
+				    "differs from 'airdrag airviscosity %s' "
+				    "(line %d): jetspin has one air ([air] "
+				    "viscosity); give the same value",
+				    r->file, r->v[S_EVAP_AIRVISC].line,
+				    r->v[S_EVAP_AIRVISC].text,
+				    r->v[S_AIRDRAG_VISCOSITY].text,
+				    r->v[S_AIRDRAG_VISCOSITY].line);
+}
+
 /* Surface tension (3-D only), gravity, and the air: `airdrag yes` brings
  * the drag, the lift and the noise, which share the air's properties. */
 static void emit_other_forces(reader *r, emitter *e)
@@ -1543,6 +1628,12 @@ static void emit_other_forces(reader *r, emitter *e)
 		put_slot(e, "air", "density", S_AIRDRAG_DENSITY);
 		put_slot(e, "air", "viscosity", S_AIRDRAG_VISCOSITY);
 		put_slot(e, "air", "velocity", S_AIRDRAG_VELOCITY);
+	}
+	emit_evaporation(r, e);
+	if (on(r, S_VM)) {
+		put_slot(e, "force.particles", "spacing", S_VM_DIST);
+		put_slot(e, "force.particles", "radius", S_VM_RADIUS);
+		put_slot(e, "force.particles", "density", S_VM_DENSITY);
 	}
 }
 
@@ -1696,6 +1787,12 @@ static void warn_dropped(reader *r)
 	warn_unused(r, S_REFINE, ref, 4,
 		    "without 'dynamic refinement yes'");
 	warn_dropped_devline(r);
+	static const int evap[] = {S_EVAP_POLYMER, S_EVAP_AIRVISC, S_EVAP_TEMP,
+				   S_EVAP_HUMIDITY, S_EVAP_B,	   S_EVAP_M,
+				   S_EVAP_TEV,	   S_EVAP_DIFF,	   S_EVAP_CEQ};
+	warn_unused(r, S_EVAP, evap, 9, "without 'evaporation yes'");
+	static const int vm[] = {S_VM_DIST, S_VM_RADIUS, S_VM_DENSITY};
+	warn_unused(r, S_VM, vm, 3, "without 'variable mass yes'");
 	if (!three_d && given(r, S_SURFACE) && r->v[S_SURFACE].x != 0)
 		warnf(r, r->v[S_SURFACE].line,
 		      "'surface tension' has no effect in the 1-D model "
