@@ -499,6 +499,8 @@ static int loop_step(js_run *r, loop_state *ls)
 		rc = advance(r, ls, &h_done, &at_print);
 	if (rc == JS_OK)
 		rc = check_step(r);
+	if (rc == JS_OK && ls->adaptive)
+		js_obs_step_end(r);
 	if (rc == JS_OK)
 		rc = chain_events(r);
 	if (rc == JS_OK)

@@ -87,43 +87,64 @@ static double path_length(const js_jet *j)
 	return L;
 }
 
+static void sample_stress(js_obs *o, const js_jet *j)
+{
+	js_state_view v = js_jet_view(j);
+	for (size_t i = 0; i + 1 < j->n; i++)
+		if (v.st[i] > o->mxst) {
+			o->mxst = v.st[i];
+			o->mxsx = v.x[i];
+		}
+}
+
+static int wants_lp(const js_obs *o)
+{
+	return wants(o, JS_OBS_LP) || wants(o, JS_OBS_RLP);
+}
+
+static int wants_mxst(const js_obs *o)
+{
+	return wants(o, JS_OBS_MXST) || wants(o, JS_OBS_MXSX);
+}
+
+void js_obs_step_end(js_run *r)
+{
+	js_obs *o = &r->obs;
+	o->lp_end = wants_lp(o) ? path_length(&r->jet) : 0.0;
+	if (wants_mxst(o))
+		sample_stress(o, &r->jet);
+}
+
 void js_obs_accumulate(js_run *r, double w)
 {
 	js_obs *o = &r->obs;
 	o->nsteps++;
 	o->sum_w += w;
-	int want_lp = wants(o, JS_OBS_LP) || wants(o, JS_OBS_RLP);
-	double lp = want_lp ? path_length(&r->jet) : 0.0;
+	double lp = wants_lp(o) ? path_length(&r->jet) : 0.0;
 	if (w == 1.0) {
 		/* fixed steps: the original's mean over steps */
 		o->sum_vn += o->rel_v;
 		o->sum_lp += lp;
 	} else {
-		/* a mean over time: the release speed holds from the step's
-		 * start (releases happen at step ends), the path length is
-		 * smooth (trapezoid) */
+		/* a mean over time of what the step saw: the release speed
+		 * holds from the step's start (releases happen at step ends),
+		 * the path length is smooth between the state after the last
+		 * step's events and this step's end before its own
+		 * (trapezoid; js_obs_step_end) */
 		o->sum_vn += w * o->rel_v_prev;
-		o->sum_lp += w * 0.5 * (o->lp_prev + lp);
+		o->sum_lp += w * 0.5 * (o->lp_prev + o->lp_end);
 	}
 	o->rel_v_prev = o->rel_v;
 	o->lp_prev = lp;
-	if (wants(o, JS_OBS_MXST) || wants(o, JS_OBS_MXSX)) {
-		js_state_view v = js_jet_view(&r->jet);
-		for (size_t i = 0; i + 1 < r->jet.n; i++)
-			if (v.st[i] > o->mxst) {
-				o->mxst = v.st[i];
-				o->mxsx = v.x[i];
-			}
-	}
+	if (wants_mxst(o))
+		sample_stress(o, &r->jet);
 }
 
 void js_obs_start(js_run *r)
 {
 	js_obs *o = &r->obs;
 	o->rel_v_prev = o->rel_v;
-	o->lp_prev = (wants(o, JS_OBS_LP) || wants(o, JS_OBS_RLP))
-			     ? path_length(&r->jet)
-			     : 0.0;
+	o->lp_prev = wants_lp(o) ? path_length(&r->jet) : 0.0;
 }
 
 /* A key some force computes (nms, erms of coulomb_mts, v of static_field):

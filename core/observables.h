@@ -44,6 +44,7 @@ typedef struct js_obs {
 	/* running values */
 	double rel_v;                     /* |v| of the last released bead */
 	double rel_v_prev, lp_prev;       /* at the end of the previous step */
+	double lp_end; /* this step's end, before its events (adaptive) */
 	unsigned long long removed_total; /* beads removed since t = 0 */
 	unsigned long long nref;
 	double wall_start, wall_last, cpu_last;
@@ -60,6 +61,12 @@ void js_obs_request(js_obs *o, int id);
  * original's mean over steps), the step length for adaptive ones (a mean
  * over time). */
 void js_obs_accumulate(js_run_t *r, double w);
+
+/* Adaptive steps, after the step and before its events (insertion,
+ * release, collection): the step's end as the jet reached it, so that the
+ * time means (lp) and the interval's largest stress cover what happened
+ * in the step rather than the state the events left. */
+void js_obs_step_end(js_run_t *r);
 
 /* Value of key id now, in the key's unit (CGS or scaled). */
 double js_obs_value(js_run_t *r, int id);

@@ -3,7 +3,7 @@
  *
  * The plugins are loaded from $JS_BINARY_DIR/plugins (or argv[1]) through
  * the mock host of coulomb_oracle.h. Checks: coulomb_direct agrees with the
- * oracle to 1e-13 on random 3-D and 1-D chains (RMS: ||a - a_oracle|| /
+ * oracle to 1e-14 on random 3-D and 1-D chains (RMS: ||a - a_oracle|| /
  * ||a_oracle||; max over beads of |a_i - a_oracle,i| relative to the size
  * of bead i's terms, since a plain |a_i| can cancel to anything),
  * with the cutoff window and with softening; two beads against the closed
@@ -12,7 +12,8 @@
  * coincident beads stay finite and exert nothing. These run once for each
  * instruction-set variant of coulomb_direct this CPU supports (forced with
  * JETSPIN_SIMD), and every variant gives bitwise the results of the
- * portable one; JETSPIN_SIMD=auto takes the fastest, and names it in its
+ * portable one but avx2 (no division or sqrt: within 1e-14 of them);
+ * JETSPIN_SIMD=auto takes the fastest, and names it in its
  * info line. coulomb_tree: RMS
  * relative error below the requested tolerance on a straight jet, a helix
  * and a whipping jet, frozen beads exert nothing, the row split, the
@@ -201,8 +202,10 @@ static void test_direct_oracle(void)
 					accs b = oracle(&j);
 					double rms, mx;
 					error_scaled(&j, &b, &rms, &mx);
-					CHECK(rc == JS_OK && rms <= 1e-13 &&
-						  mx <= 1e-13,
+					/* achieved: rms 1.2e-15, max 3.3e-15
+					 * (every variant, 2026-12-16) */
+					CHECK(rc == JS_OK && rms <= 1e-14 &&
+						  mx <= 1e-14,
 					      "direct %dD n %zu window %ld "
 					      "soft %d: rms %.3g max %.3g",
 					      dim, n, w, soft, rms, mx);
@@ -301,7 +304,8 @@ static void test_direct_jets(void)
 			accs b = oracle(&j);
 			double rms, mx;
 			error_scaled(&j, &b, &rms, &mx);
-			CHECK(rms <= 1e-13 && mx <= 1e-13,
+			/* achieved: rms 3.6e-15, max 1.8e-15 */
+			CHECK(rms <= 1e-14 && mx <= 1e-14,
 			      "direct jet %d: rms %.3g max %.3g", kind, rms,
 			      mx);
 			printf("direct vs oracle, jet %d: rms %.3g, max %.3g\n",
@@ -570,6 +574,39 @@ static int same_accs(const accs *a, const accs *b, int dim, size_t n)
 	return same;
 }
 
+/* ||a - b|| / ||b|| over all rows and components */
+static double rel_diff(const accs *a, const accs *b, int dim, size_t n)
+{
+	double num = 0.0, den = 0.0;
+	const double *pa[3] = {a->x, a->y, a->z}, *pb[3] = {b->x, b->y, b->z};
+	for (int k = 0; k < (dim == 3 ? 3 : 1); k++)
+		for (size_t i = 0; i < n; i++) {
+			double d = pa[k][i] - pb[k][i];
+			num += d * d;
+			den += pb[k][i] * pb[k][i];
+		}
+	return den > 0.0 ? sqrt(num / den) : sqrt(num);
+}
+
+/* avx512 gives bitwise the portable variant's rows; avx2 computes 1/R^3
+ * without division or sqrt (estimates refined in double, simd.h), so it
+ * is held to them within 3e-15 (achieved: 3.8e-16, 2026-12-16) instead */
+static double variant_worst;
+static void check_variant(const accs *got, const accs *ref, int dim, size_t n,
+			  long w, int soft)
+{
+	if (strcmp(variant, "avx2") != 0) {
+		CHECK(same_accs(got, ref, dim, n),
+		      "%s %dD n %zu window %ld soft %d: not the bits of sse2",
+		      variant, dim, n, w, soft);
+		return;
+	}
+	double e = got->x ? rel_diff(got, ref, dim, n) : INFINITY;
+	variant_worst = e > variant_worst ? e : variant_worst;
+	CHECK(e <= 3e-15, "avx2 %dD n %zu window %ld soft %d: %.3g from sse2",
+	      dim, n, w, soft, e);
+}
+
 /* the variant JETSPIN_SIMD = auto must take: the fastest this CPU runs */
 static const char *fastest_variant(void)
 {
@@ -601,7 +638,7 @@ static void check_simd_refused(const char *plugin)
 	setenv("JETSPIN_SIMD", "auto", 1);
 }
 
-/* every supported variant gives bitwise the portable variant's rows;
+/* every supported variant gives the portable variant's rows (check_variant);
  * auto takes the fastest supported one; the others are refused */
 static void test_variants(void)
 {
@@ -621,18 +658,14 @@ static void test_variants(void)
 						variant = variants[v];
 						accs got = direct_result(
 						    dim, n, windows[wi], soft);
-						CHECK(
-						    same_accs(&got, &ref, dim,
-							      n),
-						    "%s %dD n %zu window %ld "
-						    "soft %d: not the bits of "
-						    "sse2",
-						    variant, dim, n,
-						    windows[wi], soft);
+						check_variant(&got, &ref, dim,
+							      n, windows[wi],
+							      soft);
 						accs_free(&got);
 					}
 					accs_free(&ref);
 				}
+	printf("coulomb_direct avx2 vs sse2: worst %.3g\n", variant_worst);
 	const char *fastest = fastest_variant();
 	ch_force f;
 	variant = "auto";

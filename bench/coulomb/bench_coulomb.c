@@ -1,13 +1,15 @@
 /* bench/coulomb/bench_coulomb.c - speed of the Coulomb plugins.
  *
- * usage: bench_coulomb [--quick] LABEL=BUILD_DIR [LABEL=BUILD_DIR ...]
+ * usage: bench_coulomb [--quick] [--pairs] LABEL=BUILD_DIR [LABEL=...]
+ * (--pairs: table 1 only)
  *
  * Loads coulomb_direct and coulomb_tree from each BUILD_DIR/plugins through
  * the mock host of tests/coulomb_oracle.h (so it links only libdl and libm)
  * and prints:
  *   1. direct: pair interactions per second per core, N = 100 .. 3000
  *      (an interaction is an ordered pair i != j, N (N - 1) per evaluation,
- *      as the plain double loop counts them);
+ *      as the plain double loop counts them), and ns per distinct pair
+ *      (each computed once, Newton's third law: twice ns/pair);
  *   2. time per force evaluation of direct and tree (tolerance 1e-4,
  *      1e-5 and 1e-6; the plot and table 3 show 1e-4 and 1e-6 only) on a
  *      whipping jet, N = 1e3 .. 1e5, with the tree's measured
@@ -97,12 +99,12 @@ static double time_eval(ch_force *f, ch_jet *j, size_t lo, size_t hi,
 
 static void table_pairs(const build *b, int nb, FILE *dat)
 {
-	static const size_t ns[] = {100, 300, 1000, 3000};
+	static const size_t ns[] = {100, 150, 300, 1000, 3000};
 	printf("\n1. coulomb_direct: pair interactions per second per core "
 	       "(N (N-1) per evaluation)\n\n");
 	printf("%8s", "N");
 	for (int k = 0; k < nb; k++)
-		printf("  %14s %9s", b[k].label, "ns/pair");
+		printf("  %14s %9s %10s", b[k].label, "ns/pair", "ns/distinct");
 	printf("\n");
 	fprintf(dat, "# N");
 	for (int k = 0; k < nb; k++)
@@ -117,12 +119,14 @@ static void table_pairs(const build *b, int nb, FILE *dat)
 		for (int k = 0; k < nb; k++) {
 			ch_force f;
 			if (load(&f, &b[k], "coulomb_direct", NULL) != 0) {
-				printf("  %14s %9s", "-", "-");
+				printf("  %14s %9s %10s", "-", "-", "-");
 				continue;
 			}
 			double t = time_eval(&f, &j, 0, n, 0.3);
 			double pairs = (double)n * (double)(n - 1);
-			printf("  %14.3e %9.3f", pairs / t, 1e9 * t / pairs);
+			/* a distinct pair {i, j} is two ordered ones */
+			printf("  %14.3e %9.3f %10.3f", pairs / t,
+			       1e9 * t / pairs, 2e9 * t / pairs);
 			fprintf(dat, " %.6e", pairs / t);
 			ch_free(&f);
 		}
@@ -312,16 +316,21 @@ static void table_crossover(const build *b, int nb, FILE *dat)
 int main(int argc, char **argv)
 {
 	build b[4];
-	int nb = 0, quick = 0;
+	int nb = 0, quick = 0, pairs_only = 0;
 	for (int a = 1; a < argc; a++) {
 		if (strcmp(argv[a], "--quick") == 0) {
 			quick = 1;
 			continue;
 		}
+		if (strcmp(argv[a], "--pairs") == 0) {
+			pairs_only = 1;
+			continue;
+		}
 		char *eq = strchr(argv[a], '=');
 		if (!eq || nb == 4) {
-			fprintf(stderr, "usage: bench_coulomb [--quick] "
-					"LABEL=BUILD_DIR ...\n");
+			fprintf(stderr,
+				"usage: bench_coulomb [--quick] [--pairs] "
+				"LABEL=BUILD_DIR ...\n");
 			return 2;
 		}
 		*eq = '\0';
@@ -330,7 +339,7 @@ int main(int argc, char **argv)
 		nb++;
 	}
 	if (!nb) {
-		fprintf(stderr, "usage: bench_coulomb [--quick] "
+		fprintf(stderr, "usage: bench_coulomb [--quick] [--pairs] "
 				"LABEL=BUILD_DIR ...\n");
 		return 2;
 	}
@@ -348,8 +357,10 @@ int main(int argc, char **argv)
 		return 1;
 	}
 	table_pairs(b, nb, f1);
-	table_times(b, nb, quick, f2);
-	table_crossover(b, nb, f3);
+	if (!pairs_only) {
+		table_times(b, nb, quick, f2);
+		table_crossover(b, nb, f3);
+	}
 	fclose(f1);
 	fclose(f2);
 	fclose(f3);

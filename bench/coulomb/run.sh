@@ -7,6 +7,9 @@
 #   bench/coulomb/run.sh            # everything (a few minutes)
 #   QUICK=1 bench/coulomb/run.sh    # no N = 1e5 (the direct sum there
 #                                   # takes seconds per evaluation)
+#   PAIRS=1 bench/coulomb/run.sh    # table 1 only (direct pair rates)
+# JETSPIN_SIMD=avx2 (or sse2, avx512) measures that variant instead of the
+# fastest the CPU has.
 # Environment: OUT (default build/bench-coulomb), PORTABLE_DIR, NATIVE_DIR
 # (existing build trees to use instead of building), NATIVE=0.
 set -euo pipefail
@@ -41,6 +44,7 @@ cc=${CC:-cc}
 echo "# $(uname -m), $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(date -u +%Y-%m-%d)"
 quick=()
 [ "${QUICK:-0}" = 0 ] || quick=(--quick)
+[ "${PAIRS:-0}" = 0 ] || quick+=(--pairs)
 BENCH_OUT=$out "$out/bench_coulomb" "${quick[@]}" "${builds[@]}" | tee "$out/bench.txt"
 
 if command -v gnuplot > /dev/null; then

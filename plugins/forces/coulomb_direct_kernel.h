@@ -49,7 +49,7 @@ KNAME(pass)(const coulomb *c, size_t i, size_t ja, size_t jb, int dim3,
 	const double *rad = c->rad;
 	const vn xi = VSPLAT(x[i]), qi = VSPLAT(qc[i]);
 	const vn yi = VSPLAT(dim3 ? y[i] : 0.0), zi = VSPLAT(dim3 ? z[i] : 0.0);
-	const vn floor2 = VSPLAT(R2_FLOOR), one = VSPLAT(1.0);
+	const vn floor2 = VSPLAT(R2_FLOOR);
 	const vn nzero = VSPLAT(-0.0), pzero = VSPLAT(0.0);
 	vn sx[G], sy[G], sz[G];
 	for (int g = 0; g < G; g++) {
@@ -69,6 +69,34 @@ KNAME(pass)(const coulomb *c, size_t i, size_t ja, size_t jb, int dim3,
 	const vn jav = VSPLAT((double)ja), jbv = VSPLAT((double)jb);
 	const vm none = (vm){0};
 
+	/* f = 1/R^3, or 1/((R + a)^2 R) with a = rad[max(i, j)] = rad[j]
+	 * when softened: by division and sqrt (the same bits in every
+	 * variant), or where the variant has them (AVX2) by the estimates
+	 * refined in double, which avoid both */
+#ifdef KRSQRT
+#define PAIR_FACTOR(f, d2, j)                                                  \
+	do {                                                                   \
+		if (soften) {                                                  \
+			vn y_ = KRSQRT(d2);                                    \
+			vn z_ = KRCP(d2 * y_ + VLOAD(rad + (j)));              \
+			(f) = y_ * (z_ * z_);                                  \
+		} else {                                                       \
+			(f) = KRINV3(d2);                                      \
+		}                                                              \
+	} while (0)
+#else
+#define PAIR_FACTOR(f, d2, j)                                                  \
+	do {                                                                   \
+		if (soften) {                                                  \
+			vn d_ = KSQRT(d2);                                     \
+			vn s_ = d_ + VLOAD(rad + (j));                         \
+			(f) = VSPLAT(1.0) / (s_ * s_ * d_);                    \
+		} else {                                                       \
+			(f) = VSPLAT(1.0) / ((d2)*KSQRT(d2));                  \
+		}                                                              \
+	} while (0)
+#endif
+
 	/* the pair kernel on the register at j, lanes l0 = g KW .. of the
 	 * row; m selects the lanes that count */
 #define PAIR(j, g, MASKED, m)                                                  \
@@ -83,14 +111,7 @@ KNAME(pass)(const coulomb *c, size_t i, size_t ja, size_t jb, int dim3,
 		}                                                              \
 		d2 = d2 + floor2;                                              \
 		vn f;                                                          \
-		if (soften) {                                                  \
-			/* a of the pair = rad[max(i, j)] = rad[j] */          \
-			vn d = KSQRT(d2);                                      \
-			vn s = d + VLOAD(rad + (j));                           \
-			f = one / (s * s * d);                                 \
-		} else {                                                       \
-			f = one / (d2 * KSQRT(d2));                            \
-		}                                                              \
+		PAIR_FACTOR(f, d2, j);                                         \
 		vn w = VLOAD(qc + (j)) * f;                                    \
 		vn tx = w * dx, ty = w * dy, tz = w * dz;                      \
 		if (MASKED) {                                                  \
@@ -148,6 +169,7 @@ KNAME(pass)(const coulomb *c, size_t i, size_t ja, size_t jb, int dim3,
 #undef WHOLE_BLOCK
 #undef EDGE_BLOCK
 #undef PAIR
+#undef PAIR_FACTOR
 	for (int g = 0; g < G; g++) {
 		ax[g] = sx[g];
 		ay[g] = sy[g];

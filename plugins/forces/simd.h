@@ -11,6 +11,7 @@
 #ifndef JS_FORCES_SIMD_H
 #define JS_FORCES_SIMD_H
 
+#include <float.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -54,6 +55,57 @@
 #if JS_SIMD_DISPATCH
 #define vsqrt_avx2(v)	((__typeof__(v))_mm256_sqrt_pd((__m256d)(v)))
 #define vsqrt_avx512(v) ((__typeof__(v))_mm512_sqrt_pd((__m512d)(v)))
+
+/* AVX2 without division or square root, which are slow on the AVX2-only
+ * CPUs (AMD family 23: a 4-wide vsqrtpd or vdivpd issues every 8-16
+ * cycles): the float estimate y0 of 1/sqrt(x) or 1/x (rsqrtps, rcpps:
+ * relative error below 1.5 2^-12), then in double the residual e of y0
+ * (y0^2 and y0 x are exact or rounded once) and the Taylor series of the
+ * exact correction in e, to e^4: the first term left out, about e^5, is
+ * below 1e-17, so the result is within a few ulp (not the correctly
+ * rounded value). The estimate's argument is held at FLT_MIN or above (the
+ * floor R^2 = 1e-100 of coincident beads would give inf, then NaN); below
+ * that the result is wrong but finite, and only coincident beads, whose
+ * term is f * 0 = 0, get there. Above FLT_MAX the estimate is 0 and so is
+ * the result (R > 1e19 internal lengths: no jet).
+ *   vrinv3_avx2(x): x^(-3/2) = y0^3 (1 - e)^(-3/2), e = 1 - x y0^2;
+ *   vrsqrt_avx2(x): x^(-1/2) = y0 (1 - e)^(-1/2);
+ *   vrcp_avx2(x):   1/x = y0 / (1 - e), e = 1 - x y0. */
+#define VEST_AVX2(x, op)                                                       \
+	_mm256_cvtps_pd(                                                       \
+	    op(_mm_max_ps(_mm256_cvtpd_ps(x), _mm_set1_ps(FLT_MIN))))
+#define vrinv3_avx2(v)                                                         \
+	({                                                                     \
+		__m256d rx_ = (__m256d)(v);                                    \
+		__m256d ry_ = VEST_AVX2(rx_, _mm_rsqrt_ps), ry2_ = ry_ * ry_;  \
+		__m256d re_ = 1.0 - rx_ * ry2_;                                \
+		__m256d rp_ = _mm256_set1_pd(315.0 / 128.0);                   \
+		rp_ = rp_ * re_ + 35.0 / 16.0;                                 \
+		rp_ = rp_ * re_ + 15.0 / 8.0;                                  \
+		rp_ = rp_ * re_ + 1.5;                                         \
+		(__typeof__(v))((ry_ * ry2_) + (ry_ * ry2_) * (rp_ * re_));    \
+	})
+#define vrsqrt_avx2(v)                                                         \
+	({                                                                     \
+		__m256d rx_ = (__m256d)(v);                                    \
+		__m256d ry_ = VEST_AVX2(rx_, _mm_rsqrt_ps);                    \
+		__m256d re_ = 1.0 - rx_ * (ry_ * ry_);                         \
+		__m256d rp_ = _mm256_set1_pd(35.0 / 128.0);                    \
+		rp_ = rp_ * re_ + 5.0 / 16.0;                                  \
+		rp_ = rp_ * re_ + 3.0 / 8.0;                                   \
+		rp_ = rp_ * re_ + 0.5;                                         \
+		(__typeof__(v))(ry_ + ry_ * (rp_ * re_));                      \
+	})
+#define vrcp_avx2(v)                                                           \
+	({                                                                     \
+		__m256d rx_ = (__m256d)(v);                                    \
+		__m256d ry_ = VEST_AVX2(rx_, _mm_rcp_ps);                      \
+		__m256d re_ = 1.0 - rx_ * ry_;                                 \
+		__m256d rp_ = re_ + 1.0;                                       \
+		rp_ = rp_ * re_ + 1.0;                                         \
+		rp_ = rp_ * re_ + 1.0;                                         \
+		(__typeof__(v))(ry_ + ry_ * (rp_ * re_));                      \
+	})
 #endif
 
 /* The variants, fastest first: the index of each plugin's table of

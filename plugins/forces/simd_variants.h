@@ -3,7 +3,11 @@
  * with the macros the kernel headers expect:
  *   KNAME(x)  the name of x in this variant (x_sse2, x_avx2, x_avx512)
  *   KW        the doubles of one register of the variant (2, 4 or 8)
- *   KSQRT(v)  the packed sqrt of one such register.
+ *   KSQRT(v)  the packed sqrt of one such register,
+ *   KRSQRT(v), KRCP(v), KRINV3(v)  (AVX2 only) x^(-1/2), 1/x and
+ *             x^(-3/2) without a division or a square root (simd.h), to a
+ *             few ulp: a kernel that uses them gives other bits in that
+ *             variant than in the others.
  * The portable variant is the x86-64 baseline (SSE2), or plain C elsewhere;
  * the others exist only where JS_SIMD_DISPATCH (simd.h) is set. The caller
  * defines JS_SIMD_KERNEL (a quoted header name) and includes this file
@@ -27,10 +31,16 @@
 #define KNAME(x) x##_avx2
 #define KW	 4
 #define KSQRT	 vsqrt_avx2
+#define KRSQRT	 vrsqrt_avx2
+#define KRCP	 vrcp_avx2
+#define KRINV3	 vrinv3_avx2
 #include JS_SIMD_KERNEL
 #undef KNAME
 #undef KW
 #undef KSQRT
+#undef KRSQRT
+#undef KRCP
+#undef KRINV3
 #pragma GCC pop_options
 
 #pragma GCC push_options
