@@ -246,87 +246,6 @@ static void progress(js_run *r, double *last, double wall0)
 	fflush(stderr);
 }
 
-/* The signed distance to the nearest event of the nozzle or the collector
- * (>= 0 once one is due); -inf when neither has events. */
-static double event_distance(js_run *r)
-{
-	double g = -INFINITY;
-	if (r->nozzle) {
-		const js_nozzle_ops *o = r->nozzle->plugin->ops;
-		if (o->event)
-			g = fmax(g, o->event(r->nozzle->self, &r->jet));
-	}
-	if (r->collector) {
-		const js_collector_ops *o = r->collector->plugin->ops;
-		if (o->event)
-			g = fmax(g, o->event(r->collector->self, &r->jet));
-	}
-	return g;
-}
-
-/* One adaptive step that does not jump over an event: when the event
- * distance changes sign within the step, the step is redone from its start
- * with a length found by regula falsi (Illinois) until the event is met to
- * within tol (a millionth of l_step), so that insertion, release and
- * freezing happen at their times whatever the step size. */
-static int step_located(js_run *r, double t, double h, double *h_done,
-			double *h_next)
-{
-	js_jet *j = &r->jet;
-	const js_integrator_ops *io = r->integrator->plugin->ops;
-	void *integ = r->integrator->self;
-	size_t size = (size_t)j->ncomp * j->n;
-	double g0 = event_distance(r);
-	int locate = g0 < 0.0 && isfinite(g0);
-	if (locate && size > r->y0_cap) {
-		double *p = realloc(r->y0, size * sizeof *p);
-		if (!p)
-			return js_diag_set(r->d, JS_ERR_NOMEM, "out of memory");
-		r->y0 = p;
-		r->y0_cap = size;
-	}
-	if (locate)
-		memcpy(r->y0, j->state, size * sizeof *r->y0);
-	int rc = io->step(integ, &r->sys, t, h, h_done, h_next);
-	if (rc != JS_OK || !locate)
-		return rc;
-	double g1 = event_distance(r), tol = 1e-6 * r->units.Lstep;
-	if (g1 <= tol)
-		return JS_OK; /* no event inside, or met closely enough */
-	double proposal = *h_next;
-	double ha = 0.0, ga = g0, hb = *h_done, gb = g1;
-	int side = 0;
-	for (int iter = 0; iter < 40; iter++) {
-		double hm = ha + (hb - ha) * (-ga) / (gb - ga);
-		memcpy(j->state, r->y0, size * sizeof *r->y0);
-		io->reset(integ);
-		double hd = hm, hn;
-		if ((rc = io->step(integ, &r->sys, t, hm, &hd, &hn)) != JS_OK)
-			return rc;
-		double g = event_distance(r);
-		*h_done = hd;
-		if (g >= 0.0 && g <= tol)
-			break;
-		if (g < 0.0) {
-			ha = hd;
-			ga = g;
-			if (side == -1)
-				gb *= 0.5; /* Illinois: no stagnation */
-			side = -1;
-		} else {
-			hb = hd;
-			gb = g;
-			if (side == 1)
-				ga *= 0.5;
-			side = 1;
-		}
-		if (hb - ha <= 1e-13 * fmax(t, hb))
-			break;
-	}
-	*h_next = proposal;
-	return JS_OK;
-}
-
 /* Where the loop stands between steps. */
 typedef struct loop_state {
 	int adaptive;
@@ -408,7 +327,7 @@ static int advance(js_run *r, loop_state *ls, double *h_done, int *at_print)
 				: t_target - j->t;
 	*h_done = h;
 	int rc = ls->adaptive
-			 ? step_located(r, j->t, h, h_done, &r->h_next)
+			 ? js_step_located(r, j->t, h, h_done, &r->h_next)
 			 : io->step(r->integrator->self, &r->sys, j->t, h, h_done,
 				    &r->h_next);
 	if (rc != JS_OK) {

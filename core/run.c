@@ -598,6 +598,7 @@ void js_run_free(js_run *r)
 	free_ctx(r->remesher);
 	js_streams_close_all(r);
 	free(r->y0);
+	free(r->y1);
 	js_beads_free(r);
 	js_system_free(&r->sys);
 	js_jet_free(&r->jet);

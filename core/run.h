@@ -111,6 +111,8 @@ struct js_run {
 	int in_loop, checkpoint_due;
 	double *y0;      /* state at the start of an adaptive step */
 	size_t y0_cap;
+	double *y1;      /* and at its end, when it crossed an event */
+	size_t y1_cap;
 	double wall_start;
 	unsigned long long steps_rejected;
 	double h_min, h_max;
@@ -139,6 +141,10 @@ int js_run_load_modules(js_registry *reg, const js_config *cfg, js_diag *d);
 
 /* The time loop: integrates to final_time, running events and outputs. */
 int js_run_loop(js_run *r);
+/* One adaptive step of at most h from t that stops at the next event of
+ * the nozzle or the collector instead of jumping over it (events.c). */
+int js_step_located(js_run *r, double t, double h, double *h_done,
+		    double *h_next);
 /* Wall time of a plugin instance, the sampled calls extrapolated. */
 double js_ctx_seconds(const js_ctx *c);
 

@@ -232,6 +232,18 @@ typedef struct js_integrator_ops {
 	 * "Plugin state in checkpoints" above struct js_host). */
 	int (*save)(void *self, js_ckpt *ck);
 	int (*load)(void *self, js_ckpt *ck);
+	/* ABI 2.1, optional (adaptive integrators): the state at t + theta h,
+	 * 0 < theta < 1, on the step step() has just accepted from (t, y0) to
+	 * (t + h, y1), from the method's dense output (continuous extension;
+	 * no right-hand side is evaluated), written to y: sys_size doubles in
+	 * the state's layout, internal units. It reads only the integrator's
+	 * own copies, so y may be the system's state. JS_OK, or JS_ERR when
+	 * there is no such step (before the first, after reset() or a failed
+	 * step); the integrator reports nothing then. The loop finds the
+	 * events inside a step on it, takes the state there as the step's
+	 * end, and calls reset() before the next step. Without it, the loop
+	 * retakes such a step from its start, shorter. */
+	int (*dense)(void *self, double theta, double *y);
 } js_integrator_ops;
 
 /* ---- nozzle, collector, remesher: events between steps ------------------ */

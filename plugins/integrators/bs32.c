@@ -17,7 +17,21 @@ static const double b[4] = {2.0 / 9.0, 1.0 / 3.0, 4.0 / 9.0, 0.0};
 /* b - b_hat with b_hat = 7/24, 1/4, 1/3, 1/8 */
 static const double e[4] = {-5.0 / 72.0, 1.0 / 12.0, 1.0 / 9.0, -1.0 / 8.0};
 
-static const erk_tableau tableau = {4, 3, c, a, b, e};
+/* The cubic Hermite through both ends of the step and their derivatives,
+ * the stages 0 and 3 (FSAL): bs32's own continuous extension, of the
+ * method's order 3 (Bogacki and Shampine). */
+static void dense(const erk *w, double theta, double *y)
+{
+	const double *y0 = erk_y0(w), *y1 = erk_y1(w);
+	const double *f0 = erk_stage(w, 0), *f1 = erk_stage(w, 3);
+	const double h = erk_h(w), u = 1.0 - theta;
+	const double h00 = (1.0 + 2.0 * theta) * u * u, h01 = 1.0 - h00;
+	const double h10 = h * theta * u * u, h11 = -h * theta * theta * u;
+	for (size_t i = 0; i < w->size; i++)
+		y[i] = h00 * y0[i] + h01 * y1[i] + h10 * f0[i] + h11 * f1[i];
+}
+
+static const erk_tableau tableau = {4, 3, c, a, b, e, dense};
 
 static int create(const js_host *host, js_ctx *ctx, const js_params *p,
 		  void **self)
@@ -34,6 +48,7 @@ static const js_integrator_ops ops = {
 	.destroy = erk_destroy,
 	.save = erk_save,
 	.load = erk_load,
+	.dense = erk_dense,
 };
 
 static const js_plugin plugin = {

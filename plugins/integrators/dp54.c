@@ -31,7 +31,37 @@ static const double e[7] = {71.0 / 57600.0,	  0.0,
 			    -17253.0 / 339200.0, 22.0 / 525.0,
 			    -1.0 / 40.0};
 
-static const erk_tableau tableau = {7, 5, c, a, b, e};
+/* The continuous extension of order 4 of Hairer, Norsett and Wanner
+ * (Solving ODEs I, II.6, their code dopri5's contd5):
+ * y(theta) = y0 + theta (r1 + (1 - theta) (r2 + theta (r3 + (1 - theta) r4)))
+ * with r1 = y1 - y0, r2 = h f0 - r1, r3 = r1 - h f1 - r2 and r4 = h sum d_i
+ * k_i. Checked against steps of theta h (tests/test_integrators.c). */
+static const double d[7] = {
+	-12715105075.0 / 11282082432.0, 0.0,
+	87487479700.0 / 32700410799.0,	-10690763975.0 / 1880347072.0,
+	701980252875.0 / 199316789632.0, -1453857185.0 / 822651844.0,
+	69997945.0 / 29380423.0,
+};
+
+static void dense(const erk *w, double theta, double *y)
+{
+	const double *y0 = erk_y0(w), *y1 = erk_y1(w);
+	const double *k[7];
+	for (int i = 0; i < 7; i++)
+		k[i] = erk_stage(w, i);
+	const double h = erk_h(w), u = 1.0 - theta;
+	for (size_t i = 0; i < w->size; i++) {
+		double r1 = y1[i] - y0[i], r2 = h * k[0][i] - r1;
+		double r3 = r1 - h * k[6][i] - r2;
+		double r4 = h * (d[0] * k[0][i] + d[2] * k[2][i] +
+				 d[3] * k[3][i] + d[4] * k[4][i] +
+				 d[5] * k[5][i] + d[6] * k[6][i]);
+		y[i] = y0[i] +
+		       theta * (r1 + u * (r2 + theta * (r3 + u * r4)));
+	}
+}
+
+static const erk_tableau tableau = {7, 5, c, a, b, e, dense};
 
 static int create(const js_host *host, js_ctx *ctx, const js_params *p,
 		  void **self)
@@ -48,6 +78,7 @@ static const js_integrator_ops ops = {
 	.destroy = erk_destroy,
 	.save = erk_save,
 	.load = erk_load,
+	.dense = erk_dense,
 };
 
 static const js_plugin plugin = {

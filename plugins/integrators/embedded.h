@@ -17,6 +17,14 @@
  * FSAL: the last stage of an accepted step is f(t + h, y_new), the first
  * stage of the next one. It is kept while the state, the time and the size
  * are those the plugin left; reset() drops it.
+ *
+ * The start of the last accepted step (t, y) and its first stage f(t, y)
+ * are kept too (in ys and k[s-1]): the loop takes a step that crossed an
+ * event again from its start, shorter (core/events.c), and then f(t, y) is
+ * reused instead of evaluated again. Only when t and the whole state are
+ * bitwise those of that start, which after reset() too means the same
+ * f(t, y): the system changes between steps only at events, after a step,
+ * at a later t.
  */
 #ifndef JS_EMBEDDED_H
 #define JS_EMBEDDED_H
@@ -33,6 +41,8 @@
 #define ERK_FAC_MAX 5.0
 #define ERK_FAC_MIN 0.2
 
+struct erk;
+
 typedef struct erk_tableau {
 	int stages;
 	int q;           /* error estimate O(h^q) */
@@ -40,6 +50,9 @@ typedef struct erk_tableau {
 	const double *a; /* stages x stages, row i holds a_ij for j < i */
 	const double *b; /* weights of the propagated solution */
 	const double *e; /* b - b_hat: weights of the error estimate */
+	/* the dense output of the last accepted step at theta into y, from
+	 * erk_y0, erk_y1, erk_stage and erk_h (below) */
+	void (*dense)(const struct erk *w, double theta, double *y);
 } erk_tableau;
 
 typedef struct erk {
@@ -57,6 +70,10 @@ typedef struct erk {
 	double *ys, *ynew;
 	int have_fsal;          /* k[0] = f(t_fsal, y) */
 	double t_fsal;
+	int have_start;         /* ys = the last step's start, at t_start, */
+	double t_start;         /* and k[s-1] = f(t_start, ys) */
+	int have_dense;         /* the last accepted step's stages are kept */
+	double h_last;          /* its size */
 	double h_prop;          /* next step's proposal, 0 before the first */
 	double err_prev;
 	/* Counts for a summary; nothing in the host takes them yet. */
@@ -193,6 +210,8 @@ static inline int erk_fit(erk *w, size_t size)
 	w->cap = cap;
 	/* ynew moved: it can no longer vouch for the cached stage */
 	w->have_fsal = 0;
+	w->have_start = 0;
+	w->have_dense = 0;
 	return JS_OK;
 }
 
@@ -236,6 +255,16 @@ static inline int erk_step(void *self, js_system *sys, double t, double h_lim,
 	    (size != w->size || t != w->t_fsal ||
 	     memcmp(y, w->ynew, size * sizeof *y) != 0))
 		w->have_fsal = 0;
+	if (!w->have_fsal && w->have_start && size == w->size &&
+	    t == w->t_start && memcmp(y, w->ys, size * sizeof *y) == 0) {
+		/* the last step retaken from its start: f(t, y) is known */
+		double *k0 = w->k[0];
+		w->k[0] = w->k[s - 1];
+		w->k[s - 1] = k0;
+		w->have_fsal = 1;
+		w->t_fsal = t;
+	}
+	w->have_start = w->have_dense = 0; /* the stages overwrite ys */
 	w->size = size;
 	if (!w->have_fsal) {
 		if ((rc = H->sys_rhs(sys, t, y, w->k[0])) != JS_OK)
@@ -281,6 +310,10 @@ static inline int erk_step(void *self, js_system *sys, double t, double h_lim,
 				hn = fmax(hn, w->h_prop);
 			if (w->h_max > 0.0)
 				hn = fmin(hn, w->h_max);
+			memcpy(w->ys, y, size * sizeof *y);
+			w->have_start = w->have_dense = 1;
+			w->t_start = t;
+			w->h_last = h;
 			memcpy(y, w->ynew, size * sizeof *y);
 			double *k0 = w->k[0];
 			w->k[0] = w->k[s - 1];
@@ -326,6 +359,43 @@ static inline void erk_reset(void *self)
 {
 	erk *w = self;
 	w->have_fsal = 0;
+	w->have_dense = 0;
+}
+
+/* The last accepted step, for the dense outputs: its start and end, its
+ * size and stage i (0 .. s-1) as it was evaluated (after the FSAL swap,
+ * the first stage is in k[s-1] and the last in k[0]). */
+static inline const double *erk_y0(const erk *w)
+{
+	return w->ys;
+}
+
+static inline const double *erk_y1(const erk *w)
+{
+	return w->ynew;
+}
+
+static inline double erk_h(const erk *w)
+{
+	return w->h_last;
+}
+
+static inline const double *erk_stage(const erk *w, int i)
+{
+	int s = w->tab->stages;
+	return w->k[i == 0 ? s - 1 : i == s - 1 ? 0 : i];
+}
+
+/* js_integrator_ops.dense: the tableau's dense output of the last
+ * accepted step, while its stages are kept */
+static inline int erk_dense(void *self, double theta, double *y)
+{
+	const erk *w = self;
+	if (!w->have_dense || !w->tab->dense || !(theta >= 0.0) ||
+	    !(theta <= 1.0))
+		return JS_ERR;
+	w->tab->dense(w, theta, y);
+	return JS_OK;
 }
 
 /* The controller's memory (the proposed step and the last error norm) and

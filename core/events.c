@@ -1,0 +1,229 @@
+/* core/events.c - adaptive steps that stop at the events of the nozzle and
+ * the collector (insertion, release, freezing, collection) instead of
+ * jumping over them.
+ *
+ * A step that crosses an event is not redone blindly: the event time is
+ * found on the step's interpolant, which costs no right-hand side, and one
+ * step from the step's start is taken to it. The interpolant is the cubic
+ * Hermite of each position through both ends of the step with the
+ * velocities the state holds there (the positions' derivatives), every
+ * other component linear; the events depend on positions only. When that
+ * step misses the window [0, tol] of the event distance (the interpolant
+ * and the step differ by the integrator's local error), regula falsi on
+ * real steps finishes from the bracket the steps found. Every stop aims at
+ * the middle of the window, so the events due within tol of each other
+ * (insertion with release, several beads reaching the collector) are
+ * handled at the same stop.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "run.h"
+
+/* The signed distance to the nearest event of the nozzle or the collector
+ * (>= 0 once one is due); -inf when neither has events. */
+static double event_distance(js_run *r)
+{
+	double g = -INFINITY;
+	if (r->nozzle) {
+		const js_nozzle_ops *o = r->nozzle->plugin->ops;
+		if (o->event)
+			g = fmax(g, o->event(r->nozzle->self, &r->jet));
+	}
+	if (r->collector) {
+		const js_collector_ops *o = r->collector->plugin->ops;
+		if (o->event)
+			g = fmax(g, o->event(r->collector->self, &r->jet));
+	}
+	return g;
+}
+
+static int fit(js_run *r, double **p, size_t *cap, size_t size)
+{
+	if (size <= *cap)
+		return JS_OK;
+	double *q = realloc(*p, size * sizeof *q);
+	if (!q)
+		return js_diag_set(r->d, JS_ERR_NOMEM, "out of memory");
+	*p = q;
+	*cap = size;
+	return JS_OK;
+}
+
+/* The jet's state at t + theta h on the step y0 -> y1 of length h. */
+static void interpolate(js_run *r, double theta, double h)
+{
+	js_jet *j = &r->jet;
+	const size_t n = j->n, nc = (size_t)j->ncomp, dim = (size_t)j->dim;
+	const double *y0 = r->y0, *y1 = r->y1;
+	double *y = j->state;
+	const double u = 1.0 - theta;
+	const double h00 = (1.0 + 2.0 * theta) * u * u, h01 = 1.0 - h00;
+	const double h10 = h * theta * u * u, h11 = -h * theta * theta * u;
+	for (size_t c = 0; c < dim; c++) {
+		const double *p0 = y0 + c * n, *p1 = y1 + c * n;
+		const double *v0 = y0 + (dim + c) * n, *v1 = y1 + (dim + c) * n;
+		double *p = y + c * n;
+		for (size_t i = 0; i < n; i++)
+			p[i] = h00 * p0[i] + h01 * p1[i] + h10 * v0[i] +
+			       h11 * v1[i];
+	}
+	for (size_t k = dim * n; k < nc * n; k++)
+		y[k] = u * y0[k] + theta * y1[k];
+}
+
+/* Illinois regula falsi for g(x) = target on [a, b], g(a) < target <
+ * g(b); eval(x) returns g(x) - target. */
+typedef struct bracket {
+	double a, ga, b, gb; /* ga < 0 < gb, relative to the target */
+	int side;
+} bracket;
+
+static double bracket_next(const bracket *k)
+{
+	return k->a + (k->b - k->a) * (-k->ga) / (k->gb - k->ga);
+}
+
+static void bracket_update(bracket *k, double x, double g)
+{
+	if (g < 0.0) {
+		k->a = x;
+		k->ga = g;
+		if (k->side == -1)
+			k->gb *= 0.5; /* Illinois: no stagnation */
+		k->side = -1;
+	} else {
+		k->b = x;
+		k->gb = g;
+		if (k->side == 1)
+			k->ga *= 0.5;
+		k->side = 1;
+	}
+}
+
+/* The integrator's dense output, where it has one (ABI 2.1) */
+static int (*dense_of(const js_run *r))(void *, double, double *)
+{
+	const js_plugin *p = r->integrator->plugin;
+	if (p->abi_minor < 1)
+		return NULL; /* its ops table ends before dense */
+	return ((const js_integrator_ops *)p->ops)->dense;
+}
+
+/* The jet at t + theta h: the integrator's dense output, or (dense NULL)
+ * the core's interpolant of y0 -> y1. */
+static int state_at(js_run *r, int (*dense)(void *, double, double *),
+		    double theta, double h)
+{
+	if (dense)
+		return dense(r->integrator->self, theta, r->jet.state);
+	interpolate(r, theta, h);
+	return JS_OK;
+}
+
+/* The fraction *theta of the step h at which the interpolant's event
+ * distance is `target`, given its ends g0 < target < g1; no right-hand
+ * side. Leaves the jet at *theta, with event distance *g there. */
+static int locate_on_interpolant(js_run *r,
+				 int (*dense)(void *, double, double *),
+				 double h, double g0, double g1, double target,
+				 double tol, double *theta, double *g)
+{
+	bracket k = {0.0, g0 - target, 1.0, g1 - target, 0};
+	double x = bracket_next(&k);
+	for (int iter = 0; iter < 60; iter++) {
+		int rc = state_at(r, dense, x, h);
+		if (rc != JS_OK)
+			return rc;
+		*theta = x;
+		*g = event_distance(r);
+		double e = *g - target;
+		if (fabs(e) <= 0.25 * tol || k.b - k.a <= 1e-15)
+			break;
+		bracket_update(&k, x, e);
+		x = bracket_next(&k);
+	}
+	return JS_OK;
+}
+
+/* The step y0 -> y1 of h_done retaken from its start, shorter, until it
+ * ends within [0, tol] of the event: first to where the interpolant puts
+ * the event (theta), then by regula falsi on the steps taken. */
+static int retake(js_run *r, double t, double theta, double g0, double g1,
+		  double tol, double *h_done)
+{
+	js_jet *j = &r->jet;
+	const js_integrator_ops *io = r->integrator->plugin->ops;
+	void *integ = r->integrator->self;
+	const size_t size = (size_t)j->ncomp * j->n;
+	const double target = 0.5 * tol;
+	bracket k = {0.0, g0 - target, *h_done, g1 - target, 0};
+	double hm = theta * *h_done;
+	for (int iter = 0; iter < 40; iter++) {
+		memcpy(j->state, r->y0, size * sizeof *r->y0);
+		io->reset(integ);
+		double hd = hm, hn;
+		int rc = io->step(integ, &r->sys, t, hm, &hd, &hn);
+		if (rc != JS_OK)
+			return rc;
+		double g = event_distance(r);
+		*h_done = hd;
+		if (g >= 0.0 && g <= tol)
+			break;
+		bracket_update(&k, hd, g - target);
+		if (k.b - k.a <= 1e-13 * fmax(t, k.b))
+			break;
+		hm = bracket_next(&k);
+	}
+	return JS_OK;
+}
+
+/* One adaptive step that does not jump over an event: when the event
+ * distance changes sign within the step, the event is found on the
+ * step's interpolant to within tol (a millionth of l_step). With the
+ * integrator's dense output, the state there is the step's end (then
+ * reset(): the integrator's stages are those of the longer step);
+ * otherwise the step is retaken to it (retake). The integrator is reset
+ * before each retaken step (the state went back outside it); bs32 and
+ * dp54 still recognise the start and keep f(t, y0) (embedded.h). */
+int js_step_located(js_run *r, double t, double h, double *h_done,
+		    double *h_next)
+{
+	js_jet *j = &r->jet;
+	const js_integrator_ops *io = r->integrator->plugin->ops;
+	void *integ = r->integrator->self;
+	size_t size = (size_t)j->ncomp * j->n;
+	double g0 = event_distance(r);
+	int locate = g0 < 0.0 && isfinite(g0);
+	int rc = locate ? fit(r, &r->y0, &r->y0_cap, size) : JS_OK;
+	if (rc != JS_OK)
+		return rc;
+	if (locate)
+		memcpy(r->y0, j->state, size * sizeof *r->y0);
+	rc = io->step(integ, &r->sys, t, h, h_done, h_next);
+	if (rc != JS_OK || !locate)
+		return rc;
+	double g1 = event_distance(r), tol = 1e-6 * r->units.Lstep;
+	if (g1 <= tol)
+		return JS_OK; /* no event inside, or met closely enough */
+	if ((rc = fit(r, &r->y1, &r->y1_cap, size)) != JS_OK)
+		return rc;
+	memcpy(r->y1, j->state, size * sizeof *r->y1);
+	int (*dense)(void *, double, double *) = dense_of(r);
+	double theta = 0.5, g = g1;
+	if (dense && locate_on_interpolant(r, dense, *h_done, g0, g1, 0.5 * tol,
+					   tol, &theta, &g) == JS_OK &&
+	    g >= 0.0 && g <= tol) {
+		*h_done *= theta;
+		io->reset(integ);
+		return JS_OK;
+	}
+	rc = locate_on_interpolant(r, NULL, *h_done, g0, g1, 0.5 * tol, tol,
+				   &theta, &g);
+	const double proposal = *h_next;
+	if (rc == JS_OK)
+		rc = retake(r, t, theta, g0, g1, tol, h_done);
+	*h_next = proposal;
+	return rc;
+}
