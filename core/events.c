@@ -215,6 +215,9 @@ int js_step_located(js_run *r, double t, double h, double *h_done,
 	if (dense && locate_on_interpolant(r, dense, *h_done, g0, g1, 0.5 * tol,
 					   tol, &theta, &g) == JS_OK &&
 	    g >= 0.0 && g <= tol) {
+		/* the held bead stays where the nozzle holds it, as in every
+		 * stage state */
+		js_system_constrain(&r->sys, j->state);
 		*h_done *= theta;
 		io->reset(integ);
 		return JS_OK;
