@@ -1157,6 +1157,87 @@ static void test_tolerance(const plug *p, int k_lo, int k_hi)
 	      p->pl->name, sl);
 }
 
+/* max |dense(theta) - a step of theta h from the same start| over the
+ * state and theta = 0.3, 0.7, after one step of h on kepler; *ends: the
+ * larger of |dense(0) - y0| and |dense(1) - y1| */
+static double dense_gap(const plug *p, double h, double *ends)
+{
+	double gap = INFINITY;
+	js_system s, r;
+	kepler_init(&s, 2);
+	kepler_init(&r, 2);
+	inst g, f;
+	inst_init(&g, p);
+	inst_init(&f, p);
+	/* loose: the steps of h are taken whole */
+	inst_set(&g, "rtol", 1.0);
+	inst_set(&g, "atol", 1.0);
+	inst_set(&f, "rtol", 1.0);
+	inst_set(&f, "atol", 1.0);
+	double y0[8], y1[8], y[8], hd, hn;
+	if (inst_create(&g) != 0 || inst_create(&f) != 0)
+		goto out;
+	memcpy(y0, s.y, s.size * sizeof *y0);
+	CHECK(p->ops->dense(g.self, 0.5, y) == JS_ERR,
+	      "%s: dense output before the first step", p->pl->name);
+	if (do_step(&g, &s, 0.3, h, &hd, &hn) != JS_OK || hd != h)
+		goto out;
+	memcpy(y1, s.y, s.size * sizeof *y1);
+	*ends = 0.0;
+	for (int e = 0; e < 2; e++) {
+		CHECK(p->ops->dense(g.self, (double)e, y) == JS_OK, "%s: dense",
+		      p->pl->name);
+		for (size_t i = 0; i < s.size; i++)
+			*ends = fmax(*ends, fabs(y[i] - (e ? y1 : y0)[i]));
+	}
+	gap = 0.0;
+	for (int k = 0; k < 2; k++) {
+		double th = k ? 0.7 : 0.3;
+		memcpy(r.y, y0, r.size * sizeof *y0);
+		p->ops->reset(f.self);
+		if (do_step(&f, &r, 0.3, th * h, &hd, &hn) != JS_OK ||
+		    p->ops->dense(g.self, th, y) != JS_OK) {
+			gap = INFINITY;
+			break;
+		}
+		for (size_t i = 0; i < s.size; i++)
+			gap = fmax(gap, fabs(y[i] - r.y[i]));
+	}
+	p->ops->reset(g.self);
+	CHECK(p->ops->dense(g.self, 0.5, y) == JS_ERR,
+	      "%s: dense output after reset()", p->pl->name);
+out:
+	inst_free(&g);
+	inst_free(&f);
+	sys_free(&s);
+	sys_free(&r);
+	return gap;
+}
+
+/* The dense output (ABI 2.1) of bs32 (cubic Hermite, order 3) and dp54
+ * (order 4): against steps of theta h it differs by O(h^(order + 1)),
+ * so halving h divides the gap by 2^(order + 1); it meets both ends of
+ * the step. */
+static void test_dense(const plug *p, int order)
+{
+	if (!p->pl || !p->ops->dense) {
+		CHECK(!p->pl, "%s: no dense output", p->pl->name);
+		return;
+	}
+	double e1 = 1.0, e2 = 1.0;
+	double g1 = dense_gap(p, 0.1, &e1), g2 = dense_gap(p, 0.05, &e2);
+	double sl = log2(g1 / g2);
+	printf("%s dense output: gap %.3e at h 0.1, %.3e at h 0.05 (slope "
+	       "%.2f), ends %.1e\n",
+	       p->pl->name, g1, g2, sl, fmax(e1, e2));
+	/* achieved: slope 4.0 (bs32), 5.1 (dp54); ends 0 and 2e-16 */
+	CHECK(sl > order + 0.5 && sl < order + 1.6,
+	      "%s: dense output gap slope %.2f, expected %d", p->pl->name, sl,
+	      order + 1);
+	CHECK(fmax(e1, e2) <= 1e-15, "%s: dense output ends off by %.3g",
+	      p->pl->name, fmax(e1, e2));
+}
+
 /* Steps over a jump in the forcing: rejections happen, never touch the
  * state, and an accepted step after rejections is the step a fresh
  * instance takes with that size. A forced h_min failure leaves the state
@@ -1514,6 +1595,8 @@ int main(int argc, char **argv)
 	test_tolerance(&plugs[3], 8, 12);
 	test_rejection(&plugs[2], 3);
 	test_rejection(&plugs[3], 6);
+	test_dense(&plugs[2], 3);
+	test_dense(&plugs[3], 4);
 	test_adaptive_events(&plugs[2], NULL);
 	test_adaptive_events(&plugs[3], NULL);
 	test_adaptive_events(&plugs[4], "rkf45");
