@@ -1230,11 +1230,12 @@ static void test_dense(const plug *p, int order)
 	printf("%s dense output: gap %.3e at h 0.1, %.3e at h 0.05 (slope "
 	       "%.2f), ends %.1e\n",
 	       p->pl->name, g1, g2, sl, fmax(e1, e2));
-	/* achieved: slope 4.0 (bs32), 5.1 (dp54); ends 0 and 2e-16 */
+	/* achieved: slope 3.86 (bs32), 4.85 (dp54); the ends exact (0) in
+	 * both (dp54: y0 + (y1 - y0), within an ulp of |y| <= 1.8) */
 	CHECK(sl > order + 0.5 && sl < order + 1.6,
 	      "%s: dense output gap slope %.2f, expected %d", p->pl->name, sl,
 	      order + 1);
-	CHECK(fmax(e1, e2) <= 1e-15, "%s: dense output ends off by %.3g",
+	CHECK(fmax(e1, e2) <= 4.5e-16, "%s: dense output ends off by %.3g",
 	      p->pl->name, fmax(e1, e2));
 }
 
