@@ -6,6 +6,8 @@
  * create(); the field at a bead comes from a table in (r, x) (bem_table.h)
  * or, with method = panels, from the panel sum (slow, for checks). */
 #include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -76,6 +78,23 @@ static const js_param_decl params[] = {
 
 #define PARAM(key) host->param(p, key)
 
+/* Bad geometry: exit 2 with "file:line: key: what to change". */
+static int bad(const js_host *host, js_ctx *ctx, const js_params *p,
+	       const char *key, const char *fmt, ...)
+    __attribute__((format(printf, 5, 6)));
+static int bad(const js_host *host, js_ctx *ctx, const js_params *p,
+	       const char *key, const char *fmt, ...)
+{
+	char what[512];
+	va_list ap;
+	va_start(ap, fmt);
+	vsnprintf(what, sizeof what, fmt, ap);
+	va_end(ap);
+	const js_value *v = PARAM(key);
+	return host->error(ctx, JS_ERR_CONFIG, "%s:%d: %s: %s", v->file,
+			   v->line, key, what);
+}
+
 /* Ring keys: all four or none. Checks its place against the needle, the
  * plate and the collector. */
 static int add_ring(const js_host *host, js_ctx *ctx, const js_params *p,
@@ -89,36 +108,36 @@ static int add_ring(const js_host *host, js_ctx *ctx, const js_params *p,
 	if (set == 0)
 		return JS_OK;
 	if (set != 4)
-		return host->error(ctx, JS_ERR_CONFIG,
-				   "a ring needs ring_position, ring_radius, "
-				   "ring_thickness and ring_potential");
+		return bad(host, ctx, p, "ring_radius",
+			   "a ring needs ring_position, ring_radius, "
+			   "ring_thickness and ring_potential");
 	double xr = PARAM("ring_position")->d, rr = PARAM("ring_radius")->d;
 	double a = PARAM("ring_thickness")->d;
 	/* distance from the ring's centre line to the needle's rod */
 	double dx = fmax(fmax(-nd->L - xr, xr), 0.0),
 	       dr = fmax(rr - nd->R, 0.0);
 	if (a >= rr)
-		return host->error(ctx, JS_ERR_CONFIG,
-				   "ring_thickness %g cm must be below "
-				   "ring_radius %g cm (the ring would cross "
-				   "the axis)",
-				   a, rr);
+		return bad(host, ctx, p, "ring_thickness",
+			   "ring_thickness %g cm must be below "
+			   "ring_radius %g cm (the ring would cross "
+			   "the axis)",
+			   a, rr);
 	if (hypot(dx, dr) <= a)
-		return host->error(ctx, JS_ERR_CONFIG,
-				   "the ring (x = %g cm, radius %g +- %g cm) "
-				   "overlaps the needle (radius %g cm, x from "
-				   "%g to 0 cm): move it or make it thinner",
-				   xr, rr, a, nd->R, -nd->L);
+		return bad(host, ctx, p, "ring_position",
+			   "the ring (x = %g cm, radius %g +- %g cm) "
+			   "overlaps the needle (radius %g cm, x from "
+			   "%g to 0 cm): move it or make it thinner",
+			   xr, rr, a, nd->R, -nd->L);
 	if (xr + a >= f->h)
-		return host->error(ctx, JS_ERR_CONFIG,
-				   "the ring (x = %g +- %g cm) reaches the "
-				   "collector at %g cm",
-				   xr, a, f->h);
+		return bad(host, ctx, p, "ring_position",
+			   "the ring (x = %g +- %g cm) reaches the "
+			   "collector at %g cm",
+			   xr, a, f->h);
 	if (nd->plate > 0.0 && xr - a <= -nd->L)
-		return host->error(ctx, JS_ERR_CONFIG,
-				   "the ring (x = %g +- %g cm) reaches the "
-				   "plate at x = %g cm",
-				   xr, a, -nd->L);
+		return bad(host, ctx, p, "ring_position",
+			   "the ring (x = %g +- %g cm) reaches the "
+			   "plate at x = %g cm",
+			   xr, a, -nd->L);
 	if (bem_add_arc(&f->b, xr, rr, a, 0.0, 2.0 * M_PI, (size_t)n,
 			PARAM("ring_potential")->d))
 		return host->error(ctx, JS_ERR_NOMEM, "out of memory");
@@ -137,30 +156,29 @@ static int read_needle(const js_host *host, js_ctx *ctx, const js_params *p,
 	nd->plate = PARAM("plate_radius")->set ? PARAM("plate_radius")->d : 0;
 	nd->pot = PARAM("potential")->d;
 	if (nd->hemi && nd->L <= nd->R)
-		return host->error(ctx, JS_ERR_CONFIG,
-				   "needle_length %g cm must exceed "
-				   "needle_radius %g cm for a hemispherical "
-				   "tip",
-				   nd->L, nd->R);
+		return bad(host, ctx, p, "needle_length",
+			   "needle_length %g cm must exceed "
+			   "needle_radius %g cm for a hemispherical "
+			   "tip",
+			   nd->L, nd->R);
 	if (nd->plate > 0.0 && nd->plate <= nd->R)
-		return host->error(ctx, JS_ERR_CONFIG,
-				   "plate_radius %g cm must exceed "
-				   "needle_radius %g cm",
-				   nd->plate, nd->R);
+		return bad(host, ctx, p, "plate_radius",
+			   "plate_radius %g cm must exceed "
+			   "needle_radius %g cm",
+			   nd->plate, nd->R);
 	if (bem_tip_panel(nd) > 0.25 * nd->R) {
 		size_t need = nd->hemi ? 7 : 4;
-		return host->error(ctx, JS_ERR_CONFIG,
-				   "tip_panels = %zu makes panels of %g cm "
-				   "on a tip of radius %g cm (at most R/4): "
-				   "use tip_panels >= %zu",
-				   nd->tip_panels, bem_tip_panel(nd), nd->R,
-				   need);
+		return bad(host, ctx, p, "tip_panels",
+			   "tip_panels = %zu makes panels of %g cm "
+			   "on a tip of radius %g cm (at most R/4): "
+			   "use tip_panels >= %zu",
+			   nd->tip_panels, bem_tip_panel(nd), nd->R, need);
 	}
 	if (nd->hmax < bem_tip_panel(nd))
-		return host->error(ctx, JS_ERR_CONFIG,
-				   "max_panel %g cm is below the tip's "
-				   "panels (%g cm): raise it or tip_panels",
-				   nd->hmax, bem_tip_panel(nd));
+		return bad(host, ctx, p, "max_panel",
+			   "max_panel %g cm is below the tip's "
+			   "panels (%g cm): raise it or tip_panels",
+			   nd->hmax, bem_tip_panel(nd));
 	return JS_OK;
 }
 
@@ -194,7 +212,8 @@ static int solve(const js_host *host, js_ctx *ctx, const js_params *p, field *f)
 				   "field table failed: %s",
 				   st < 0 ? "out of memory" : gsl_strerror(st));
 	host->info(ctx,
-		   "%zu panels (%zu on the needle), needle charge %.6g statC, "
+		   "%zu panels (%zu on the needle and plate), their charge "
+		   "%.6g statC, "
 		   "field at the tip's centre %.6g statV cm^-1 (V0/h = %.6g), "
 		   "%zu x %zu "
 		   "table, set up in %.2f s",
