@@ -90,18 +90,96 @@ static void integrate(size_t m, const double *xs, const double *ex, double *phi)
 			 0.5 * (ex[k] + ex[k + 1]) * (xs[k + 1] - xs[k]);
 }
 
+typedef struct grid_spec {
+	size_t nr, nx;	   /* points in r and in x (nx <= 1024) */
+	double rmax, xmax; /* r in [-rmax, rmax], x in [0, xmax], cm */
+} grid_spec;
+
+static int write_map(const char *path, const grid_spec *g, const double *v)
+{
+	FILE *out = fopen(path, "w");
+	if (!out)
+		return -1;
+	fprintf(out, "x_cm,r_cm,E_statV_cm,Ex_statV_cm,Ey_statV_cm,"
+		     "phi_statV\n");
+	for (size_t k = 0; k < g->nx; k++) {
+		for (size_t i = 0; i < g->nr; i++) {
+			const double *e = v + 4 * (k * g->nr + i);
+			double r = -g->rmax + 2.0 * g->rmax * (double)i /
+						  (double)(g->nr - 1);
+			fprintf(out, "%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n",
+				g->xmax * (double)k / (double)(g->nx - 1), r,
+				e[0], e[1], e[2], e[3]);
+		}
+		fputc('\n', out);
+	}
+	return fclose(out) ? -1 : 0;
+}
+
+/* One map: for each r a fine mapped line x in [0, h] for phi, then the
+ * map's points x in [0, xmax] with a fresh field and phi interpolated. */
+static int map(js_tk *tk, js_ctx *fp, const grid_spec *g, const char *path)
+{
+	double h = js_tk_units(tk)->h;
+	size_t mf = 4001;
+	double *xs = malloc(mf * sizeof *xs), *ys = malloc(mf * sizeof *ys);
+	double *fx = malloc(mf * sizeof *fx), *fy = malloc(mf * sizeof *fy);
+	double *ph = malloc(mf * sizeof *ph);
+	double *v = malloc(g->nr * g->nx * 4 * sizeof *v);
+	double c = 0.01, V = asinh(h / c);
+	int rc = !xs || !ys || !fx || !fy || !ph || !v;
+	for (size_t k = 0; k < mf && !rc; k++)
+		xs[k] = c * sinh(V * (double)k / (double)(mf - 1));
+	for (size_t i = 0; i < g->nr && !rc; i++) {
+		double r =
+		    -g->rmax + 2.0 * g->rmax * (double)i / (double)(g->nr - 1);
+		for (size_t k = 0; k < mf; k++)
+			ys[k] = r;
+		rc = field_at(tk, fp, mf, xs, ys, fx, fy);
+		if (rc)
+			break;
+		integrate(mf, xs, fx, ph);
+		if (fabs(r) < 1e-12)
+			printf("potential at the nozzle from the field along "
+			       "the axis: %.6g statV\n",
+			       ph[0]);
+		double xr[1024], yr[1024], ex[1024], ey[1024];
+		for (size_t k = 0; k < g->nx; k++) {
+			xr[k] = g->xmax * (double)k / (double)(g->nx - 1);
+			yr[k] = r;
+		}
+		rc = field_at(tk, fp, g->nx, xr, yr, ex, ey);
+		for (size_t k = 0, q = 0; k < g->nx && !rc; k++) {
+			while (q + 2 < mf && xs[q + 1] < xr[k])
+				q++;
+			double w = (xr[k] - xs[q]) / (xs[q + 1] - xs[q]);
+			double *e = v + 4 * (k * g->nr + i);
+			e[0] = hypot(ex[k], ey[k]);
+			e[1] = ex[k];
+			e[2] = ey[k];
+			e[3] = ph[q] + w * (ph[q + 1] - ph[q]);
+		}
+	}
+	if (!rc)
+		rc = write_map(path, g, v);
+	free(xs);
+	free(ys);
+	free(fx);
+	free(fy);
+	free(ph);
+	free(v);
+	return rc;
+}
+
 int main(int argc, char **argv)
 {
 	if (argc < 4) {
-		fprintf(stderr, "usage: fieldmap CONFIG PLUGIN_DIR OUT.csv "
-				"[NR NX RMAX]\n");
+		fprintf(stderr, "usage: fieldmap CONFIG PLUGIN_DIR OUT "
+				"[RMAX TIP]\n");
 		return 2;
 	}
-	size_t nr = argc > 4 ? (size_t)atol(argv[4]) : 321;
-	size_t nx = argc > 5 ? (size_t)atol(argv[5]) : 301;
-	nx = nx < 2 ? 2 : nx > 1024 ? 1024 : nx;
-	nr = nr < 2 ? 2 : nr;
-	double rmax = argc > 6 ? atof(argv[6]) : 8.0;
+	double rmax = argc > 4 ? atof(argv[4]) : 8.0;
+	double tip = argc > 5 ? atof(argv[5]) : 0.5;
 	static char kitini[65536], field[65536];
 	if (read_config(argv[1], kitini, sizeof kitini, field, sizeof field)) {
 		fprintf(stderr, "fieldmap: cannot read %s\n", argv[1]);
@@ -124,74 +202,16 @@ int main(int argc, char **argv)
 		js_tk_free(tk);
 		return 2;
 	}
-	double h = js_tk_units(tk)->h;
-	/* each line r: a fine grid in x (mapped, dense at the tip) for phi */
-	size_t mf = 4001;
-	double *xs = malloc(mf * sizeof *xs), *ys = malloc(mf * sizeof *ys);
-	double *fx = malloc(mf * sizeof *fx), *fy = malloc(mf * sizeof *fy);
-	double *ph = malloc(mf * sizeof *ph);
-	double *grid = malloc(nr * nx * 5 * sizeof *grid);
-	double c = 0.01, V = asinh(h / c);
-	int rc = !xs || !ys || !fx || !fy || !ph || !grid;
-	for (size_t k = 0; k < mf && !rc; k++)
-		xs[k] = c * sinh(V * (double)k / (double)(mf - 1));
-	for (size_t i = 0; i < nr && !rc; i++) {
-		double r = -rmax + 2.0 * rmax * (double)i / (double)(nr - 1);
-		for (size_t k = 0; k < mf; k++)
-			ys[k] = r;
-		rc = field_at(tk, fp, mf, xs, ys, fx, fy);
-		if (rc)
-			break;
-		integrate(mf, xs, fx, ph);
-		if (fabs(r) < 1e-12)
-			printf("potential at the nozzle from the field along "
-			       "the axis: %.6g statV\n",
-			       ph[0]);
-		/* the map's rows: x uniform, from the fine line by linear
-		 * interpolation of phi and a fresh evaluation of E */
-		double xr[1024], yr[1024], ex[1024], ey[1024];
-		for (size_t k = 0; k < nx; k++) {
-			xr[k] = h * (double)k / (double)(nx - 1);
-			yr[k] = r;
-		}
-		rc = field_at(tk, fp, nx, xr, yr, ex, ey);
-		for (size_t k = 0, q = 0; k < nx && !rc; k++) {
-			while (q + 2 < mf && xs[q + 1] < xr[k])
-				q++;
-			double w = (xr[k] - xs[q]) / (xs[q + 1] - xs[q]);
-			double *g = grid + 5 * (k * nr + i);
-			g[0] = hypot(ex[k], ey[k]);
-			g[1] = ex[k];
-			g[2] = ey[k];
-			g[3] = ph[q] + w * (ph[q + 1] - ph[q]);
-		}
-	}
-	FILE *out = rc ? NULL : fopen(argv[3], "w");
-	if (out) {
-		fprintf(out, "x_cm,r_cm,E_statV_cm,Ex_statV_cm,Ey_statV_cm,"
-			     "phi_statV\n");
-		for (size_t k = 0; k < nx; k++) {
-			for (size_t i = 0; i < nr; i++) {
-				double *g = grid + 5 * (k * nr + i);
-				double r = -rmax + 2.0 * rmax * (double)i /
-						       (double)(nr - 1);
-				fprintf(out, "%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n",
-					h * (double)k / (double)(nx - 1), r,
-					g[0], g[1], g[2], g[3]);
-			}
-			fputc('\n', out);
-		}
-		fclose(out);
-	}
-	free(xs);
-	free(ys);
-	free(fx);
-	free(fy);
-	free(ph);
-	free(grid);
+	grid_spec full = {321, 301, rmax, js_tk_units(tk)->h};
+	grid_spec zoom = {241, 241, 0.5 * tip, tip};
+	char p1[4096], p2[4096];
+	snprintf(p1, sizeof p1, "%s.csv", argv[3]);
+	snprintf(p2, sizeof p2, "%s-tip.csv", argv[3]);
+	int rc = map(tk, fp, &full, p1) || map(tk, fp, &zoom, p2);
 	js_tk_free(tk);
-	if (rc || !out) {
-		fprintf(stderr, "fieldmap: evaluation or %s failed\n", argv[3]);
+	if (rc) {
+		fprintf(stderr, "fieldmap: evaluation or writing %s failed\n",
+			argv[3]);
 		return 1;
 	}
 	return 0;
