@@ -54,6 +54,8 @@ struct js_system {
 	double clock_cost; /* seconds per pair of clock reads */
 	js_geom_ws geom;
 	double *qc, *free_mask;
+	double *st_mask; /* free_mask, or 1 for stuck beads too (collector
+			    flag JS_COLLECT_STUCK_STRESS): the stress rows kept */
 	unsigned char *role;
 	size_t work_cap;
 	double *scratch; /* a stage copy for constraints, size cap */

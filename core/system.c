@@ -42,6 +42,7 @@ void js_system_free(js_system *s)
 	free(s->kinds);
 	free(s->qc);
 	free(s->free_mask);
+	free(s->st_mask);
 	free(s->role);
 	free(s->scratch);
 	memset(s, 0, sizeof *s);
@@ -52,10 +53,23 @@ static unsigned char column_kind(const js_run *r, size_t c)
 	size_t nb = (size_t)r->jet.nbase, d = (size_t)r->jet.dim;
 	if (c >= nb)
 		return (r->beads[c - nb].decl->flags & JS_BEAD_INTEGRATED)
-			       ? JS_KIND_BEAD
-			       : JS_KIND_CARRIED;
-	return c < d ? JS_KIND_POSITION
-		     : c < 2 * d ? JS_KIND_VELOCITY : JS_KIND_STRESS;
+			   ? JS_KIND_BEAD
+			   : JS_KIND_CARRIED;
+	return c < d	   ? JS_KIND_POSITION
+	       : c < 2 * d ? JS_KIND_VELOCITY
+			   : JS_KIND_STRESS;
+}
+
+/* Whether the elements of stuck beads keep their stress law: a moving
+ * collector (ABI 2.1 flag) drags its stuck beads, and the stretch of the
+ * element from a stuck bead to the free jet is the pull of the take-up. */
+static int stuck_stress(const js_run *r)
+{
+	const js_ctx *c = r->collector;
+	if (!c || c->plugin->abi_minor < 1)
+		return 0;
+	const js_collector_ops *o = c->plugin->ops;
+	return (o->flags & JS_COLLECT_STUCK_STRESS) != 0;
 }
 
 int js_system_resize(js_system *s)
@@ -73,6 +87,9 @@ int js_system_resize(js_system *s)
 		double *fm = realloc(s->free_mask, cap * sizeof *fm);
 		if (fm)
 			s->free_mask = fm;
+		double *sm = realloc(s->st_mask, cap * sizeof *sm);
+		if (sm)
+			s->st_mask = sm;
 		unsigned char *ro = realloc(s->role, cap);
 		if (ro)
 			s->role = ro;
@@ -82,7 +99,7 @@ int js_system_resize(js_system *s)
 		double *sc = realloc(s->scratch, cap * nc * sizeof *sc);
 		if (sc)
 			s->scratch = sc;
-		if (!qc || !fm || !ro || !k || !sc)
+		if (!qc || !fm || !sm || !ro || !k || !sc)
 			return JS_ERR_NOMEM;
 		s->work_cap = cap;
 	}
@@ -90,6 +107,7 @@ int js_system_resize(js_system *s)
 	/* every call follows a change of the chain (or its creation) */
 	s->chain++;
 	/* Roles change only at events, so they are set here, not per stage. */
+	int stuck = stuck_stress(r);
 	for (size_t i = 0; i < n; i++) {
 		unsigned char role = JS_ROLE_FREE;
 		if (j->frozen[i])
@@ -100,6 +118,10 @@ int js_system_resize(js_system *s)
 			role |= JS_ROLE_NOZZLE;
 		s->role[i] = role;
 		s->free_mask[i] = role == JS_ROLE_FREE ? 1.0 : 0.0;
+		s->st_mask[i] =
+		    role == JS_ROLE_FREE || (stuck && role == JS_ROLE_FROZEN)
+			? 1.0
+			: 0.0;
 	}
 	for (size_t c = 0; c < nc; c++)
 		memset(s->kinds + c * n, column_kind(r, c), n);
@@ -128,9 +150,8 @@ static void make_eval(js_system *s, double t, const double *y, js_eval *ev,
 	ev->qc = s->qc;
 	ev->nstep = j->nstep;
 	ev->chain = s->chain;
-	js_geom_in gin = {j->dim,	  j->n,		 j->blocked,
-			  j->vol,	  r->units.a0s, r->air_vx,
-			  r->needs};
+	js_geom_in gin = {j->dim,	j->n,	   j->blocked, j->vol,
+			  r->units.a0s, r->air_vx, r->needs};
 	js_geom_compute(&s->geom, &gin, &ev->s, g);
 	/* Frozen beads neither feel nor exert Coulomb forces. */
 	for (size_t i = 0; i < j->n; i++)
@@ -138,7 +159,8 @@ static void make_eval(js_system *s, double t, const double *y, js_eval *ev,
 	if (j->blocked != JS_NONE && r->nozzle) {
 		const js_nozzle_ops *no = r->nozzle->plugin->ops;
 		if (no->blocked_charge)
-			s->qc[j->blocked] *= no->blocked_charge(r->nozzle->self, ev);
+			s->qc[j->blocked] *=
+			    no->blocked_charge(r->nozzle->self, ev);
 	}
 }
 
@@ -157,8 +179,8 @@ static int gather_rates(js_system *s, double *f)
 	for (size_t c = d; c < nc; c++)
 		if (n && s->kinds[c * n] != JS_KIND_CARRIED)
 			rows[na++] = f + c * n;
-	int rc = js_comm_gather_rows(&r->comm, rows, na, n) != 0 ? JS_ERR
-								 : JS_OK;
+	int rc =
+	    js_comm_gather_rows(&r->comm, rows, na, n) != 0 ? JS_ERR : JS_OK;
 	if (rows != stack)
 		free(rows);
 	return rc;
@@ -196,8 +218,8 @@ int js_system_rhs(js_system *s, double t, const double *y, double *f)
 		double w0 = timed ? js_wall_seconds() : 0.0;
 		int rc = o->accel(c->self, &ev, &d, lo, hi);
 		if (timed) {
-			double dt = fmax(js_wall_seconds() - w0 - s->clock_cost,
-					 0.0);
+			double dt =
+			    fmax(js_wall_seconds() - w0 - s->clock_cost, 0.0);
 			c->seconds += dt;
 			c->ntimed++;
 			if (!early) {
@@ -214,17 +236,18 @@ int js_system_rhs(js_system *s, double t, const double *y, double *f)
 	const double *fm = s->free_mask;
 	for (size_t c = 0; c < (size_t)j->ncomp; c++) {
 		double *fc = f + c * n;
+		const double *m = fc == d.st ? s->st_mask : fm;
 		if (s->kinds[c * n] == JS_KIND_CARRIED && n) {
 			memset(fc, 0, n * sizeof *fc);
 			continue;
 		}
 		/* a select, not a product: 0 * inf would be NaN */
 		for (size_t i = 0; i < n; i++)
-			fc[i] = fm[i] != 0.0 ? fc[i] : 0.0;
+			fc[i] = m[i] != 0.0 ? fc[i] : 0.0;
 	}
 	if (r->nozzle)
 		((const js_nozzle_ops *)r->nozzle->plugin->ops)
-			->motion(r->nozzle->self, &ev, &d);
+		    ->motion(r->nozzle->self, &ev, &d);
 	if (r->comm.size > 1 && gather_rates(s, f) != JS_OK)
 		return JS_ERR;
 	if (r->after_accel) {
@@ -232,13 +255,13 @@ int js_system_rhs(js_system *s, double t, const double *y, double *f)
 			const js_force_ops *o = r->forces[k]->plugin->ops;
 			if (!o->after_accel)
 				continue;
-			int rc = o->after_accel(r->forces[k]->self, &ev, &d, lo,
-						hi);
+			int rc =
+			    o->after_accel(r->forces[k]->self, &ev, &d, lo, hi);
 			if (rc != JS_OK)
 				return rc;
 		}
 		for (size_t i = 0; i < n; i++)
-			d.st[i] = fm[i] != 0.0 ? d.st[i] : 0.0;
+			d.st[i] = s->st_mask[i] != 0.0 ? d.st[i] : 0.0;
 		if (r->comm.size > 1 &&
 		    js_comm_gather_rows(&r->comm, &d.st, 1, n) != 0)
 			return JS_ERR;
@@ -321,9 +344,9 @@ void js_system_normals(js_system *s, unsigned long long draw, double *out,
 {
 	js_run *r = s->run;
 	size_t n = r->jet.n;
-	uint64_t base = mix64(mix64((uint64_t)r->seed * 0x9e3779b97f4a7c15ull +
-				    r->jet.nstep) ^
-			      (draw * 0xc2b2ae3d27d4eb4full));
+	uint64_t base = mix64(
+	    mix64((uint64_t)r->seed * 0x9e3779b97f4a7c15ull + r->jet.nstep) ^
+	    (draw * 0xc2b2ae3d27d4eb4full));
 	for (size_t i = 0; i < n; i++) {
 		uint64_t gid = (uint64_t)(r->obs.removed_total + i);
 		uint64_t kb = mix64(base ^ (gid * 0xd6e8feb86659fd93ull));
@@ -334,7 +357,7 @@ void js_system_normals(js_system *s, unsigned long long draw, double *out,
 			out[i * per_entry + k] = rad * cos(2.0 * M_PI * u2);
 			if (k + 1 < per_entry)
 				out[i * per_entry + k + 1] =
-					rad * sin(2.0 * M_PI * u2);
+				    rad * sin(2.0 * M_PI * u2);
 		}
 	}
 }

@@ -173,7 +173,9 @@ typedef struct js_eval {
  * rate), and for a plugin's integrated per-bead component to its column
  * (js_bead_rate(d, b)), in rows [lo, hi) only, reading any row of ev. Rows
  * of frozen, blocked and nozzle beads are cleared by the core afterwards,
- * in every column; columns of carried components are cleared everywhere. */
+ * in every column (but the stress of frozen beads when the collector sets
+ * JS_COLLECT_STUCK_STRESS); columns of carried components are cleared
+ * everywhere. */
 typedef struct js_force_ops {
 	unsigned needs; /* JS_NEED_* */
 	int (*create)(const js_host *host, js_ctx *ctx, const js_params *p,
@@ -261,6 +263,42 @@ typedef struct js_nozzle_ops {
 	int (*load)(void *self, js_ckpt *ck);
 } js_nozzle_ops;
 
+/* ABI 2.1: one bead that landed on the collector, as the collector
+ * recorded it when the bead touched its surface. Internal units. (u, w) are
+ * the point in the surface's own coordinates, fixed to the moving surface
+ * (the unrolled drum: u the arc along the take-up direction, wrapped into
+ * [0, period_u) when the log has a period; w along the drum's axis); u is
+ * the take-up direction. Segment: the fibre element from the bead's
+ * downstream neighbour in the chain (else its upstream one) when that one
+ * has landed already, as (du, dw) in surface coordinates (the shorter way
+ * round a drum) and its angle theta to u; has_segment is 0 when neither
+ * neighbour has landed, and then du, dw, theta and cos2theta are 0. */
+typedef struct js_landing {
+	double t;               /* landing time */
+	double u, w;            /* surface coordinates */
+	double x, y, z;         /* where it landed, in the lab */
+	double radius;          /* the element's radius (dry when known) */
+	double q;               /* charge */
+	double vx, vy, vz;      /* velocity at impact, lab */
+	double v_rel;           /* impact speed relative to the surface */
+	double du, dw;          /* the segment */
+	double theta;           /* segment angle to u, in (-pi, pi] */
+	double cos2theta;
+	int has_segment;
+} js_landing;
+
+/* ABI 2.1: a collector's landings since t = 0 (host->landings). The rows
+ * belong to the collector and stay valid until its next after_step. */
+typedef struct js_landing_log {
+	size_t size;              /* sizeof(js_landing_log) of the collector */
+	const char *surface;      /* what (u, w) are, one line for a header */
+	const char *radius_from;  /* "wet radius sqrt(V/(pi l))" or the
+				     name of the dry-radius component */
+	double period_u;          /* u wraps at this (the drum's 2 pi R), 0 */
+	size_t n;
+	const js_landing *rows;
+} js_landing_log;
+
 typedef struct js_collector_ops {
 	int (*create)(const js_host *host, js_ctx *ctx, const js_params *p,
 		      void **self);
@@ -271,7 +309,25 @@ typedef struct js_collector_ops {
 	 * "Plugin state in checkpoints" above struct js_host). */
 	int (*save)(void *self, js_ckpt *ck);
 	int (*load)(void *self, js_ckpt *ck);
+	/* ABI 2.1, optional (read only from plugins built for minor >= 1):
+	 * the deposition record, NULL when the collector keeps none; and the
+	 * collector's print keys (nland, mats, matse, matr: returns 1 and
+	 * sets *value in the key's unit if it provides `key`, else 0), the
+	 * same on every rank. */
+	const js_landing_log *(*landings)(void *self);
+	int (*observe)(void *self, const char *key, double *value);
+	/* ABI 2.1: JS_COLLECT_* */
+	unsigned flags;
 } js_collector_ops;
+
+enum {
+	/* The collector moves its frozen (stuck) beads with a moving surface
+	 * and gives them the surface's velocity: the stress of their elements
+	 * keeps evolving under the rheology (its rate is not cleared like the
+	 * rest of a frozen bead's row), so that the element from the last
+	 * stuck bead to the free jet pulls it as the surface draws it away. */
+	JS_COLLECT_STUCK_STRESS = 1u
+};
 
 typedef struct js_remesher_ops {
 	int (*create)(const js_host *host, js_ctx *ctx, const js_params *p,
@@ -427,7 +483,8 @@ typedef struct js_plugin {
  *                   + jet_insert, jet_remove_leading, jet_resize,
  *                     note_release, note_refinement
  *   output          + open_output, close_output, write_checkpoint,
- *                     obs_find, obs_value, obs_label, obs_wanted
+ *                     obs_find, obs_value, obs_label, obs_wanted,
+ *                     landings
  *
  * So a force cannot change the chain or write a file in the middle of an
  * evaluation, and only outputs write files. */
@@ -579,6 +636,10 @@ struct js_host {
 	 * end. */
 	int (*ckpt_write)(js_ckpt *ck, const void *data, size_t bytes);
 	int (*ckpt_read)(js_ckpt *ck, void *data, size_t bytes);
+	/* ABI 2.1, outputs: the collector's deposition record (js_landing_log),
+	 * NULL when the run's collector keeps none. Owned by the collector,
+	 * valid until the next step; the same on every rank. */
+	const js_landing_log *(*landings)(js_ctx *ctx);
 };
 
 /* Every module exports this. */

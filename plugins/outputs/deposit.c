@@ -1,0 +1,234 @@
+/* deposit - the deposition record of the collector (ABI 2.1 landings) as
+ * CSV: one row per landed bead, in landing order, with the segment from the
+ * previous landing (its vector in surface coordinates and its angle to the
+ * take-up direction u), written as the beads land (rows since the last
+ * write at every write). At the end, a gnuplot script MAT.gp (MAT = `mat`)
+ * that draws the lay-down picture (segments in surface coordinates,
+ * coloured by fibre diameter) into MAT.png and the fibre-diameter histogram
+ * into MAT_diameters.png, with the alignment S = <cos 2 theta> and its
+ * standard error in the titles; with draw = yes the run draws them. */
+#include <math.h>
+#include <spawn.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+
+#include <jetspin/jetspin.h>
+
+#include "outfile.h"
+
+extern char **environ;
+
+typedef struct deposit {
+	const js_host *host;
+	js_ctx *ctx;
+	const js_units *u;
+	const char *name, *mat, *gnuplot;
+	int draw;
+	FILE *f;
+	size_t done; /* rows written */
+	js_obs_key ks, kse;
+} deposit;
+
+static const js_param_decl params[] = {
+    {"file", JS_PT_STRING, "deposit.csv", JS_DIM_NONE, 0, 0, 0, NULL,
+     "CSV file inside run.output_dir"},
+    {"mat", JS_PT_STRING, "mat", JS_DIM_NONE, 0, 0, 0, NULL,
+     "name of the gnuplot script MAT.gp and its pictures MAT.png, "
+     "MAT_diameters.png"},
+    {"draw", JS_PT_BOOL, "no", JS_DIM_NONE, 0, 0, 0, NULL,
+     "run gnuplot on MAT.gp at the end of the run"},
+    {"gnuplot", JS_PT_STRING, "gnuplot", JS_DIM_NONE, 0, 0, 0, NULL,
+     "the gnuplot program (draw = yes)"},
+};
+
+static int create(const js_host *host, js_ctx *ctx, const js_params *p,
+		  void **self)
+{
+	deposit *d = calloc(1, sizeof *d);
+	if (!d)
+		return host->error(ctx, JS_ERR_NOMEM, "out of memory");
+	*self = d;
+	d->host = host;
+	d->ctx = ctx;
+	d->u = host->units(ctx);
+	d->name = host->param(p, "file")->str;
+	d->mat = host->param(p, "mat")->str;
+	d->draw = host->param(p, "draw")->b;
+	d->gnuplot = host->param(p, "gnuplot")->str;
+	int rc = host->obs_find(ctx, "mats", &d->ks);
+	return rc == JS_OK ? host->obs_find(ctx, "matse", &d->kse) : rc;
+}
+
+static void header(const deposit *d, const js_landing_log *g)
+{
+	fprintf(d->f,
+		"# jetspin deposition record, one row per landed bead\n"
+		"# surface coordinates: %s\n# radius: %s\n"
+		"# segment: the fibre element from the landed chain neighbour "
+		"(du, dw, the shorter way round a drum of circumference %.10g "
+		"cm; segment = 0: none); theta its angle to u\n",
+		g->surface, g->radius_from, g->period_u * d->u->L0);
+	fprintf(d->f, "t_s,u_cm,w_cm,x_cm,y_cm,z_cm,radius_cm,q_statC,"
+		      "vx_cm_s,vy_cm_s,vz_cm_s,v_rel_cm_s,segment,du_cm,dw_cm,"
+		      "theta_deg,cos2theta\n");
+}
+
+static void put_row(const deposit *d, const js_landing_log *g, size_t k)
+{
+	const js_landing *r = &g->rows[k];
+	double L = d->u->L0, V = d->u->L0 / d->u->t0;
+	fprintf(d->f,
+		"%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,"
+		"%.10g,%.10g,%d,%.10g,%.10g,%.10g,%.10g\n",
+		r->t * d->u->t0, r->u * L, r->w * L, r->x * L, r->y * L,
+		r->z * L, r->radius * L, r->q * d->u->q0, r->vx * V, r->vy * V,
+		r->vz * V, r->v_rel * V, r->has_segment, r->du * L, r->dw * L,
+		r->theta * 180.0 / M_PI, r->cos2theta);
+}
+
+static int write_rows(void *self, const js_jet *jet)
+{
+	(void)jet;
+	deposit *d = self;
+	const js_landing_log *g = d->host->landings(d->ctx);
+	if (!g)
+		return d->host->error(d->ctx, JS_ERR_CONFIG,
+				      "the run's collector keeps no deposition "
+				      "record (a collector plugin built for "
+				      "ABI 2.0)");
+	if (!d->host->is_root(d->ctx) || (d->f && d->done == g->n))
+		return JS_OK;
+	if (!d->f) {
+		int resumed = 0;
+		int rc = d->host->open_output(d->ctx, d->name, &d->f, &resumed);
+		if (rc != JS_OK)
+			return rc;
+		if (!resumed)
+			header(d, g);
+	}
+	for (; d->done < g->n; d->done++)
+		put_row(d, g, d->done);
+	if (fflush(d->f) != 0 || ferror(d->f))
+		return d->host->error(d->ctx, JS_ERR_IO, "writing %s/%s failed",
+				      d->host->output_dir(d->ctx), d->name);
+	return JS_OK;
+}
+
+/* The histogram's bin: a 30th of the largest diameter (um). */
+static double bin_width(const js_landing_log *g, double L0)
+{
+	double dmax = 0.0;
+	for (size_t k = 0; k < g->n; k++)
+		dmax = fmax(dmax, 2e4 * g->rows[k].radius * L0);
+	return dmax > 0.0 ? dmax / 30.0 : 1.0;
+}
+
+static void script(const deposit *d, FILE *f, const js_landing_log *g)
+{
+	double S = d->host->obs_value(d->ctx, d->ks);
+	double se = d->host->obs_value(d->ctx, d->kse);
+	fprintf(f,
+		"# the mat of %s (jetspin deposit): cd %s; gnuplot %s.gp\n"
+		"set datafile separator ','\nset terminal pngcairo size "
+		"1000,800\nset output '%s.png'\nset size ratio -1\n"
+		"set title 'landed fibre, %zu beads: S = <cos 2 theta> = "
+		"%.4f +- %.4f'\nset xlabel 'u (cm), take-up direction'\n"
+		"set ylabel 'w (cm)'\nset cblabel 'fibre diameter (um)'\n"
+		"set palette rgb 33,13,10\n"
+		"plot '%s' skip 5 using ($13 > 0 ? $2 - $14 : 1/0):($3 - $15)"
+		":14:15:(2e4 * $7) with vectors nohead lc palette notitle\n",
+		d->name, d->host->output_dir(d->ctx), d->mat, d->mat, g->n, S,
+		se, d->name);
+	fprintf(f,
+		"set output '%s_diameters.png'\nset size noratio\n"
+		"set title 'fibre diameters of the %zu landed beads'\n"
+		"set xlabel 'diameter (um)'\nset ylabel 'beads'\n"
+		"bw = %.6g\nset boxwidth bw\nset style fill solid 0.5\n"
+		"plot '%s' skip 5 using (bw * (floor(2e4 * $7 / bw) + 0.5))"
+		":(1.0) smooth frequency with boxes notitle\n",
+		d->mat, g->n, bin_width(g, d->u->L0), d->name);
+}
+
+static int run_gnuplot(const deposit *d, const char *dir)
+{
+	char cd[JS_PATH_MAX + 8], gp[JS_PATH_MAX];
+	snprintf(cd, sizeof cd, "cd '%s'", dir);
+	snprintf(gp, sizeof gp, "%s.gp", d->mat);
+	char *argv[] = {(char *)d->gnuplot, "-e", cd, gp, NULL};
+	pid_t pid;
+	int st = 0;
+	if (posix_spawnp(&pid, d->gnuplot, NULL, NULL, argv, environ) != 0 ||
+	    waitpid(pid, &st, 0) < 0 || !WIFEXITED(st) || WEXITSTATUS(st))
+		return d->host->error(d->ctx, JS_ERR_IO,
+				      "drawing the mat failed: '%s %s' in %s "
+				      "(set draw = no to write the script "
+				      "only)",
+				      d->gnuplot, gp, dir);
+	return JS_OK;
+}
+
+static int close_rec(void *self, const js_jet *jet)
+{
+	deposit *d = self;
+	int rc = write_rows(self, jet);
+	if (rc != JS_OK || !d->host->is_root(d->ctx))
+		return rc;
+	const js_landing_log *g = d->host->landings(d->ctx);
+	char name[JS_PATH_MAX];
+	if ((rc = js_out_path(d->host, d->ctx, name, sizeof name, "%s.gp",
+			      d->mat)) != JS_OK)
+		return rc;
+	FILE *f;
+	int resumed;
+	if ((rc = d->host->open_output(d->ctx, name, &f, &resumed)) != JS_OK)
+		return rc;
+	script(d, f, g);
+	if ((rc = d->host->close_output(d->ctx, f)) != JS_OK)
+		return rc;
+	return d->draw && g->n ? run_gnuplot(d, d->host->output_dir(d->ctx))
+			       : JS_OK;
+}
+
+static void destroy(void *self)
+{
+	free(self); /* the core closes the stream */
+}
+
+static int save(void *self, js_ckpt *ck)
+{
+	const deposit *d = self;
+	return d->host->ckpt_write(ck, &d->done, sizeof d->done);
+}
+
+static int load(void *self, js_ckpt *ck)
+{
+	deposit *d = self;
+	return d->host->ckpt_read(ck, &d->done, sizeof d->done);
+}
+
+static const js_output_ops ops = {
+    .create = create,
+    .write = write_rows,
+    .close = close_rec,
+    .destroy = destroy,
+    .save = save,
+    .load = load,
+};
+
+static const js_plugin plugin = {
+    .abi_major = JS_ABI_MAJOR,
+    .abi_minor = JS_ABI_MINOR,
+    .abi_flags = JS_ABI_FLAGS,
+    .kind = JS_PLUGIN_OUTPUT,
+    .name = "deposit",
+    .version = "1.0",
+    .summary = "deposition record of the collector (CSV, one row per "
+	       "landed bead) and the mat's gnuplot pictures",
+    .params = params,
+    .nparams = JS_NPARAMS(params),
+    .ops = &ops,
+};
+
+JS_PLUGIN_MODULE(&plugin)
