@@ -53,11 +53,10 @@ static unsigned char column_kind(const js_run *r, size_t c)
 	size_t nb = (size_t)r->jet.nbase, d = (size_t)r->jet.dim;
 	if (c >= nb)
 		return (r->beads[c - nb].decl->flags & JS_BEAD_INTEGRATED)
-			   ? JS_KIND_BEAD
-			   : JS_KIND_CARRIED;
-	return c < d	   ? JS_KIND_POSITION
-	       : c < 2 * d ? JS_KIND_VELOCITY
-			   : JS_KIND_STRESS;
+			       ? JS_KIND_BEAD
+			       : JS_KIND_CARRIED;
+	return c < d ? JS_KIND_POSITION
+		     : c < 2 * d ? JS_KIND_VELOCITY : JS_KIND_STRESS;
 }
 
 /* Whether the elements of stuck beads keep their stress law: a moving
@@ -118,10 +117,10 @@ int js_system_resize(js_system *s)
 			role |= JS_ROLE_NOZZLE;
 		s->role[i] = role;
 		s->free_mask[i] = role == JS_ROLE_FREE ? 1.0 : 0.0;
-		s->st_mask[i] =
-		    role == JS_ROLE_FREE || (stuck && role == JS_ROLE_FROZEN)
-			? 1.0
-			: 0.0;
+		s->st_mask[i] = role == JS_ROLE_FREE ||
+					(stuck && role == JS_ROLE_FROZEN)
+				? 1.0
+				: 0.0;
 	}
 	for (size_t c = 0; c < nc; c++)
 		memset(s->kinds + c * n, column_kind(r, c), n);
@@ -150,8 +149,9 @@ static void make_eval(js_system *s, double t, const double *y, js_eval *ev,
 	ev->qc = s->qc;
 	ev->nstep = j->nstep;
 	ev->chain = s->chain;
-	js_geom_in gin = {j->dim,	j->n,	   j->blocked, j->vol,
-			  r->units.a0s, r->air_vx, r->needs};
+	js_geom_in gin = {j->dim,	  j->n,		 j->blocked,
+			  j->vol,	  r->units.a0s, r->air_vx,
+			  r->needs};
 	js_geom_compute(&s->geom, &gin, &ev->s, g);
 	/* Frozen beads neither feel nor exert Coulomb forces. */
 	for (size_t i = 0; i < j->n; i++)
@@ -159,8 +159,7 @@ static void make_eval(js_system *s, double t, const double *y, js_eval *ev,
 	if (j->blocked != JS_NONE && r->nozzle) {
 		const js_nozzle_ops *no = r->nozzle->plugin->ops;
 		if (no->blocked_charge)
-			s->qc[j->blocked] *=
-			    no->blocked_charge(r->nozzle->self, ev);
+			s->qc[j->blocked] *= no->blocked_charge(r->nozzle->self, ev);
 	}
 }
 
@@ -179,8 +178,8 @@ static int gather_rates(js_system *s, double *f)
 	for (size_t c = d; c < nc; c++)
 		if (n && s->kinds[c * n] != JS_KIND_CARRIED)
 			rows[na++] = f + c * n;
-	int rc =
-	    js_comm_gather_rows(&r->comm, rows, na, n) != 0 ? JS_ERR : JS_OK;
+	int rc = js_comm_gather_rows(&r->comm, rows, na, n) != 0 ? JS_ERR
+								 : JS_OK;
 	if (rows != stack)
 		free(rows);
 	return rc;
@@ -218,8 +217,8 @@ int js_system_rhs(js_system *s, double t, const double *y, double *f)
 		double w0 = timed ? js_wall_seconds() : 0.0;
 		int rc = o->accel(c->self, &ev, &d, lo, hi);
 		if (timed) {
-			double dt =
-			    fmax(js_wall_seconds() - w0 - s->clock_cost, 0.0);
+			double dt = fmax(js_wall_seconds() - w0 - s->clock_cost,
+					 0.0);
 			c->seconds += dt;
 			c->ntimed++;
 			if (!early) {
@@ -247,7 +246,7 @@ int js_system_rhs(js_system *s, double t, const double *y, double *f)
 	}
 	if (r->nozzle)
 		((const js_nozzle_ops *)r->nozzle->plugin->ops)
-		    ->motion(r->nozzle->self, &ev, &d);
+			->motion(r->nozzle->self, &ev, &d);
 	if (r->comm.size > 1 && gather_rates(s, f) != JS_OK)
 		return JS_ERR;
 	if (r->after_accel) {
@@ -255,8 +254,8 @@ int js_system_rhs(js_system *s, double t, const double *y, double *f)
 			const js_force_ops *o = r->forces[k]->plugin->ops;
 			if (!o->after_accel)
 				continue;
-			int rc =
-			    o->after_accel(r->forces[k]->self, &ev, &d, lo, hi);
+			int rc = o->after_accel(r->forces[k]->self, &ev, &d, lo,
+						hi);
 			if (rc != JS_OK)
 				return rc;
 		}
@@ -344,9 +343,9 @@ void js_system_normals(js_system *s, unsigned long long draw, double *out,
 {
 	js_run *r = s->run;
 	size_t n = r->jet.n;
-	uint64_t base = mix64(
-	    mix64((uint64_t)r->seed * 0x9e3779b97f4a7c15ull + r->jet.nstep) ^
-	    (draw * 0xc2b2ae3d27d4eb4full));
+	uint64_t base = mix64(mix64((uint64_t)r->seed * 0x9e3779b97f4a7c15ull +
+				    r->jet.nstep) ^
+			      (draw * 0xc2b2ae3d27d4eb4full));
 	for (size_t i = 0; i < n; i++) {
 		uint64_t gid = (uint64_t)(r->obs.removed_total + i);
 		uint64_t kb = mix64(base ^ (gid * 0xd6e8feb86659fd93ull));
@@ -357,7 +356,7 @@ void js_system_normals(js_system *s, unsigned long long draw, double *out,
 			out[i * per_entry + k] = rad * cos(2.0 * M_PI * u2);
 			if (k + 1 < per_entry)
 				out[i * per_entry + k + 1] =
-				    rad * sin(2.0 * M_PI * u2);
+					rad * sin(2.0 * M_PI * u2);
 		}
 	}
 }
