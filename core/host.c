@@ -438,6 +438,17 @@ static int h_tiles_reduce(js_ctx *ctx, const js_tiles *t, const double *part,
 	return JS_OK;
 }
 
+/* The run's collector's record; collectors built for ABI 2.0 have no
+ * landings op in their table. */
+static const js_landing_log *h_landings(js_ctx *ctx)
+{
+	const js_ctx *c = ctx->run->collector;
+	if (!c || c->plugin->abi_minor < 1)
+		return NULL;
+	const js_collector_ops *o = c->plugin->ops;
+	return o->landings ? o->landings(c->self) : NULL;
+}
+
 static int h_ckpt_write(js_ckpt *ck, const void *data, size_t bytes)
 {
 	return js_ckpt_put(ck, data, bytes);
@@ -497,6 +508,7 @@ const js_host js_host_table = {
 	.ckpt_write = h_ckpt_write,
 	.ckpt_read = h_ckpt_read,
 	.derived_find = h_derived_find,
+	.landings = h_landings,
 };
 
 /* ---- one table per plugin kind ------------------------------------------- */
@@ -694,6 +706,12 @@ static int x_tiles_reduce(js_ctx *ctx, const js_tiles *t, const double *part,
 	return refuse(ctx, "tiles_reduce");
 }
 
+static const js_landing_log *x_landings(js_ctx *ctx)
+{
+	refuse(ctx, "landings");
+	return NULL;
+}
+
 /* The matrix of plugin.h ("what each kind may call"): everything not named
  * here is for every kind. */
 static void restrict_table(js_host *h, js_plugin_kind k)
@@ -710,6 +728,7 @@ static void restrict_table(js_host *h, js_plugin_kind k)
 		h->obs_find = x_obs_find;
 		h->obs_value = x_obs_value;
 		h->obs_label = x_obs_label;
+		h->landings = x_landings;
 	}
 	if (!event) {
 		h->jet_insert = x_jet_insert;

@@ -65,6 +65,11 @@ const js_obs_info js_obs_table[JS_OBS_COUNT] = {
 	[JS_OBS_NPI] = {"npi", "npi", "particles placed in the jet since t = 0 (particles)", 0},
 	[JS_OBS_MPI] = {"mpi", "mpi (g)", "mass the placed particles added since t = 0 (particles)", 0},
 	[JS_OBS_MUT] = {"mut", "mut", "viscosity ratio mu/mu0 of the leading free bead (evaporation)", 0},
+	[JS_OBS_NLAND] = {"nland", "nland", "beads landed on the collector since t = 0", 0},
+	[JS_OBS_MATS] = {"mats", "mats", "alignment S = <cos 2 theta> of the landed segments", 0},
+	[JS_OBS_MATSE] = {"matse", "matse", "standard error of mats (batch means)", 0},
+	[JS_OBS_MATR] = {"matr", "matr (cm)", "mean radius of the landed beads", 0},
+	[JS_OBS_NMISS] = {"nmiss", "nmiss", "beads that missed the collector (drum: went past it)", 0},
 };
 
 int js_obs_lookup(const char *key)
@@ -184,6 +189,18 @@ static double force_value(js_run *r, const char *key)
 	return 0.0;
 }
 
+/* A key of the collector's deposition record (nland, nmiss, mats, matse,
+ * matr): 0 when the collector keeps none (ABI 2.1 collectors only). */
+static double collector_value(js_run *r, const char *key)
+{
+	const js_ctx *c = r->collector;
+	if (!c || c->plugin->abi_minor < 1)
+		return 0.0;
+	const js_collector_ops *o = c->plugin->ops;
+	double v;
+	return o->observe && o->observe(c->self, key, &v) ? v : 0.0;
+}
+
 void js_obs_reset_interval(js_run *r)
 {
 	js_obs *o = &r->obs;
@@ -281,6 +298,11 @@ double js_obs_value(js_run *r, int id)
 	case JS_OBS_MJET: return jet_mass(j) * u->m0;
 	case JS_OBS_MCOL: return o->mass_out * u->m0;
 	case JS_OBS_MINS: return o->mass_in * u->m0;
+	case JS_OBS_NLAND: return collector_value(r, "nland");
+	case JS_OBS_MATS: return collector_value(r, "mats");
+	case JS_OBS_MATSE: return collector_value(r, "matse");
+	case JS_OBS_MATR: return collector_value(r, "matr");
+	case JS_OBS_NMISS: return collector_value(r, "nmiss");
 	case JS_OBS_COUNT: break;
 	}
 	return NAN;

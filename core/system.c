@@ -42,6 +42,7 @@ void js_system_free(js_system *s)
 	free(s->kinds);
 	free(s->qc);
 	free(s->free_mask);
+	free(s->st_mask);
 	free(s->role);
 	free(s->scratch);
 	free(s->d_mfac);
@@ -96,6 +97,18 @@ static int derive_reserve(js_system *s, size_t cap)
 	return JS_OK;
 }
 
+/* Whether the elements of stuck beads keep their stress law: a moving
+ * collector (ABI 2.1 flag) drags its stuck beads, and the stretch of the
+ * element from a stuck bead to the free jet is the pull of the take-up. */
+static int stuck_stress(const js_run *r)
+{
+	const js_ctx *c = r->collector;
+	if (!c || c->plugin->abi_minor < 1)
+		return 0;
+	const js_collector_ops *o = c->plugin->ops;
+	return (o->flags & JS_COLLECT_STUCK_STRESS) != 0;
+}
+
 int js_system_resize(js_system *s)
 {
 	js_run *r = s->run;
@@ -111,6 +124,9 @@ int js_system_resize(js_system *s)
 		double *fm = realloc(s->free_mask, cap * sizeof *fm);
 		if (fm)
 			s->free_mask = fm;
+		double *sm = realloc(s->st_mask, cap * sizeof *sm);
+		if (sm)
+			s->st_mask = sm;
 		unsigned char *ro = realloc(s->role, cap);
 		if (ro)
 			s->role = ro;
@@ -120,7 +136,7 @@ int js_system_resize(js_system *s)
 		double *sc = realloc(s->scratch, cap * nc * sizeof *sc);
 		if (sc)
 			s->scratch = sc;
-		if (!qc || !fm || !ro || !k || !sc)
+		if (!qc || !fm || !sm || !ro || !k || !sc)
 			return JS_ERR_NOMEM;
 		s->work_cap = cap;
 	}
@@ -131,6 +147,7 @@ int js_system_resize(js_system *s)
 	/* every call follows a change of the chain (or its creation) */
 	s->chain++;
 	/* Roles change only at events, so they are set here, not per stage. */
+	int stuck = stuck_stress(r);
 	for (size_t i = 0; i < n; i++) {
 		unsigned char role = JS_ROLE_FREE;
 		if (j->frozen[i])
@@ -141,6 +158,10 @@ int js_system_resize(js_system *s)
 			role |= JS_ROLE_NOZZLE;
 		s->role[i] = role;
 		s->free_mask[i] = role == JS_ROLE_FREE ? 1.0 : 0.0;
+		s->st_mask[i] = role == JS_ROLE_FREE ||
+					(stuck && role == JS_ROLE_FROZEN)
+				? 1.0
+				: 0.0;
 	}
 	for (size_t c = 0; c < nc; c++)
 		memset(s->kinds + c * n, column_kind(r, c), n);
@@ -301,13 +322,14 @@ int js_system_rhs(js_system *s, double t, const double *y, double *f)
 	const double *fm = s->free_mask;
 	for (size_t c = 0; c < (size_t)j->ncomp; c++) {
 		double *fc = f + c * n;
+		const double *m = fc == d.st ? s->st_mask : fm;
 		if (s->kinds[c * n] == JS_KIND_CARRIED && n) {
 			memset(fc, 0, n * sizeof *fc);
 			continue;
 		}
 		/* a select, not a product: 0 * inf would be NaN */
 		for (size_t i = 0; i < n; i++)
-			fc[i] = fm[i] != 0.0 ? fc[i] : 0.0;
+			fc[i] = m[i] != 0.0 ? fc[i] : 0.0;
 	}
 	if (r->nozzle)
 		((const js_nozzle_ops *)r->nozzle->plugin->ops)
@@ -325,7 +347,7 @@ int js_system_rhs(js_system *s, double t, const double *y, double *f)
 				return rc;
 		}
 		for (size_t i = 0; i < n; i++)
-			d.st[i] = fm[i] != 0.0 ? d.st[i] : 0.0;
+			d.st[i] = s->st_mask[i] != 0.0 ? d.st[i] : 0.0;
 		if (r->comm.size > 1 &&
 		    js_comm_gather_rows(&r->comm, &d.st, 1, n) != 0)
 			return JS_ERR;
