@@ -212,8 +212,9 @@ int js_step_located(js_run *r, double t, double h, double *h_done,
 	memcpy(r->y1, j->state, size * sizeof *r->y1);
 	int (*dense)(void *, double, double *) = dense_of(r);
 	double theta = 0.5, g = g1;
-	if (dense && locate_on_interpolant(r, dense, *h_done, g0, g1, 0.5 * tol,
-					   tol, &theta, &g) == JS_OK &&
+	if (dense &&
+	    locate_on_interpolant(r, dense, *h_done, g0, g1, 0.5 * tol, tol,
+				  &theta, &g) == JS_OK &&
 	    g >= 0.0 && g <= tol) {
 		/* the held bead stays where the nozzle holds it, as in every
 		 * stage state */

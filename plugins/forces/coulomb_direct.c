@@ -50,8 +50,9 @@
  * estimates refined in double instead (simd.h), without division or sqrt,
  * which are slow on the CPUs whose best is AVX2: within a few ulp of the
  * others (1e-14 of the oracle, tests/test_coulomb.c), bitwise independent
- * of the rank count all the same. The run log names the variant. sqrt goes through intrinsics because the
- * compiler will not vectorise libm's sqrt while -fmath-errno is in force.
+ * of the rank count all the same. The run log names the variant. sqrt
+ * goes through intrinsics because the compiler will not vectorise libm's
+ * sqrt while -fmath-errno is in force.
  */
 #include <math.h>
 #include <stdint.h>
