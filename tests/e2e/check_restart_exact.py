@@ -195,7 +195,7 @@ rescale = 10
 """
 text = open(os.path.join(SRC, "configs", "demo.ini")).read().split("[output.extxyz]")[0]
 open(demo, "w").write(text + writers)
-SD = ["--set", "run.final_time=3e-3", "--set", "run.print_time=2e-5", "--set", "output.xyz.every=2e-4"]
+SD = ["--set", "integrator.plugin=heun", "--set", "run.final_time=3e-3", "--set", "run.print_time=2e-5", "--set", "output.xyz.every=2e-4"]
 if want("demo"):
     ref = exact_case("demo", demo, SD, 9000, longer=(6e-3, 3e-3), junk=("statout.dat", "traj.extxyz"),
                      keep=os.path.join(root, "rules") if want("rules") else None)
