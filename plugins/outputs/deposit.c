@@ -129,6 +129,10 @@ static void script(const deposit *d, FILE *f, const js_landing_log *g)
 {
 	double S = d->host->obs_value(d->ctx, d->ks);
 	double se = d->host->obs_value(d->ctx, d->kse);
+	char range[64] = ""; /* the unrolled drum, one turn */
+	if (g->period_u > 0.0)
+		snprintf(range, sizeof range, "set xrange [0:%.6g]\n",
+			 g->period_u * d->u->L0);
 	fprintf(f,
 		"# the mat of %s (jetspin deposit): cd %s; gnuplot %s.gp\n"
 		"set datafile separator ','\nset terminal pngcairo size "
@@ -136,11 +140,11 @@ static void script(const deposit *d, FILE *f, const js_landing_log *g)
 		"set title 'landed fibre, %zu beads: S = <cos 2 theta> = "
 		"%.4f +- %.4f'\nset xlabel 'u (cm), take-up direction'\n"
 		"set ylabel 'w (cm)'\nset cblabel 'fibre diameter (um)'\n"
-		"set palette rgb 33,13,10\n"
+		"set palette rgb 33,13,10\n%s"
 		"plot '%s' skip 5 using ($13 > 0 ? $2 - $14 : 1/0):($3 - $15)"
 		":14:15:(2e4 * $7) with vectors nohead lc palette notitle\n",
 		d->name, d->host->output_dir(d->ctx), d->mat, d->mat, g->n, S,
-		se, d->name);
+		se, range, d->name);
 	fprintf(f,
 		"set output '%s_diameters.png'\nset size noratio\n"
 		"set title 'fibre diameters of the %zu landed beads'\n"
