@@ -6,8 +6,9 @@
  * coordinates (the unrolled drum, wrapped into [0, 2 pi R)) and segments
  * are those of the landing points, leading beads leave once carried
  * remove_after, and S = <cos 2 theta> of a straight fibre is cos 2 alpha.
- * Achieved: every position and time agrees to better than 1e-14 of the
- * drum's radius (resp. of the time); the tolerance is 1e-12. */
+ * Achieved (release, gcc, x86-64): the largest error 7.9e-16 of the scale
+ * (the drum's radius, the time); the tolerance is 5e-15, well inside the
+ * issue's 1e-12. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -17,10 +18,20 @@
 
 #include "check.h"
 
-#define TOL 1e-12
+#define TOL 5e-15
+
+static double worst; /* the largest |a - b| / scale seen */
+
+static int near_(double a, double b, double scale)
+{
+	double e = fabs(a - b) / scale;
+	if (e > worst)
+		worst = e;
+	return fabs(a - b) <= TOL * scale;
+}
 
 #define CHECK_NEAR(a, b, scale, what)                                          \
-	CHECK(fabs((a) - (b)) <= TOL * (scale), "%s: %.17g vs %.17g", (what),  \
+	CHECK(near_((a), (b), (scale)), "%s: %.17g vs %.17g", (what),          \
 	      (double)(a), (double)(b))
 
 static const char *bindir;
@@ -347,6 +358,9 @@ int main(void)
 	test_drum();
 	test_moving_plane();
 	test_plane();
+	printf("test_collectors: largest error %.3g of the scale (tolerance "
+	       "%g)\n",
+	       worst, TOL);
 	printf("test_collectors: %d passed, %d failed\n", n_pass, n_fail);
 	return n_fail ? 1 : 0;
 }
