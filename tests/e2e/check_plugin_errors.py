@@ -19,8 +19,8 @@ def load(mod, pattern):
     t.check(pattern in err, "%s: %r not in %r" % (mod, pattern, err.strip()))
 
 
-load("tp_bad_abi.so", "was built for plugin ABI 99.0, this jetspin has ABI 2.0")
-load("tp_abi1.so", "plugin 'old_force' was built for plugin ABI 1.1, this jetspin has ABI 2.0: "
+load("tp_bad_abi.so", "was built for plugin ABI 99.0, this jetspin has ABI 2.1")
+load("tp_abi1.so", "plugin 'old_force' was built for plugin ABI 1.1, this jetspin has ABI 2.1: "
      "rebuild the module against this jetspin's headers")
 load("tp_no_entry.so", "no 'jetspin_plugin_init' entry point")
 load("tp_missing_symbol.so", "undefined symbol: js_symbol_that_does_not_exist")
