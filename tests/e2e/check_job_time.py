@@ -16,7 +16,8 @@ from jstest import SRC, Tally, run, tmpdir
 
 t = Tally()
 DEMO = os.path.join(SRC, "configs", "demo.ini")
-COMMON = ["--set", "run.final_time=4e-3", "--set", "output.xyz.every=5e-4",
+# Heun at the manual's 1e-8 s: the demo's dp54 ends 4 ms within one job
+COMMON = ["--set", "integrator.plugin=heun", "--set", "run.final_time=4e-3", "--set", "output.xyz.every=5e-4",
           "--set", "output.extxyz.every=5e-4", "--quiet"]
 LIMIT, CLOSE = 4.0, 2.0
 
