@@ -52,7 +52,7 @@ set table '$out/contours-tip.dat'
 splot '$out/fieldmap-tip.dat' using 2:1:6 with lines
 unset table
 reset
-set terminal pngcairo size 1500,1000 font ',11'
+set terminal pngcairo size 1500,820 font ',11'
 set output '$out/fieldmap.png'
 set multiplot layout 1,2 title 'applied field on the plane through the axis ($(basename "$config")): log_{10} |E| / (statV cm^{-1}), equipotentials (white, in units of V_0 = $V statV), jet (black)'
 set palette rgb 33,13,10
