@@ -25,6 +25,7 @@ typedef struct field {
 	double K;   /* internal acceleration per (q/m) per statV cm^-1 */
 	double h;   /* collector, cm */
 	double V;   /* statV (print key v) */
+	double R, rmax, step; /* the table: mapping length, extent, step */
 	const js_host *host;
 	js_ctx *ctx; /* for the message of a bead leaving the table */
 } field;
@@ -40,8 +41,8 @@ static const js_param_decl params[] = {
      "length L of the needle, from its tip at the nozzle (x = 0) back"},
     {"tip", JS_PT_CHOICE, "hemispherical", JS_DIM_NONE, 0, 0, 0,
      "hemispherical|flat", "shape of the needle's tip"},
-    {"tip_panels", JS_PT_INT, "24", JS_DIM_NONE, JS_PF_MIN, 1, 0, NULL,
-     "boundary elements on the tip (its panels must be <= R/4)"},
+    {"tip_panels", JS_PT_INT, "24", JS_DIM_NONE, JS_PF_MIN | JS_PF_MAX, 1, 1000,
+     NULL, "boundary elements on the tip (its panels must be <= R/4)"},
     {"growth", JS_PT_DOUBLE, "1.15", JS_DIM_NONE,
      JS_PF_MIN | JS_PF_MIN_OPEN | JS_PF_MAX, 1, 2, NULL,
      "panel size factor from one panel to the next away from the tip "
@@ -63,20 +64,22 @@ static const js_param_decl params[] = {
      "radius of the ring's cross-section"},
     {"ring_potential", JS_PT_DOUBLE, "", JS_DIM_POTENTIAL, 0, 0, 0, NULL,
      "potential of the ring"},
-    {"ring_panels", JS_PT_INT, "32", JS_DIM_NONE, JS_PF_MIN, 8, 0, NULL,
-     "boundary elements around the ring's cross-section"},
+    {"ring_panels", JS_PT_INT, "32", JS_DIM_NONE, JS_PF_MIN | JS_PF_MAX, 8,
+     1000, NULL, "boundary elements around the ring's cross-section"},
     {"method", JS_PT_CHOICE, "table", JS_DIM_NONE, 0, 0, 0, "table|panels",
      "table: interpolate a table of the field in (r, x); panels: sum the "
      "panels at every bead (slow, for checks)"},
     {"table_radius", JS_PT_DOUBLE, "", JS_DIM_LENGTH,
      JS_PF_MIN | JS_PF_MIN_OPEN, 0, 0, NULL,
      "largest distance from the axis the table covers; default 4 h"},
-    {"table_step", JS_PT_DOUBLE, "0.04", JS_DIM_NONE,
-     JS_PF_MIN | JS_PF_MIN_OPEN | JS_PF_MAX, 0, 0.5, NULL,
-     "table spacing in asinh(r/R) and asinh(x/R)"},
+    {"table_step", JS_PT_DOUBLE, "0.04", JS_DIM_NONE, JS_PF_MIN | JS_PF_MAX,
+     0.01, 0.5, NULL, "table spacing in asinh(r/R) and asinh(x/R)"},
 };
 
 #define PARAM(key) host->param(p, key)
+
+/* a dense system of this many panels takes 128 MB and minutes */
+#define BEM_MAX_PANELS 4000
 
 /* Bad geometry: exit 2 with "file:line: key: what to change". */
 static int bad(const js_host *host, js_ctx *ctx, const js_params *p,
@@ -196,30 +199,47 @@ static int solve(const js_host *host, js_ctx *ctx, const js_params *p, field *f)
 	st = add_ring(host, ctx, p, f, &nd, PARAM("ring_panels")->i);
 	if (st)
 		return st;
+	if (f->b.n > BEM_MAX_PANELS)
+		return bad(host, ctx, p, "growth",
+			   "the geometry makes %zu panels (at most %d): raise "
+			   "growth or max_panel, or lower tip_panels",
+			   f->b.n, BEM_MAX_PANELS);
 	clock_t c0 = clock();
 	st = bem_solve(&f->b);
 	if (st)
 		return host->error(ctx, st < 0 ? JS_ERR_NOMEM : JS_ERR,
 				   "boundary-element solve failed: %s",
 				   st < 0 ? "out of memory" : gsl_strerror(st));
-	double rmax =
+	f->rmax =
 	    PARAM("table_radius")->set ? PARAM("table_radius")->d : 4.0 * f->h;
-	if (!f->panels)
-		st = bem_table_build(&f->t, &f->b, nd.R, rmax, f->h,
-				     PARAM("table_step")->d);
-	if (st)
-		return host->error(ctx, st < 0 ? JS_ERR_NOMEM : JS_ERR,
-				   "field table failed: %s",
-				   st < 0 ? "out of memory" : gsl_strerror(st));
+	f->R = nd.R;
+	f->step = PARAM("table_step")->d;
 	host->info(ctx,
 		   "%zu panels (%zu on the needle and plate), their charge "
-		   "%.6g statC, "
-		   "field at the tip's centre %.6g statV cm^-1 (V0/h = %.6g), "
-		   "%zu x %zu "
-		   "table, set up in %.2f s",
+		   "%.6g statC, field at the tip's centre %.6g statV cm^-1 "
+		   "(V0/h = %.6g), solved in %.2f s",
 		   f->b.n, nn, bem_charge(&f->b, 0, nn),
-		   4.0 * M_PI * f->b.sigma[0], f->V / f->h, f->t.nu, f->t.nv,
+		   4.0 * M_PI * f->b.sigma[0], f->V / f->h,
 		   (double)(clock() - c0) / CLOCKS_PER_SEC);
+	return JS_OK;
+}
+
+/* The table, at the first evaluation: create() validates and solves
+ * (fast), so that checking a config (the fuzz harness) does not pay for
+ * the table. */
+static int build_table(field *f)
+{
+	clock_t c0 = clock();
+	int st = bem_table_build(&f->t, &f->b, f->R, f->rmax, f->h, f->step);
+	if (st) {
+		bem_table_free(&f->t);
+		return f->host->error(f->ctx, st < 0 ? JS_ERR_NOMEM : JS_ERR,
+				      "field table failed: %s",
+				      st < 0 ? "out of memory"
+					     : gsl_strerror(st));
+	}
+	f->host->info(f->ctx, "%zu x %zu field table in %.2f s", f->t.nu,
+		      f->t.nv, (double)(clock() - c0) / CLOCKS_PER_SEC);
 	return JS_OK;
 }
 
@@ -311,8 +331,10 @@ static int accel(void *self, const js_eval *ev, js_state_view *d, size_t lo,
 {
 	field *f = self;
 	gsl_error_handler_t *old = gsl_set_error_handler_off();
-	int st = f->panels ? accel_panels(f, ev, d, lo, hi)
-			   : accel_table(f, ev, d, lo, hi);
+	int st = !f->panels && !f->t.ex ? build_table(f) : JS_OK;
+	if (!st)
+		st = f->panels ? accel_panels(f, ev, d, lo, hi)
+			       : accel_table(f, ev, d, lo, hi);
 	gsl_set_error_handler(old);
 	return st;
 }
