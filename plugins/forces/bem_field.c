@@ -72,7 +72,7 @@ static const js_param_decl params[] = {
     {"table_radius", JS_PT_DOUBLE, "", JS_DIM_LENGTH,
      JS_PF_MIN | JS_PF_MIN_OPEN, 0, 0, NULL,
      "largest distance from the axis the table covers; default 4 h"},
-    {"table_step", JS_PT_DOUBLE, "0.04", JS_DIM_NONE, JS_PF_MIN | JS_PF_MAX,
+    {"table_step", JS_PT_DOUBLE, "0.05", JS_DIM_NONE, JS_PF_MIN | JS_PF_MAX,
      0.01, 0.5, NULL, "table spacing in asinh(r/R) and asinh(x/R)"},
 };
 
