@@ -365,8 +365,8 @@ static void test_field_plugin(void)
 	}
 	printf("bem_field: table against panel sum at %zu beads: %.2e\n", n - 1,
 	       worst);
-	/* measured: 1.4e-6 with table_step 0.04 */
-	CHECK(worst < 1.5e-5, "table off the panel sum by %.2e", worst);
+	/* measured: 2.2e-7 at the default table_step 0.05 */
+	CHECK(worst < 2e-6, "table off the panel sum by %.2e", worst);
 	/* bead 0 is at 15.9 cm, 40 cm off the axis: the plate field V/19 cm,
 	 * static_field's is V/16 cm */
 	double ratio = ft[3 * n] / fs[3 * n];
