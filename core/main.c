@@ -187,8 +187,24 @@ int main(int argc, char **argv)
 	if (rc != JS_OK)
 		goto done;
 	if (convert) {
-		if (run.comm.rank == 0)
+		/* only what the INI reader will take: the converted case goes
+		 * through the run's own checks (plugins bound and created, no
+		 * file or folder made) and is printed only if it passes */
+		js_run probe;
+		memset(&probe, 0, sizeof probe);
+		probe.comm = run.comm;
+		probe.warn = warn; /* the plausibility warnings too */
+		js_config_init(&probe.cfg);
+		rc = js_config_copy(&probe.cfg, &run.cfg, NULL, &d);
+		probe.dry = 1;
+		if (rc == JS_OK)
+			rc = js_run_setup(&probe, argv[0], &d);
+		js_run_free(&probe);
+		if (rc == JS_OK && run.comm.rank == 0)
 			rc = js_config_write_ini(&run.cfg, stdout);
+		else if (rc != JS_OK)
+			js_diag_append(&d, " (--convert writes a case only when it "
+					   "validates; nothing written)");
 		goto done;
 	}
 	if (js_config_find_section(&run.cfg, "sweep") && !restart) {

@@ -591,7 +591,7 @@ int js_run_setup(js_run *r, const char *argv0, js_diag *d)
 		if (create_ctx(r, r->outputs[k]) != JS_OK || interrupted(r))
 			return d->status;
 	/* only now: an output that refuses its keys leaves no folder */
-	return make_output_dir(r);
+	return r->dry ? JS_OK : make_output_dir(r);
 }
 
 void js_run_free(js_run *r)

@@ -85,6 +85,7 @@ struct js_run {
 	unsigned long long check_ranks; /* steps between state hashes, 0: off */
 	char *output_dir;
 	int quiet;
+	int dry; /* set up to validate only (--convert): no folder made */
 
 	js_units units;
 	js_groups grp; /* host->groups */

@@ -30,4 +30,14 @@ for case, extra in SHORT.items():
         same = open(os.path.join(a, f), "rb").read() == open(os.path.join(b, f), "rb").read()
         t.check(same, "case %s: %s identical" % (case, f))
     print("case %s: %s identical both ways" % (case, ", ".join(files)))
+# a value the INI reader would refuse is not converted: the refusal names the input line
+d = tmpdir("convert-bad")
+src = os.path.join(SRC, "examples", "input-3", "input.dat")
+bad = open(src).read().replace(" print xyz 1.d-4 ", " print xyz 0.d0 ", 1)
+open(os.path.join(d, "input.dat"), "w").write(bad)
+line = [k for k, l in enumerate(bad.split("\n"), 1) if l.startswith(" print xyz 0.d0")][0]
+code, ini, err = run(["--convert", "input.dat"], cwd=d)
+t.check(code == 2 and ini == "" and ("input.dat:%d: output.xyz.every: 0 is out of range" % line) in err
+        and "nothing written" in err, "--convert of 'print xyz 0.d0': %d %r %r" % (code, ini[:80], err))
+t.check(os.listdir(d) == ["input.dat"], "--convert creates no file: %s" % os.listdir(d))
 t.finish()
