@@ -64,7 +64,7 @@ set_tests_properties(bad_inputs hard_cases run_summary PROPERTIES LABELS robust)
 find_program(JS_VALGRIND valgrind)
 if(JS_VALGRIND)
   js_script_test(valgrind check_valgrind.py)
-  set_tests_properties(valgrind PROPERTIES LABELS "long;valgrind"
+  set_tests_properties(valgrind PROPERTIES LABELS "long;valgrind" SKIP_RETURN_CODE 77
     ENVIRONMENT "JS_SOURCE_DIR=${PROJECT_SOURCE_DIR};JS_BINARY_DIR=${PROJECT_BINARY_DIR};JS_VALGRIND=${JS_VALGRIND};JS_SANITIZE=${JETSPIN_SANITIZE}")
 endif()
 

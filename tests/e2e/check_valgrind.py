@@ -22,8 +22,9 @@ MPI_SUPP = "/usr/share/openmpi/openmpi-valgrind.supp"
 
 
 def skip(why):
+    # 77: ctest's SKIP_RETURN_CODE (tests/robust.cmake), shown as skipped
     print("SKIPPED: " + why)
-    sys.exit(0)
+    sys.exit(77)
 
 
 def main():
