@@ -4,8 +4,15 @@
 # x-y and end view y-z), coloured by the radius of its elements when the
 # run wrote traj.extxyz, else from traj.xyz; and the statistics of
 # statout.dat against time.
+#
+#   plot.sh RUN_FOLDER [XYZ_RESCALE]
+#
+# traj.xyz holds cm times [output.xyz] rescale, which the file does not
+# record: give that rescale (default 1) when the run has no traj.extxyz
+# (always cm), so that the axes are in cm.
 set -euo pipefail
-dir=${1:?usage: plot.sh RUN_FOLDER}
+dir=${1:?usage: plot.sh RUN_FOLDER [XYZ_RESCALE]}
+rescale=${2:-1}
 command -v gnuplot >/dev/null || {
 	echo "plot.sh: gnuplot not found (Debian: apt-get install gnuplot-nox)" >&2
 	exit 1
@@ -32,7 +39,7 @@ if [ -f "$ext" ]; then
 set terminal pngcairo size 1200,500 noenhanced
 set output "$dir/jet.png"
 set palette defined (0 '#440154', 1 '#3b528b', 2 '#21918c', 3 '#5ec962', 4 '#fde725')
-set cblabel "radius (cm)"; set grid
+set cblabel "radius (cm)" offset 1,0; set grid
 # both views centred on the nozzle axis, at least as wide as the jet
 stats "$dir/jet_last.dat" using 2 nooutput name "Y"
 stats "$dir/jet_last.dat" using 3 nooutput name "Z"
@@ -41,13 +48,20 @@ max(a, b) = a > b ? a : b
 e = 1.1 * max(max(max(abs(Y_min), abs(Y_max)), max(abs(Z_min), abs(Z_max))), R_max)
 h = e / 1.5; p = 10**floor(log10(h)); m = h / p
 step = (m >= 5 ? 5 : m >= 2 ? 2 : 1) * p
+# colour bar: four intervals, with the digits that tell its labels apart
+# (the radius varies by 1e-4 of itself in a young jet)
+dr = R_max - R_min
+set cbtics 1.0 * (dr > 0 ? dr / 4 : 1)
+nd = dr > 0 ? ceil(log10(R_max / dr)) + 2 : 3
+set format cb sprintf("%%.%dg", nd)
 set multiplot title "jet at t = $t s"
-set origin 0,0; set size 0.62,0.93
+set origin 0,0; set size 0.56,0.93
 set yrange [-e:e]; set ytics step
 set title "side view"; set xlabel "x (cm)"; set ylabel "y (cm)"
 plot "$dir/jet_last.dat" using 1:2:4 with linespoints lc palette lw 1.5 pt 7 ps 0.8 notitle
 unset colorbox; set origin 0.66,0; set size ratio -1 0.34,0.93
-set xrange [-e:e]; set xtics step
+# every other tick: the labels of a narrow view would touch
+set xrange [-e:e]; set xtics 2 * step
 set title "end view"; set xlabel "y (cm)"; set ylabel "z (cm)"
 plot "$dir/jet_last.dat" using 2:3:4 with linespoints lc palette lw 1.5 pt 7 ps 0.8 notitle
 unset multiplot
@@ -55,7 +69,8 @@ GP
 elif [ -f "$traj" ]; then
 	# last frame: its header line tells how many atoms follow
 	awk 'NR==FNR { if ($0 ~ /^frame at time/) last = FNR; next }
-	     FNR > last && NF == 4 && !($2 == 0 && $3 == 0 && $4 == 0) { print $2, $3, $4 }' \
+	     FNR > last && NF == 4 && !($2 == 0 && $3 == 0 && $4 == 0) {
+	             print $2 / f, $3 / f, $4 / f }' f="$rescale" \
 		"$traj" "$traj" > "$dir/jet_last.dat"
 	t=$(grep "^frame at time" "$traj" | tail -1 | awk '{print $4}')
 	gnuplot <<GP
@@ -76,6 +91,8 @@ if [ -f "$stat" ]; then
 set terminal pngcairo size 1200,800 noenhanced
 set output "$dir/stats.png"
 set key off; set grid
+# digits enough to tell the tick labels of a slowly changing key apart
+set format y "%.8g"
 keys = "$cols"
 n = words(keys) - 2
 set multiplot layout 2, (n + 1) / 2 title "statistics against time"
