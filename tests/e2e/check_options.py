@@ -3,6 +3,8 @@
   g cm^-1 s^-2 (0.5 in units of G) against the ODE dL/dt = W,
   dsigma/dt = Y + W/L - sigma, dW/dt = V + Q/L^2 - Fve sigma/L integrated
   here by RK4 at two step sizes;
+- field.type = 2: case 1 under the RC-filtered square wave against the same ODE
+  with V s(t);
 - nozzle.drag_velocity = no: every released bead leaves with v_s, so the
   mean release speed vn is v_s to the printed digits; with yes it is not."""
 import os
@@ -51,6 +53,47 @@ if t.check(code == 0, "case 1 with a yield stress: %s" % err):
     Y = 0.0
     free = rk4(1e-3, 1000)
     t.check(abs(free[1] - ref[1]) > 0.1, "Y = 0.5 moves the stress (%.6g against %.6g)" % (ref[1], free[1]))
+
+# ---- field type 2 (RC-filtered square wave): case 1 with f = 50 Hz and a
+# rise time of 2 ms, i.e. f = 0.5 and tau = 0.2 in units of t0 = 0.01 s, to
+# t = 1: the first half period, where the shape is s = 1 - exp(-t/tau) ----
+import math
+TYPE2_TOL = 5.4e-10  # achieved 5.4e-11 relative in xs (2026-12-16): 10x
+Y = 0.0
+SHAPE = [lambda tt: 1.0 - math.exp(-tt / 0.2) if tt > 0 else 0.0]
+
+
+def rhs_t(tt, y):
+    L, s_, W = y
+    return [W, W / L - s_, V * SHAPE[0](tt) + Q / (L * L) - FVE * s_ / L]
+
+
+def rk4_t(h, n):
+    y, tt = [1.0, 0.0, 0.0], 0.0
+    for _ in range(n):
+        k1 = rhs_t(tt, y)
+        k2 = rhs_t(tt + h / 2, [a + 0.5 * h * b for a, b in zip(y, k1)])
+        k3 = rhs_t(tt + h / 2, [a + 0.5 * h * b for a, b in zip(y, k2)])
+        k4 = rhs_t(tt + h, [a + h * b for a, b in zip(y, k3)])
+        y = [a + h / 6 * (b + 2 * c + 2 * e + f) for a, b, c, e, f in zip(y, k1, k2, k3, k4)]
+        tt += h
+    return y
+
+
+ref = rk4_t(1e-3, 1000)
+code, so, err = run(["--config", os.path.join(SRC, "configs", "case1.ini"),
+                     "--set", "field.type=2", "--set", "field.frequency=50", "--set", "field.rise_time=2e-3",
+                     "--set", "integrator.plugin=rk4",
+                     "--set", "run.final_time=0.01", "--set", "run.print_time=0.01",
+                     "--set", "run.output_dir=" + os.path.join(d, "type2")])
+if t.check(code == 0, "case 1 with field type 2: %s" % err):
+    h, rows = read_table(os.path.join(d, "type2", "statout.dat"))
+    xs = rows[-1][h.index("xs")]
+    ex = abs(xs / ref[0] - 1)
+    print("field type 2: xs %.12g (ODE %.12g, rel %.1e)" % (xs, ref[0], ex))
+
+    t.check(ex < TYPE2_TOL, "field type 2 follows s = 1 - exp(-t/tau) in its first half period")
+    t.check(abs(xs - rk4(1e-3, 1000)[0]) > 1e-3, "type 2 moves the jet against type 0")
 
 # ---- drag_velocity = no: released beads at v_s ----------------------------
 VS = 0.282942121
