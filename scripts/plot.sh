@@ -60,8 +60,9 @@ set yrange [-e:e]; set ytics step
 set title "side view"; set xlabel "x (cm)"; set ylabel "y (cm)"
 plot "$dir/jet_last.dat" using 1:2:4 with linespoints lc palette lw 1.5 pt 7 ps 0.8 notitle
 unset colorbox; set origin 0.66,0; set size ratio -1 0.34,0.93
-# every other tick: the labels of a narrow view would touch
-set xrange [-e:e]; set xtics 2 * step
+# every other tick when there are five or more: the labels of the narrow
+# view would touch
+set xrange [-e:e]; set xtics 1.0 * (2 * e / step >= 4 ? 2 * step : step)
 set title "end view"; set xlabel "y (cm)"; set ylabel "z (cm)"
 plot "$dir/jet_last.dat" using 2:3:4 with linespoints lc palette lw 1.5 pt 7 ps 0.8 notitle
 unset multiplot
@@ -96,6 +97,10 @@ set format y "%.8g"
 keys = "$cols"
 n = words(keys) - 2
 set multiplot layout 2, (n + 1) / 2 title "statistics against time"
+# about four time ticks, whatever the length of the run
+stats "$stat" using 2 nooutput name "T"
+ht = T_max > 0 ? T_max / 4 : 1; pt = 10**floor(log10(ht)); mt = ht / pt
+set xtics 0, (mt >= 5 ? 5 : mt >= 2 ? 2 : 1) * pt
 set xtics rotate by 30 right; set format x "%.2g"; set bmargin 4
 do for [i = 3:words(keys)] {
 	set title word(keys, i); set xlabel "t (s)"
