@@ -1,14 +1,16 @@
 """Manual case 2 (1-D, insertion and removal, RK4) through its input.dat to
-0.05 s against the version-1.20 log: at every print time the bead count n
-exactly and the tip position x to 1e-6 relative (the tip has not reached
-the collector by then), and the collector current curc exactly (0 until the
-tip arrives)."""
+0.22 s against the version-1.20 log: at every print time the bead count n
+exactly, the tip position x to 1.5e-8 relative (achieved 1.5e-9 at 0.21 s,
+2026-12-16; 10x), and the collector current curc to the log's 10 printed
+digits. The tip reaches the collector (200 cm) between 0.21 and 0.22 s:
+the last row is the first with a current (132.9340388 statC/s), where the
+comparison of curc means something."""
 import os
 import shutil
 from jstest import SRC, Tally, read_table, run, tmpdir
 from logref import log_rows
 
-T_END = 0.05
+T_END = 0.22
 ref = [r for r in log_rows(os.path.join(SRC, "tests", "data", "log-input-2.txt")) if r["t"] <= T_END + 1e-12]
 t = Tally()
 d = tmpdir("case2")
@@ -25,9 +27,13 @@ for r in ref:
     x = g[header.index("x")]
     err_x = abs(x - r["x"]) / abs(r["x"])
     worst = max(worst, err_x)
-    t.check(err_x <= 1e-6, "t = %g s: x = %.10g cm, log %.10g (rel %.1e)" % (r["t"], x, r["x"], err_x))
+    t.check(err_x <= 1.5e-8, "t = %g s: x = %.10g cm, log %.10g (rel %.1e)" % (r["t"], x, r["x"], err_x))
     t.check(g[header.index("n")] == r["n"], "t = %g s: n = %g, log %g" % (r["t"], g[header.index("n")], r["n"]))
-    t.check(g[header.index("curc")] == r["curc"], "t = %g s: curc = %g, log %g" % (r["t"], g[header.index("curc")], r["curc"]))
+    # the log prints 10 digits: within half a unit of the last one
+    c = g[header.index("curc")]
+    t.check(abs(c - r["curc"]) <= 5e-10 * max(abs(r["curc"]), 1e-300) or c == r["curc"],
+            "t = %g s: curc = %.12g, log %.10g" % (r["t"], c, r["curc"]))
 print("%d print times to %g s, worst relative error of x %.2e" % (len(ref), T_END, worst))
-t.check(len(ref) == 6, "the log has the rows 0 .. 0.05 s")
+t.check(len(ref) == 23, "the log has the rows 0 .. 0.22 s")
+t.check(ref[-1]["curc"] > 0, "the last row compared has a collector current")
 t.finish()
