@@ -25,10 +25,12 @@ void js_run_print_header(js_run *r)
 		r->dim == 1 ? "1-D" : "3-D", r->n0 - 1, r->n0 > 2 ? "s" : "",
 		r->integrator->plugin->name);
 	if (r->profile && strcmp(r->profile, "manual"))
-		fprintf(out, "profile %s: the version's choices where no key "
-			     "was written:\n%s\n",
-			r->profile, r->profile_set[0] ? r->profile_set
-						      : "  (none applies)\n");
+		fprintf(out,
+			"profile %s: the version's choices where no key "
+			"was written:\n%s\n",
+			r->profile,
+			r->profile_set[0] ? r->profile_set
+					  : "  (none applies)\n");
 	fprintf(out, "Internal units:\n");
 	fprintf(out, "  time unit      t0 = %.10g s\n", u->t0);
 	fprintf(out, "  length unit    L0 = %.10g cm\n", u->L0);

@@ -1439,9 +1439,13 @@ static void emit(reader *r, emitter *e)
  * which such an input was not written for. Said once, at the first. */
 static void warn_version(reader *r)
 {
-	static const int v121[] = {S_KV,	  S_MULTISTEP,	    S_PDB_FRAME,
-				   S_POTENTIAL_TYPE, S_REFINE_ANCHOR,
-				   S_MAX_DISPL,	  S_PRIMARY_CUTOFF};
+	static const int v121[] = {S_KV,
+				   S_MULTISTEP,
+				   S_PDB_FRAME,
+				   S_POTENTIAL_TYPE,
+				   S_REFINE_ANCHOR,
+				   S_MAX_DISPL,
+				   S_PRIMARY_CUTOFF};
 	if (js_config_find(r->cfg, "run", "profile"))
 		return;
 	int first = -1;

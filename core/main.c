@@ -179,9 +179,9 @@ int main(int argc, char **argv)
 					   origin, &d);
 	}
 	if (rc == JS_OK)
-		rc = restart ? js_checkpoint_load(&run, restart, &d)
-	     : config ? js_config_read_ini(&run.cfg, config, &d)
-		      : js_legacy_read(&run.cfg, legacy, warn, &d);
+		rc = restart  ? js_checkpoint_load(&run, restart, &d)
+		     : config ? js_config_read_ini(&run.cfg, config, &d)
+			      : js_legacy_read(&run.cfg, legacy, warn, &d);
 	for (size_t k = 0; rc == JS_OK && k < nsets; k++)
 		rc = apply_set(&run.cfg, sets[k], restart != NULL, &d);
 	if (rc != JS_OK)
@@ -203,8 +203,9 @@ int main(int argc, char **argv)
 		if (rc == JS_OK && run.comm.rank == 0)
 			rc = js_config_write_ini(&run.cfg, stdout);
 		else if (rc != JS_OK)
-			js_diag_append(&d, " (--convert writes a case only when it "
-					   "validates; nothing written)");
+			js_diag_append(&d,
+				       " (--convert writes a case only when it "
+				       "validates; nothing written)");
 		goto done;
 	}
 	if (js_config_find_section(&run.cfg, "sweep") && !restart) {

@@ -30,12 +30,8 @@ const js_obs_info js_obs_table[JS_OBS_COUNT] = {
 	[JS_OBS_CPU] = {"cpu", "cpu (s)", "wall time of the last print interval", 0},
 	[JS_OBS_CPUR] = {"cpur", "cpur (s)", "estimated wall time to the end", 0},
 	[JS_OBS_CPUE] = {"cpue", "cpue (s)", "elapsed wall time", 0},
-	/* as the original counts (npjet - inpjet); the frame files leave the
-	 * held bead out, which the legend says */
-	[JS_OBS_N] = {"n", "n",
-		      "number of beads (nozzle excluded; includes a bead held "
-		      "at the nozzle, which frame files leave out)",
-		      0},
+	/* as the original counts; the frame files leave the held bead out */
+	[JS_OBS_N] = {"n", "n", "number of beads (nozzle excluded; includes a bead held at the nozzle, which frame files leave out)", 0},
 	[JS_OBS_F] = {"f", "f", "global index of the leading bead", 0},
 	[JS_OBS_L] = {"l", "l", "global index of the nozzle bead", 0},
 	[JS_OBS_CURN] = {"curn", "curn (statC s^-1)", "current at the nozzle", I},

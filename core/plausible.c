@@ -17,10 +17,10 @@ typedef struct plausible {
 } plausible;
 
 static const plausible bounds[] = {
-	/* mercury is 13.5 g cm^-3; 839 kg m^-3 is 0.839 g cm^-3 */
-	{"density_mass", 0.0, 25.0, 1e-3, "g cm^-3", "kg m^-3"},
-	/* 16 cm given as 0.16 m */
-	{"collector_distance", 1.0, 1e300, 100.0, "cm", "m"},
+    /* mercury is 13.5 g cm^-3; 839 kg m^-3 is 0.839 g cm^-3 */
+    {"density_mass", 0.0, 25.0, 1e-3, "g cm^-3", "kg m^-3"},
+    /* 16 cm given as 0.16 m */
+    {"collector_distance", 1.0, 1e300, 100.0, "cm", "m"},
 };
 
 void js_plausible_jet(js_run *r)
@@ -34,7 +34,8 @@ void js_plausible_jet(js_run *r)
 		/* file:line, or the --set argument (line 0) */
 		char where[640];
 		if (v->line)
-			snprintf(where, sizeof where, "%s:%d", v->file, v->line);
+			snprintf(where, sizeof where, "%s:%d", v->file,
+				 v->line);
 		else
 			snprintf(where, sizeof where, "%s", v->file);
 		fprintf(out,

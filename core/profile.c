@@ -16,26 +16,25 @@ typedef struct profile_choice {
 	const char *plugins; /* space-separated plugin names */
 	const char *key;
 	const char *v120, *v121; /* NULL: the version leaves it alone */
-	int with_airdrag;        /* only in a run with the airdrag plugin */
+	int with_airdrag;	 /* only in a run with the airdrag plugin */
 } profile_choice;
 
 static const profile_choice choices[] = {
-	/* released beads: the dragging velocity (1.20) or v_s (1.21) */
-	{"fixed rotating", "drag_velocity", "yes", "no", 0},
-	/* the transverse nozzle velocity integrated from (v_s, 0, 0) */
-	{"rotating", "velocity", "original", "original", 0},
-	/* Coulomb 1/r^2 (1.20) or 1/(r + a_j)^2 (1.21), both dividing the
-	 * pair's forces by the mass of its collector-side bead */
-	{"coulomb_direct coulomb_mts", "softening", "none", "radius", 0},
-	{"coulomb_direct coulomb_mts", "pair_mass", "downstream", "downstream",
-	 0},
-	/* system 4: signed stress (1.20) or tension only (1.21) */
-	{"viscoelastic", "tension_only", "no", "yes", 1},
-	/* 1.21's Kelvin-Voigt law without -eps^2 (1.20 has none) */
-	{"viscoelastic", "kv_form", NULL, "original", 0},
-	{"lift", "form", "v120", "v121", 0},
-	/* both: |u|^1.19 along -t whatever the sign of u */
-	{"airdrag", "direction", "original", "original", 0},
+    /* released beads: the dragging velocity (1.20) or v_s (1.21) */
+    {"fixed rotating", "drag_velocity", "yes", "no", 0},
+    /* the transverse nozzle velocity integrated from (v_s, 0, 0) */
+    {"rotating", "velocity", "original", "original", 0},
+    /* Coulomb 1/r^2 (1.20) or 1/(r + a_j)^2 (1.21), both dividing the
+     * pair's forces by the mass of its collector-side bead */
+    {"coulomb_direct coulomb_mts", "softening", "none", "radius", 0},
+    {"coulomb_direct coulomb_mts", "pair_mass", "downstream", "downstream", 0},
+    /* system 4: signed stress (1.20) or tension only (1.21) */
+    {"viscoelastic", "tension_only", "no", "yes", 1},
+    /* 1.21's Kelvin-Voigt law without -eps^2 (1.20 has none) */
+    {"viscoelastic", "kv_form", NULL, "original", 0},
+    {"lift", "form", "v120", "v121", 0},
+    /* both: |u|^1.19 along -t whatever the sign of u */
+    {"airdrag", "direction", "original", "original", 0},
 };
 
 static int has_word(const char *list, const char *w)
@@ -103,8 +102,8 @@ int js_profile_apply(js_run *r)
 	for (size_t s = 0; s < nsec; s++) {
 		const char *sec = r->cfg.sec[s].name;
 		const char *plugin = plugin_of(&r->cfg, sec);
-		for (size_t k = 0; plugin && k < sizeof choices / sizeof *choices;
-		     k++) {
+		for (size_t k = 0;
+		     plugin && k < sizeof choices / sizeof *choices; k++) {
 			const profile_choice *ch = &choices[k];
 			const char *v = v121 ? ch->v121 : ch->v120;
 			if (!v || !has_word(ch->plugins, plugin) ||

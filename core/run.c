@@ -212,12 +212,12 @@ static int setup_time(js_run *r)
 	 * taken at the same kind of instant in every run. */
 	r->print_time = (double)r->print_every * r->dt;
 	if (fabs(ptime / dt->d - (double)r->print_every) >
-	    1e-6 * (double)r->print_every && js_run_warn_stream(r))
+		1e-6 * (double)r->print_every &&
+	    js_run_warn_stream(r))
 		fprintf(js_run_warn_stream(r),
 			"warning: run.print_time %g s is not a whole number "
 			"of time steps; printing every %lld steps (%g s)\n",
-			ptime, r->print_every,
-			(double)r->print_every * dt->d);
+			ptime, r->print_every, (double)r->print_every * dt->d);
 	return JS_OK;
 }
 
@@ -568,15 +568,15 @@ int js_run_setup(js_run *r, const char *argv0, js_diag *d)
 {
 	r->d = d;
 	js_registry_init(&r->reg, &js_host_table);
-	if (setup_core_sections(r) != JS_OK || load_plugins(r, argv0) != JS_OK ||
+	if (setup_core_sections(r) != JS_OK ||
+	    load_plugins(r, argv0) != JS_OK ||
 	    check_section_names(r) != JS_OK || js_profile_apply(r) != JS_OK)
 		return d->status;
 	js_ctx **outs = NULL;
 	size_t nouts = 0;
 	if (bind_all(r, &outs, &nouts) != JS_OK ||
 	    js_beads_collect(r, outs, nouts) != JS_OK ||
-	    create_plugins(r) != JS_OK ||
-	    setup_jet(r) != JS_OK ||
+	    create_plugins(r) != JS_OK || setup_jet(r) != JS_OK ||
 	    check_output_periods(r, outs, nouts) != JS_OK ||
 	    check_output_files(r, outs, nouts) != JS_OK || interrupted(r) ||
 	    name_output_dir(r) != JS_OK) {

@@ -112,11 +112,12 @@ struct js_run {
 	size_t ngroups;
 
 	FILE *log; /* the terminal log (stdout on rank 0, NULL elsewhere) */
-	FILE *warn; /* warnings: the log, or stderr with --quiet; NULL: log */
+	FILE *warn;   /* warnings: the log, or stderr with --quiet; NULL: log */
 	int progress; /* a progress line on stderr */
 	js_progress prog;
-	const char *profile;   /* run.profile (profile.c) */
-	char profile_set[1024]; /* the choices it set, one "  sec.key = v" a line */
+	const char *profile;	/* run.profile (profile.c) */
+	char profile_set[1024]; /* the choices it set, one "  sec.key = v" a
+				   line */
 	js_stream *streams;
 	size_t nstreams;
 	void *restart;   /* checkpoint contents awaiting js_checkpoint_apply */

@@ -9,32 +9,32 @@
 #define POS (JS_PF_MIN | JS_PF_MIN_OPEN)
 
 const js_param_decl js_run_decl[] = {
-	{"model", JS_PT_CHOICE, NULL, JS_DIM_NONE, 0, 0, 0, "1d|3d",
-	 "1d: the jet is straight along x (manual system 1); 3d: the full "
-	 "model (systems 3 and 4)"},
-	{"final_time", JS_PT_DOUBLE, NULL, JS_DIM_TIME, POS, 0, 0, NULL,
-	 "jet time at which the run ends"},
-	{"timestep", JS_PT_DOUBLE, NULL, JS_DIM_TIME, POS, 0, 0, NULL,
-	 "time step of fixed-step integrators (initial step of adaptive ones)"},
-	{"print_time", JS_PT_DOUBLE, "", JS_DIM_TIME, POS, 0, 0, NULL,
-	 "interval of the printed rows and of the interval averages "
-	 "(default 1000 time steps)"},
-	{"seed", JS_PT_INT, "1", JS_DIM_NONE, JS_PF_MIN, 0, 0, NULL,
-	 "seed of the random numbers (nozzle phase, noise)"},
-	{"output_dir", JS_PT_STRING, ".", JS_DIM_NONE, 0, 0, 0, NULL,
-	 "folder for every output file (created if missing)"},
-	{"load", JS_PT_LIST, "", JS_DIM_NONE, 0, 0, 0, NULL,
-	 "extra plugin modules (.so files) to load, space separated"},
-	{"profile", JS_PT_CHOICE, "manual", JS_DIM_NONE, 0, 0, 0,
-	 "manual|1.20|1.21",
-	 "manual: every plugin's default (the manual's model); 1.20, 1.21: "
-	 "the original version's choices where the versions differ (Coulomb "
-	 "softening and pair mass, release velocity, system-4 tension only, "
-	 "lift, Kelvin-Voigt law, air drag direction, nozzle velocity), each "
-	 "where no key is written; the log lists them"},
-	{"check_ranks", JS_PT_INT, "0", JS_DIM_NONE, JS_PF_MIN, 0, 0, NULL,
-	 "every this many steps, check that all MPI ranks hold identical "
-	 "state (0: never)"},
+    {"model", JS_PT_CHOICE, NULL, JS_DIM_NONE, 0, 0, 0, "1d|3d",
+     "1d: the jet is straight along x (manual system 1); 3d: the full "
+     "model (systems 3 and 4)"},
+    {"final_time", JS_PT_DOUBLE, NULL, JS_DIM_TIME, POS, 0, 0, NULL,
+     "jet time at which the run ends"},
+    {"timestep", JS_PT_DOUBLE, NULL, JS_DIM_TIME, POS, 0, 0, NULL,
+     "time step of fixed-step integrators (initial step of adaptive ones)"},
+    {"print_time", JS_PT_DOUBLE, "", JS_DIM_TIME, POS, 0, 0, NULL,
+     "interval of the printed rows and of the interval averages "
+     "(default 1000 time steps)"},
+    {"seed", JS_PT_INT, "1", JS_DIM_NONE, JS_PF_MIN, 0, 0, NULL,
+     "seed of the random numbers (nozzle phase, noise)"},
+    {"output_dir", JS_PT_STRING, ".", JS_DIM_NONE, 0, 0, 0, NULL,
+     "folder for every output file (created if missing)"},
+    {"load", JS_PT_LIST, "", JS_DIM_NONE, 0, 0, 0, NULL,
+     "extra plugin modules (.so files) to load, space separated"},
+    {"profile", JS_PT_CHOICE, "manual", JS_DIM_NONE, 0, 0, 0,
+     "manual|1.20|1.21",
+     "manual: every plugin's default (the manual's model); 1.20, 1.21: "
+     "the original version's choices where the versions differ (Coulomb "
+     "softening and pair mass, release velocity, system-4 tension only, "
+     "lift, Kelvin-Voigt law, air drag direction, nozzle velocity), each "
+     "where no key is written; the log lists them"},
+    {"check_ranks", JS_PT_INT, "0", JS_DIM_NONE, JS_PF_MIN, 0, 0, NULL,
+     "every this many steps, check that all MPI ranks hold identical "
+     "state (0: never)"},
 };
 const size_t js_run_ndecl = sizeof js_run_decl / sizeof js_run_decl[0];
 

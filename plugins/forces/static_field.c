@@ -46,8 +46,8 @@ static int create(const js_host *host, js_ctx *ctx, const js_params *p,
 			   "%s%s%.0d: potential = %g statV is %g kV, not a "
 			   "plausible value; if it is in volts, write %.10g "
 			   "(statV, the CGS unit: 1 statV = 299.792458 V)",
-			   pv->file, pv->line ? ":" : "", pv->line, V, V * 0.299792458,
-			   V / 299.792458);
+			   pv->file, pv->line ? ":" : "", pv->line, V,
+			   V * 0.299792458, V / 299.792458);
 	/* evaluation order of the original, so the logs agree digit for digit */
 	f->phi = ((u->q0 * V) * (u->mu * u->mu)) /
 		 (((u->h * u->L0) * u->m0) * (u->G * u->G));

@@ -51,7 +51,8 @@ static int st_create(const js_host *host, js_ctx *ctx, const js_params *p,
 			   "%s%s%.0d: tension = %g g s^-2 is not a plausible "
 			   "value; if it is in N m^-1, write %g (g s^-2 = "
 			   "dyn cm^-1, the CGS unit)",
-			   v->file, v->line ? ":" : "", v->line, alpha, alpha * 1000.0);
+			   v->file, v->line ? ":" : "", v->line, alpha,
+			   alpha * 1000.0);
 	/* evaluation order of spec Appendix A */
 	self->A = (alpha * (u->mu * u->mu)) / (u->m0 * (u->G * u->G));
 	const double ren = (((alpha * M_PI) * (u->mu * u->mu)) *

@@ -35,7 +35,7 @@ typedef struct js_bead {
 	double radius;     /* cm */
 	double stress;     /* g cm^-1 s^-2, of the element to the upstream bead */
 	double charge;     /* statC */
-	double mass;       /* g */
+	double mass;	   /* g */
 	js_bead_kind kind;
 	size_t row;        /* index in the jet */
 } js_bead;

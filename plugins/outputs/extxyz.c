@@ -92,8 +92,8 @@ static int write_frame(void *self, const js_jet *jet)
 			"%c %17.10e %17.10e %17.10e %17.10e %17.10e %17.10e "
 			"%17.10e %17.10e %17.10e %17.10e %17.10e %17.10e "
 			"%17.10e",
-			species[b->kind], b->x, b->y, b->z, b->radius, b->stress,
-			b->vx, b->vy, b->vz, b->charge, b->mass,
+			species[b->kind], b->x, b->y, b->z, b->radius,
+			b->stress, b->vx, b->vy, b->vz, b->charge, b->mass,
 			b->mass * b->vx, b->mass * b->vy, b->mass * b->vz);
 		for (size_t k = 0; k < x->comps.n; k++)
 			fprintf(x->f, " %17.10e",

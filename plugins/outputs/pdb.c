@@ -9,11 +9,11 @@
  *
  * Coordinates are cm times `rescale`, written f8.3 as the format has them:
  * the default 100 resolves 1e-5 cm (the sideways offsets near the nozzle
- * are 1e-3 cm) and holds +-99.99 cm; a longer jet gets 10, 1, .... The original multiplies by L0 twice
- * when a rescale f is given (f L0^2, in no unit) and by L0 (cm) when none
- * is; here the factor is f in every case, consistent with the xyz outputs.
- * A coordinate that does not fit the 8 columns stops the run with the
- * rescale to use, instead of shifting every column after it. */
+ * are 1e-3 cm) and holds +-99.99 cm; a longer jet gets 10, 1, .... The original
+ * multiplies by L0 twice when a rescale f is given (f L0^2, in no unit) and by
+ * L0 (cm) when none is; here the factor is f in every case, consistent with the
+ * xyz outputs. A coordinate that does not fit the 8 columns stops the run with
+ * the rescale to use, instead of shifting every column after it. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -36,13 +36,13 @@ typedef struct pdb {
 } pdb;
 
 static const js_param_decl params[] = {
-	{"every", JS_PT_DOUBLE, NULL, JS_DIM_TIME, JS_PF_MIN | JS_PF_MIN_OPEN,
-	 0, 0, NULL, "interval between frames; frame k is written at t = k every"},
-	{"rescale", JS_PT_DOUBLE, "", JS_DIM_NONE, JS_PF_MIN | JS_PF_MIN_OPEN,
-	 0, 0, NULL,
-	 "factor applied to the coordinates in cm, written with 3 decimals in "
-	 "8 columns; default the largest of 100, 10, 1, ... with which the "
-	 "collector distance fits (100: 1e-5 cm resolution up to 99.99 cm)"},
+    {"every", JS_PT_DOUBLE, NULL, JS_DIM_TIME, JS_PF_MIN | JS_PF_MIN_OPEN, 0, 0,
+     NULL, "interval between frames; frame k is written at t = k every"},
+    {"rescale", JS_PT_DOUBLE, "", JS_DIM_NONE, JS_PF_MIN | JS_PF_MIN_OPEN, 0, 0,
+     NULL,
+     "factor applied to the coordinates in cm, written with 3 decimals in "
+     "8 columns; default the largest of 100, 10, 1, ... with which the "
+     "collector distance fits (100: 1e-5 cm resolution up to 99.99 cm)"},
 };
 
 static int create(const js_host *host, js_ctx *ctx, const js_params *p,
@@ -111,8 +111,9 @@ static void write_pdb(const pdb *d, FILE *f)
 static void write_psf(const pdb *d, FILE *f)
 {
 	size_t n = d->beads.n;
-	fprintf(f, "PSF\n\n       1 !NTITLE\n REMARKS jetspin jet, one bead "
-		   "per atom, coordinates in the pdb file\n\n%8zu !NATOM\n",
+	fprintf(f,
+		"PSF\n\n       1 !NTITLE\n REMARKS jetspin jet, one bead "
+		"per atom, coordinates in the pdb file\n\n%8zu !NATOM\n",
 		n);
 	for (size_t i = 1; i <= n; i++)
 		fprintf(f,
@@ -155,8 +156,8 @@ static int write_frame(void *self, const js_jet *jet)
 				      "%g cm from the axis, beyond the 8 "
 				      "columns of a PDB coordinate; lower "
 				      "rescale (now %g)",
-				      jet->t * d->u->t0, JS_PDB_MAX / d->rescale,
-				      d->rescale);
+				      jet->t * d->u->t0,
+				      JS_PDB_MAX / d->rescale, d->rescale);
 	long number = lround(jet->t / d->every);
 	char path[JS_PATH_MAX];
 	int rc = js_out_path(d->host, d->ctx, path, sizeof path,
