@@ -73,10 +73,13 @@ static int apply_one(js_run *r, const char *sec, const char *plugin,
 		     const profile_choice *ch, const char *value,
 		     const char *origin)
 {
-	if (js_config_find(&r->cfg, sec, ch->key))
+	/* a restarted run carries the choices in its checkpointed config:
+	 * listed again, not set again */
+	const js_cfg_entry *e = js_config_find(&r->cfg, sec, ch->key);
+	if (e && strcmp(e->file, origin) != 0)
 		return JS_OK;
-	if (js_config_set(&r->cfg, sec, ch->key, value, origin, 0, r->d) !=
-	    JS_OK)
+	if (!e && js_config_set(&r->cfg, sec, ch->key, value, origin, 0,
+				r->d) != JS_OK)
 		return r->d->status;
 	size_t len = strlen(r->profile_set);
 	snprintf(r->profile_set + len, sizeof r->profile_set - len,
