@@ -180,16 +180,33 @@ int main(int argc, char **argv)
 					   origin, &d);
 	}
 	if (rc == JS_OK)
-		rc = restart ? js_checkpoint_load(&run, restart, &d)
-	     : config ? js_config_read_ini(&run.cfg, config, &d)
-		      : js_legacy_read(&run.cfg, legacy, warn, &d);
+		rc = restart  ? js_checkpoint_load(&run, restart, &d)
+		     : config ? js_config_read_ini(&run.cfg, config, &d)
+			      : js_legacy_read(&run.cfg, legacy, warn, &d);
 	for (size_t k = 0; rc == JS_OK && k < nsets; k++)
 		rc = apply_set(&run.cfg, sets[k], restart != NULL, &d);
 	if (rc != JS_OK)
 		goto done;
 	if (convert) {
-		if (run.comm.rank == 0)
+		/* only what the INI reader will take: the converted case goes
+		 * through the run's own checks (plugins bound and created, no
+		 * file or folder made) and is printed only if it passes */
+		js_run probe;
+		memset(&probe, 0, sizeof probe);
+		probe.comm = run.comm;
+		probe.warn = warn; /* the plausibility warnings too */
+		js_config_init(&probe.cfg);
+		rc = js_config_copy(&probe.cfg, &run.cfg, NULL, &d);
+		probe.dry = 1;
+		if (rc == JS_OK)
+			rc = js_run_setup(&probe, argv[0], &d);
+		js_run_free(&probe);
+		if (rc == JS_OK && run.comm.rank == 0)
 			rc = js_config_write_ini(&run.cfg, stdout);
+		else if (rc != JS_OK)
+			js_diag_append(&d,
+				       " (--convert writes a case only when it "
+				       "validates; nothing written)");
 		goto done;
 	}
 	if (js_config_find_section(&run.cfg, "sweep") && !restart) {

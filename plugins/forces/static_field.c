@@ -104,8 +104,8 @@ static int create(const js_host *host, js_ctx *ctx, const js_params *p,
 			   "%s%s%.0d: potential = %g statV is %g kV, not a "
 			   "plausible value; if it is in volts, write %.10g "
 			   "(statV, the CGS unit: 1 statV = 299.792458 V)",
-			   pv->file, pv->line ? ":" : "", pv->line, V, V * 0.299792458,
-			   V / 299.792458);
+			   pv->file, pv->line ? ":" : "", pv->line, V,
+			   V * 0.299792458, V / 299.792458);
 	f->phi = scaled(u, V);
 	host->report_group(ctx, "Phi", f->phi, NAN);
 	f->type = (int)host->param(p, "type")->i;
