@@ -236,9 +236,8 @@ static int stop_on_time(js_run *r)
  * MPI the ranks agree at poll steps only, every 256 steps or, when steps
  * are slow, about every 0.1 s of the root rank's wall time (it broadcasts
  * the next poll step; the second poll comes one step after the first),
- * so that a SIGTERM that mpirun forwards is answered
- * before mpirun's SIGKILL follows (1 s). The root rank's clock decides the
- * time limit. */
+ * so that a SIGTERM that mpirun forwards is answered before mpirun's
+ * SIGKILL follows (1 s). The root rank's clock decides the time limit. */
 static int stop_requested(js_run *r)
 {
 	if (r->comm.size < 2) {
