@@ -27,6 +27,8 @@ set_tests_properties(sweep PROPERTIES RUN_SERIAL TRUE)
 js_script_test(stability check_stability.py)
 js_script_test(field_lorentz check_field_lorentz.py)
 js_script_test(job_time check_job_time.py)
+# wall-clock limits: alone, so that other tests do not stretch its jobs
+set_tests_properties(job_time PROPERTIES RUN_SERIAL TRUE)
 set_tests_properties(case3_log PROPERTIES LABELS long)
 # SIGTERM at a set size of a file, and 2-rank runs waiting on each other:
 # alone, so that a loaded machine does not stretch them (and the sanitizer
