@@ -259,7 +259,8 @@ int js_registry_load_dir(js_registry *r, const char *dir, js_diag *d)
 	closedir(dp);
 	/* Sorted so that which module wins a name clash does not depend on
 	 * the order of directory entries. */
-	qsort(names, n, sizeof *names, cmp_str);
+	if (n) /* an empty folder: names is NULL, which qsort may not get */
+		qsort(names, n, sizeof *names, cmp_str);
 	int rc = JS_OK;
 	for (size_t i = 0; i < n; i++) {
 		if (rc == JS_OK)
