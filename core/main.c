@@ -6,6 +6,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "compare.h"
 #include "legacy.h"
 #include "reference.h"
 #include "run.h"
@@ -27,6 +28,10 @@ static void usage(FILE *f)
 		"plugin\n"
 		"       jetspin --config-reference       every section and key "
 		"(Markdown)\n"
+		"       jetspin compare A B [--window T0 T1] [--batches N] "
+		"[--keys \"k1 k2\"]\n"
+		"                                        steady-state means of "
+		"two runs: differences, errors, z\n"
 		"       jetspin --version\n");
 }
 
@@ -67,6 +72,17 @@ static int apply_set(js_config *cfg, const char *arg, int restart, js_diag *d)
 	return js_config_override(cfg, sec, key, eq + 1, d);
 }
 
+/* jetspin compare A B ...: exit 0 when no key differs, 1 when some key
+ * differs at more than 3 standard errors, 2 for bad arguments or files. */
+static int compare_command(int argc, char **argv, js_diag *d)
+{
+	int differs = 0;
+	int rc = js_compare_main(argc, argv, stdout, &differs, d);
+	if (rc != JS_OK)
+		fprintf(stderr, "jetspin: error: %s\n", d->msg);
+	return rc != JS_OK ? exit_code(rc) : differs;
+}
+
 int main(int argc, char **argv)
 {
 	js_run run;
@@ -79,6 +95,11 @@ int main(int argc, char **argv)
 		return 1;
 	}
 	js_config_init(&run.cfg);
+	if (argc > 1 && !strcmp(argv[1], "compare")) {
+		int code = compare_command(argc - 1, argv + 1, &d);
+		js_comm_finalize(&run.comm);
+		return code;
+	}
 	const char *config = NULL, *legacy = NULL, *restart = NULL;
 	int convert = 0, list = 0, reference = 0, rc = JS_OK;
 	const char *describe = NULL;

@@ -1,0 +1,340 @@
+/* core/compare.c - `jetspin compare A B`: the steady-state mean of every
+ * print key of two runs, the difference, its standard error and z.
+ *
+ * A and B are run folders (their statout.dat) or statistics files (statdat
+ * output, table or csv). Over a time window (default: the second half of
+ * the span both runs cover) each key's mean is the mean of the rows inside
+ * it, and its standard error the batch-means error: the rows are cut into
+ * N consecutive batches (default 10) whose means are nearly independent
+ * when a batch is longer than the key's correlation time, SE = sd(batch
+ * means) / sqrt(N). Rows of one run are correlated, so the naive sd/sqrt(R)
+ * would understate the error. The difference B - A has SE = sqrt(SE_A^2 +
+ * SE_B^2) and z = (B - A) / SE; a key differs when |z| > 3 (a difference
+ * with SE = 0, two constant columns that disagree, differs; equal columns
+ * give z = 0). Exit status 0: no key differs, 1: some key differs, 2: bad
+ * arguments or files.
+ */
+#include "compare.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "jetspin/plugin.h"
+
+#define MAX_KEYS 64
+
+typedef struct table {
+	char path[4096];
+	int nkeys;
+	char keys[MAX_KEYS][32];
+	double *v; /* rows x nkeys */
+	size_t nrows, cap;
+} table;
+
+typedef struct stats {
+	double mean, se;
+	size_t n;
+} stats;
+
+/* "x[cm]" -> "x"; csv and table headers alike */
+static void header_keys(table *t, char *line)
+{
+	char *save = NULL;
+	int csv = strchr(line, ',') != NULL;
+	for (char *w = strtok_r(line, csv ? ",\r\n" : " \t\r\n#", &save);
+	     w && t->nkeys < MAX_KEYS;
+	     w = strtok_r(NULL, csv ? ",\r\n" : " \t\r\n#", &save)) {
+		while (*w == '#' || *w == ' ')
+			w++;
+		size_t len = strcspn(w, "[");
+		if (len >= sizeof t->keys[0])
+			len = sizeof t->keys[0] - 1;
+		memcpy(t->keys[t->nkeys], w, len);
+		t->keys[t->nkeys++][len] = '\0';
+	}
+}
+
+static int add_row(table *t, char *line, int lineno, js_diag *d)
+{
+	if (t->nrows == t->cap) {
+		size_t c = t->cap ? 2 * t->cap : 1024;
+		double *g = realloc(t->v, c * (size_t)t->nkeys * sizeof *g);
+		if (!g)
+			return js_diag_set(d, JS_ERR_NOMEM, "out of memory");
+		t->v = g;
+		t->cap = c;
+	}
+	double *row = t->v + t->nrows * (size_t)t->nkeys;
+	char *p = line, *end;
+	for (int k = 0; k < t->nkeys; k++) {
+		while (*p == ' ' || *p == '\t' || *p == ',')
+			p++;
+		row[k] = strtod(p, &end);
+		if (end == p)
+			return js_diag_set(d, JS_ERR_CONFIG,
+					   "%s:%d: column %d (%s): expected a "
+					   "number",
+					   t->path, lineno, k + 1, t->keys[k]);
+		p = end;
+	}
+	t->nrows++;
+	return JS_OK;
+}
+
+/* A run folder's statout.dat, or the file itself. */
+static int read_table(table *t, const char *arg, js_diag *d)
+{
+	struct stat sb;
+	if (stat(arg, &sb) == 0 && S_ISDIR(sb.st_mode))
+		snprintf(t->path, sizeof t->path, "%s/statout.dat", arg);
+	else
+		snprintf(t->path, sizeof t->path, "%s", arg);
+	FILE *f = fopen(t->path, "r");
+	if (!f)
+		return js_diag_set(d, JS_ERR_CONFIG,
+				   "compare: cannot read %s: expected a run "
+				   "folder with statout.dat or a statdat file",
+				   t->path);
+	char line[16384];
+	int lineno = 0, rc = JS_OK;
+	while (rc == JS_OK && fgets(line, sizeof line, f)) {
+		lineno++;
+		if (!t->nkeys)
+			header_keys(t, line);
+		else if (strspn(line, " \t\r\n") < strlen(line))
+			rc = add_row(t, line, lineno, d);
+	}
+	fclose(f);
+	if (rc == JS_OK && (!t->nkeys || !t->nrows))
+		rc = js_diag_set(d, JS_ERR_CONFIG,
+				 "compare: %s: no header or no rows", t->path);
+	return rc;
+}
+
+static int column(const table *t, const char *key)
+{
+	for (int k = 0; k < t->nkeys; k++)
+		if (strcmp(t->keys[k], key) == 0)
+			return k;
+	return -1;
+}
+
+/* Mean and batch-means standard error of column k over rows with t in
+ * [w0, w1]. */
+static stats window_stats(const table *t, int k, int kt, double w0,
+			  double w1, int nb)
+{
+	size_t lo = t->nrows, hi = 0;
+	for (size_t r = 0; r < t->nrows; r++) {
+		double tt = t->v[r * (size_t)t->nkeys + (size_t)kt];
+		if (tt >= w0 && tt <= w1) {
+			lo = r < lo ? r : lo;
+			hi = r + 1;
+		}
+	}
+	stats s = {NAN, NAN, lo < hi ? hi - lo : 0};
+	if (s.n < (size_t)nb)
+		return s;
+	double sum = 0.0, bsum = 0.0, bsq = 0.0;
+	for (int b = 0; b < nb; b++) {
+		size_t r0 = lo + s.n * (size_t)b / (size_t)nb;
+		size_t r1 = lo + s.n * (size_t)(b + 1) / (size_t)nb;
+		double bs = 0.0;
+		for (size_t r = r0; r < r1; r++)
+			bs += t->v[r * (size_t)t->nkeys + (size_t)k];
+		sum += bs;
+		bs /= (double)(r1 - r0);
+		bsum += bs;
+		bsq += bs * bs;
+	}
+	s.mean = sum / (double)s.n;
+	double bm = bsum / nb;
+	double var = fmax((bsq - nb * bm * bm) / (nb - 1), 0.0);
+	s.se = sqrt(var / nb);
+	return s;
+}
+
+typedef struct opts {
+	const char *a, *b;
+	double w0, w1;
+	int window, nb;
+	const char *keys; /* space separated, or NULL: every common key */
+} opts;
+
+static int parse_args(int argc, char **argv, opts *o, js_diag *d)
+{
+	o->nb = 10;
+	for (int i = 1; i < argc; i++) {
+		const char *a = argv[i];
+		char *end;
+		if (!strcmp(a, "--window") && i + 2 < argc) {
+			o->w0 = strtod(argv[++i], &end);
+			int bad = *end != '\0';
+			o->w1 = strtod(argv[++i], &end);
+			if (bad || *end || !(o->w1 > o->w0))
+				return js_diag_set(d, JS_ERR_CONFIG,
+						   "compare: --window %s %s: "
+						   "expected two times T0 < T1 "
+						   "(s)",
+						   argv[i - 1], argv[i]);
+			o->window = 1;
+		} else if (!strcmp(a, "--batches") && i + 1 < argc) {
+			long n = strtol(argv[++i], &end, 10);
+			if (*end || n < 2 || n > 1000)
+				return js_diag_set(d, JS_ERR_CONFIG,
+						   "compare: --batches %s: "
+						   "expected an integer from 2 "
+						   "to 1000",
+						   argv[i]);
+			o->nb = (int)n;
+		} else if (!strcmp(a, "--keys") && i + 1 < argc) {
+			o->keys = argv[++i];
+		} else if (a[0] != '-' && !o->a) {
+			o->a = a;
+		} else if (a[0] != '-' && !o->b) {
+			o->b = a;
+		} else {
+			return js_diag_set(d, JS_ERR_CONFIG,
+					   "compare: unknown or incomplete "
+					   "argument '%s'; usage: jetspin "
+					   "compare A B [--window T0 T1] "
+					   "[--batches N] [--keys \"k1 k2\"]",
+					   a);
+		}
+	}
+	if (!o->b)
+		return js_diag_set(d, JS_ERR_CONFIG,
+				   "compare: expected two runs (folders or "
+				   "statout files): jetspin compare A B");
+	return JS_OK;
+}
+
+/* Keys not compared by default: the clock, the step and wall times. */
+static int skipped(const char *key)
+{
+	static const char *const skip[] = {"step", "t", "ts", "cpu", "cpur",
+					   "cpue"};
+	for (size_t i = 0; i < sizeof skip / sizeof skip[0]; i++)
+		if (!strcmp(key, skip[i]))
+			return 1;
+	return 0;
+}
+
+static int in_list(const char *list, const char *key)
+{
+	size_t n = strlen(key);
+	for (const char *p = list; (p = strstr(p, key)); p += n)
+		if ((p == list || p[-1] == ' ') && (p[n] == ' ' || !p[n]))
+			return 1;
+	return 0;
+}
+
+static double span_end(const table *t, int kt, int last)
+{
+	return t->v[(last ? t->nrows - 1 : 0) * (size_t)t->nkeys + (size_t)kt];
+}
+
+/* One key's line; returns 1 if it differs. */
+static int compare_key(FILE *out, const char *key, stats a, stats b,
+		       double *zmax, const char **kmax)
+{
+	double diff = b.mean - a.mean;
+	double se = sqrt(a.se * a.se + b.se * b.se);
+	double z = diff == 0.0 ? 0.0 : diff / se; /* se = 0: +-inf */
+	int differs = !(fabs(z) <= 3.0);
+	fprintf(out, "%-6s %17.10g %11.4g %17.10g %11.4g %13.6g %11.4g %9.4f  %s\n",
+		key, a.mean, a.se, b.mean, b.se, diff, se, z,
+		differs ? "DIFFERS" : "same");
+	if (fabs(z) > *zmax || !*kmax) {
+		*zmax = fabs(z);
+		*kmax = key;
+	}
+	return differs;
+}
+
+static int compare(const opts *o, const table *a, const table *b,
+		   FILE *out, int *ndiff, js_diag *d)
+{
+	int ta = column(a, "t"), tb = column(b, "t");
+	if (ta < 0 || tb < 0)
+		return js_diag_set(d, JS_ERR_CONFIG,
+				   "compare: %s has no column t (s): the "
+				   "statistics must print the key t",
+				   ta < 0 ? a->path : b->path);
+	double w0 = o->w0, w1 = o->w1;
+	if (!o->window) {
+		double s0 = fmax(span_end(a, ta, 0), span_end(b, tb, 0));
+		double s1 = fmin(span_end(a, ta, 1), span_end(b, tb, 1));
+		w0 = s0 + 0.5 * (s1 - s0);
+		w1 = s1;
+	}
+	fprintf(out,
+		"compare: A = %s, B = %s; window %.6g .. %.6g s, %d batch "
+		"means per run; z = (B - A) / se, a key differs at |z| > 3\n",
+		a->path, b->path, w0, w1, o->nb);
+	fprintf(out, "%-6s %17s %11s %17s %11s %13s %11s %9s  verdict\n",
+		"key", "mean A", "se A", "mean B", "se B", "B - A", "se", "z");
+	int nkeys = 0;
+	double zmax = 0.0;
+	const char *kmax = NULL;
+	*ndiff = 0;
+	for (int k = 0; k < a->nkeys; k++) {
+		const char *key = a->keys[k];
+		int kb = column(b, key);
+		if (kb < 0 || (o->keys ? !in_list(o->keys, key) : skipped(key)))
+			continue;
+		stats sa = window_stats(a, k, ta, w0, w1, o->nb);
+		stats sb = window_stats(b, kb, tb, w0, w1, o->nb);
+		if (sa.n < (size_t)o->nb || sb.n < (size_t)o->nb)
+			return js_diag_set(d, JS_ERR_CONFIG,
+					   "compare: the window %.6g .. %.6g s "
+					   "holds %zu rows of A and %zu of B, "
+					   "fewer than the %d batches; widen it "
+					   "(--window) or use fewer --batches",
+					   w0, w1, sa.n, sb.n, o->nb);
+		*ndiff += compare_key(out, key, sa, sb, &zmax, &kmax);
+		nkeys++;
+	}
+	if (!nkeys)
+		return js_diag_set(d, JS_ERR_CONFIG,
+				   "compare: no key to compare: %s and %s "
+				   "share no print key%s",
+				   a->path, b->path,
+				   o->keys ? " of --keys" : " but t and the "
+							    "wall times");
+	if (*ndiff)
+		fprintf(out, "compare: DIFFERS: %d of %d keys differ at more "
+			     "than 3 standard errors (largest |z| = %.3g, %s)\n",
+			*ndiff, nkeys, zmax, kmax);
+	else
+		fprintf(out, "compare: no difference: all %d keys within 3 "
+			     "standard errors (largest |z| = %.3g, %s)\n",
+			nkeys, zmax, kmax);
+	return JS_OK;
+}
+
+int js_compare_main(int argc, char **argv, FILE *out, int *differs,
+		    js_diag *d)
+{
+	opts o = {0};
+	table *a = calloc(1, sizeof *a), *b = calloc(1, sizeof *b);
+	int ndiff = 0;
+	int rc = !a || !b ? js_diag_set(d, JS_ERR_NOMEM, "out of memory")
+			  : parse_args(argc, argv, &o, d);
+	if (rc == JS_OK)
+		rc = read_table(a, o.a, d);
+	if (rc == JS_OK)
+		rc = read_table(b, o.b, d);
+	if (rc == JS_OK)
+		rc = compare(&o, a, b, out, &ndiff, d);
+	*differs = ndiff > 0;
+	if (a)
+		free(a->v);
+	if (b)
+		free(b->v);
+	free(a);
+	free(b);
+	return rc;
+}
