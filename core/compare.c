@@ -11,8 +11,12 @@
  * would understate the error. The difference B - A has SE = sqrt(SE_A^2 +
  * SE_B^2) and z = (B - A) / SE; a key differs when |z| > 3 (a difference
  * with SE = 0, two constant columns that disagree, differs; equal columns
- * give z = 0). Exit status 0: no key differs, 1: some key differs, 2: bad
- * arguments or files.
+ * give z = 0). A side given as a comma-separated list of runs is an
+ * ensemble (realizations of one setting that differ in the seed or the
+ * perturbation phase): its mean is the mean of the runs' window means and
+ * its error the spread across runs, sd(run means) / sqrt(K), which holds
+ * whatever the correlation inside a run. Exit status 0: no key differs, 1:
+ * some key differs, 2: bad arguments or files.
  */
 #include "compare.h"
 
@@ -236,6 +240,106 @@ static double span_end(const table *t, int kt, int last)
 	return t->v[(last ? t->nrows - 1 : 0) * (size_t)t->nkeys + (size_t)kt];
 }
 
+/* One side of the comparison: a run, or an ensemble of K runs given as a
+ * comma-separated list (realizations of one setting). */
+#define MAX_RUNS 256
+typedef struct group {
+	table *t[MAX_RUNS];
+	size_t k;
+	const char *arg;
+} group;
+
+static int read_group(group *g, const char *arg, js_diag *d)
+{
+	char *copy = malloc(strlen(arg) + 1), *save = NULL;
+	if (!copy)
+		return js_diag_set(d, JS_ERR_NOMEM, "out of memory");
+	strcpy(copy, arg);
+	g->arg = arg;
+	int rc = JS_OK;
+	for (char *w = strtok_r(copy, ",", &save); w && rc == JS_OK;
+	     w = strtok_r(NULL, ",", &save)) {
+		if (g->k == MAX_RUNS) {
+			rc = js_diag_set(d, JS_ERR_CONFIG,
+					 "compare: more than %d runs in '%s'",
+					 MAX_RUNS, arg);
+			break;
+		}
+		table *t = calloc(1, sizeof *t);
+		if (!t) {
+			rc = js_diag_set(d, JS_ERR_NOMEM, "out of memory");
+			break;
+		}
+		g->t[g->k++] = t;
+		rc = read_table(t, w, d);
+		if (rc == JS_OK && column(t, "t") < 0)
+			rc = js_diag_set(d, JS_ERR_CONFIG,
+					 "compare: %s has no column t (s): "
+					 "the statistics must print the key t",
+					 t->path);
+	}
+	free(copy);
+	if (rc == JS_OK && !g->k)
+		rc = js_diag_set(d, JS_ERR_CONFIG, "compare: '%s' names no run",
+				 arg);
+	return rc;
+}
+
+static void free_group(group *g)
+{
+	for (size_t i = 0; i < g->k; i++) {
+		free(g->t[i]->v);
+		free(g->t[i]);
+	}
+}
+
+/* The span every run of both sides covers. */
+static void common_span(const group *a, const group *b, double *s0,
+			double *s1)
+{
+	*s0 = -INFINITY;
+	*s1 = INFINITY;
+	const group *gs[2] = {a, b};
+	for (int j = 0; j < 2; j++)
+		for (size_t i = 0; i < gs[j]->k; i++) {
+			const table *t = gs[j]->t[i];
+			int kt = column(t, "t");
+			*s0 = fmax(*s0, span_end(t, kt, 0));
+			*s1 = fmin(*s1, span_end(t, kt, 1));
+		}
+}
+
+/* A key over a group: one run's window mean and batch-means error, or an
+ * ensemble's mean of the K run means and its error across runs,
+ * sd(means)/sqrt(K). n is the fewest rows of a run in the window; -1 when
+ * some run lacks the key. */
+static int group_stats(const group *g, const char *key, double w0, double w1,
+		       int nb, stats *out)
+{
+	double sum = 0.0, sq = 0.0;
+	out->n = (size_t)-1;
+	for (size_t i = 0; i < g->k; i++) {
+		const table *t = g->t[i];
+		int k = column(t, key);
+		if (k < 0)
+			return -1;
+		stats s = window_stats(t, k, column(t, "t"), w0, w1, nb);
+		if (s.n < out->n)
+			out->n = s.n;
+		if (g->k == 1) {
+			*out = s;
+			return 0;
+		}
+		sum += s.mean;
+		sq += s.mean * s.mean;
+	}
+	double K = (double)g->k;
+	out->mean = sum / K;
+	out->se = sqrt(fmax((sq - K * out->mean * out->mean) / (K - 1), 0.0) /
+		       K);
+	return 0;
+}
+
 /* One key's line; returns 1 if it differs. */
 static int compare_key(FILE *out, const char *key, stats a, stats b,
 		       double *zmax, const char **kmax)
@@ -254,39 +358,48 @@ static int compare_key(FILE *out, const char *key, stats a, stats b,
 	return differs;
 }
 
-static int compare(const opts *o, const table *a, const table *b,
+static const char *side(const group *g, char *buf, size_t n)
+{
+	if (g->k == 1)
+		return g->t[0]->path;
+	snprintf(buf, n, "ensemble of %zu runs (%s, ...)", g->k,
+		 g->t[0]->path);
+	return buf;
+}
+
+static int compare(const opts *o, const group *a, const group *b,
 		   FILE *out, int *ndiff, js_diag *d)
 {
-	int ta = column(a, "t"), tb = column(b, "t");
-	if (ta < 0 || tb < 0)
-		return js_diag_set(d, JS_ERR_CONFIG,
-				   "compare: %s has no column t (s): the "
-				   "statistics must print the key t",
-				   ta < 0 ? a->path : b->path);
 	double w0 = o->w0, w1 = o->w1;
 	if (!o->window) {
-		double s0 = fmax(span_end(a, ta, 0), span_end(b, tb, 0));
-		double s1 = fmin(span_end(a, ta, 1), span_end(b, tb, 1));
+		double s0, s1;
+		common_span(a, b, &s0, &s1);
 		w0 = s0 + 0.5 * (s1 - s0);
 		w1 = s1;
 	}
+	char ba[4200], bb[4200];
 	fprintf(out,
-		"compare: A = %s, B = %s; window %.6g .. %.6g s, %d batch "
-		"means per run; z = (B - A) / se, a key differs at |z| > 3\n",
-		a->path, b->path, w0, w1, o->nb);
+		"compare: A = %s, B = %s; window %.6g .. %.6g s; errors: %s; "
+		"z = (B - A) / se, a key differs at |z| > 3\n",
+		side(a, ba, sizeof ba), side(b, bb, sizeof bb), w0, w1,
+		a->k > 1 || b->k > 1 ? "across the runs of an ensemble, "
+				       "batch means of a single run"
+				     : "batch means");
 	fprintf(out, "%-6s %17s %11s %17s %11s %13s %11s %9s  verdict\n",
 		"key", "mean A", "se A", "mean B", "se B", "B - A", "se", "z");
 	int nkeys = 0;
 	double zmax = 0.0;
 	const char *kmax = NULL;
 	*ndiff = 0;
-	for (int k = 0; k < a->nkeys; k++) {
-		const char *key = a->keys[k];
-		int kb = column(b, key);
-		if (kb < 0 || (o->keys ? !in_list(o->keys, key) : skipped(key)))
+	const table *t0 = a->t[0];
+	for (int k = 0; k < t0->nkeys; k++) {
+		const char *key = t0->keys[k];
+		if (o->keys ? !in_list(o->keys, key) : skipped(key))
 			continue;
-		stats sa = window_stats(a, k, ta, w0, w1, o->nb);
-		stats sb = window_stats(b, kb, tb, w0, w1, o->nb);
+		stats sa, sb;
+		if (group_stats(a, key, w0, w1, o->nb, &sa) < 0 ||
+		    group_stats(b, key, w0, w1, o->nb, &sb) < 0)
+			continue; /* not a key of every run */
 		if (sa.n < (size_t)o->nb || sb.n < (size_t)o->nb)
 			return js_diag_set(d, JS_ERR_CONFIG,
 					   "compare: the window %.6g .. %.6g s "
@@ -301,7 +414,7 @@ static int compare(const opts *o, const table *a, const table *b,
 		return js_diag_set(d, JS_ERR_CONFIG,
 				   "compare: no key to compare: %s and %s "
 				   "share no print key%s",
-				   a->path, b->path,
+				   a->arg, b->arg,
 				   o->keys ? " of --keys" : " but t and the "
 							    "wall times");
 	if (*ndiff)
@@ -319,21 +432,21 @@ int js_compare_main(int argc, char **argv, FILE *out, int *differs,
 		    js_diag *d)
 {
 	opts o = {0};
-	table *a = calloc(1, sizeof *a), *b = calloc(1, sizeof *b);
+	group *a = calloc(1, sizeof *a), *b = calloc(1, sizeof *b);
 	int ndiff = 0;
 	int rc = !a || !b ? js_diag_set(d, JS_ERR_NOMEM, "out of memory")
 			  : parse_args(argc, argv, &o, d);
 	if (rc == JS_OK)
-		rc = read_table(a, o.a, d);
+		rc = read_group(a, o.a, d);
 	if (rc == JS_OK)
-		rc = read_table(b, o.b, d);
+		rc = read_group(b, o.b, d);
 	if (rc == JS_OK)
 		rc = compare(&o, a, b, out, &ndiff, d);
 	*differs = ndiff > 0;
 	if (a)
-		free(a->v);
+		free_group(a);
 	if (b)
-		free(b->v);
+		free_group(b);
 	free(a);
 	free(b);
 	return rc;

@@ -8,6 +8,8 @@
   "no difference", exit 0.
 - Two settings known to differ (case 1 at 10 % higher potential): the
   potential key v differs (z infinite), "DIFFERS", exit 1.
+- Ensembles (comma-separated runs): 3 synthetic realizations a side; the
+  ensemble means and their errors across realizations as computed here.
 - Bad input: a missing folder, a window with too few rows, an unknown
   argument: exit 2 with a message."""
 import math
@@ -73,6 +75,40 @@ nline = re.search(r"^n\s+.*\s(\S+)\s+same$", out, re.M)
 t.check(nline is not None and float(nline.group(1)) == 0.0,
         "synthetic: equal constant columns must give z = 0 and 'same'")
 t.check("compare: DIFFERS: 1 of 2 keys" in out, "synthetic: verdict line: %s" % out)
+
+# ---- ensembles: comma-separated runs ------------------------------------
+ens = {}
+for side_, shift in (("A", 0.0), ("B", 0.05)):
+    names = []
+    for r in range(3):
+        v = [2.0 + shift + 0.03 * r + 0.01 * math.sin(1.7 * i + r) for i in range(rows)]
+        path = os.path.join(d, "%s%d.dat" % (side_, r))
+        with open(path, "w") as f:
+            f.write("#     step      t[s]     lp[cm]\n")
+            for i in range(rows):
+                f.write("%10d %.17g %.17g\n" % (i, ta[i], v[i]))
+        names.append(path)
+        ens.setdefault(side_, []).append(v)
+    ens[side_ + "names"] = ",".join(names)
+rc, out, err = run(["compare", ens["Anames"], ens["Bnames"], "--window", "0.2", "0.39"])
+print(out)
+lo = next(i for i in range(rows) if ta[i] >= 0.2)
+hi = max(i for i in range(rows) if ta[i] <= 0.39) + 1
+want = []
+for side_ in ("A", "B"):
+    means = [sum(v[lo:hi]) / (hi - lo) for v in ens[side_]]
+    m = sum(means) / 3
+    want += [m, math.sqrt(sum((x - m) ** 2 for x in means) / 2 / 3)]
+se = math.sqrt(want[1] ** 2 + want[3] ** 2)
+want += [want[2] - want[0], se, (want[2] - want[0]) / se]
+line = re.search(r"^lp\s+(\S+)\s+(\S+)\s+(\S+)\s+(\S+)\s+(\S+)\s+(\S+)\s+(\S+)\s+(\S+)", out, re.M)
+if t.check(line is not None and "ensemble of 3 runs" in out, "ensembles: no line for lp"):
+    got = [float(v) for v in line.groups()[:7]]
+    for g, w, name in zip(got, want[:2] + want[2:4] + want[4:], ["mean A", "se A", "mean B", "se B",
+                                                               "B - A", "se", "z"]):
+        t.check(abs(g - w) <= 1e-3 * abs(w), "ensembles lp %s: %.10g, by hand %.10g" % (name, g, w))
+    t.check((line.group(8) == "DIFFERS") == (abs(want[6]) > 3) and rc == (1 if abs(want[6]) > 3 else 0),
+            "ensembles: verdict %s, exit %d for z = %.3g" % (line.group(8), rc, want[6]))
 
 # ---- real runs -----------------------------------------------------------
 CASE1 = os.path.join(SRC, "configs", "case1.ini")
