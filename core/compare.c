@@ -1,8 +1,9 @@
 /* core/compare.c - `jetspin compare A B`: the steady-state mean of every
  * print key of two runs, the difference, its standard error and z.
  *
- * A and B are run folders (their statout.dat) or statistics files (statdat
- * output, table or csv). Over a time window (default: the second half of
+ * A and B are run folders (their statout.dat, or the sweep_samples.csv of
+ * a sweep's case folder) or statistics files (statdat output, table or
+ * csv). Over a time window (default: the second half of
  * the span both runs cover) each key's mean is the mean of the rows inside
  * it, and its standard error the batch-means error: the rows are cut into
  * N consecutive batches (default 10) whose means are nearly independent
@@ -91,9 +92,13 @@ static int add_row(table *t, char *line, int lineno, js_diag *d)
 static int read_table(table *t, const char *arg, js_diag *d)
 {
 	struct stat sb;
-	if (stat(arg, &sb) == 0 && S_ISDIR(sb.st_mode))
+	if (stat(arg, &sb) == 0 && S_ISDIR(sb.st_mode)) {
+		/* a run's statistics, or the samples of a sweep's case */
 		snprintf(t->path, sizeof t->path, "%s/statout.dat", arg);
-	else
+		if (stat(t->path, &sb) != 0)
+			snprintf(t->path, sizeof t->path,
+				 "%s/sweep_samples.csv", arg);
+	} else
 		snprintf(t->path, sizeof t->path, "%s", arg);
 	FILE *f = fopen(t->path, "r");
 	if (!f)
@@ -125,6 +130,24 @@ static int column(const table *t, const char *key)
 	return -1;
 }
 
+/* sd(v)/sqrt(n) of n >= 2 values, two passes; equal values give exactly
+ * 0 (their rounded mean need not equal them). */
+static double se_of(const double *v, size_t n)
+{
+	double m = 0.0, ss = 0.0;
+	size_t same = 1;
+	for (size_t i = 1; i < n; i++)
+		same += v[i] == v[0];
+	if (same == n)
+		return 0.0;
+	for (size_t i = 0; i < n; i++)
+		m += v[i];
+	m /= (double)n;
+	for (size_t i = 0; i < n; i++)
+		ss += (v[i] - m) * (v[i] - m);
+	return sqrt(ss / (double)(n - 1) / (double)n);
+}
+
 /* Mean and batch-means standard error of column k over rows with t in
  * [w0, w1]. */
 static stats window_stats(const table *t, int k, int kt, double w0,
@@ -133,7 +156,9 @@ static stats window_stats(const table *t, int k, int kt, double w0,
 	size_t lo = t->nrows, hi = 0;
 	for (size_t r = 0; r < t->nrows; r++) {
 		double tt = t->v[r * (size_t)t->nkeys + (size_t)kt];
-		if (tt >= w0 && tt <= w1) {
+		/* the sweep's slack: a print time printed as 9.99..e-05 is
+		 * inside a window from 1e-4 */
+		if (tt >= w0 - 1e-12 && tt <= w1 + 1e-12) {
 			lo = r < lo ? r : lo;
 			hi = r + 1;
 		}
@@ -141,7 +166,7 @@ static stats window_stats(const table *t, int k, int kt, double w0,
 	stats s = {NAN, NAN, lo < hi ? hi - lo : 0};
 	if (s.n < (size_t)nb)
 		return s;
-	double sum = 0.0, bsum = 0.0, bsq = 0.0;
+	double sum = 0.0, bmean[1000];
 	for (int b = 0; b < nb; b++) {
 		size_t r0 = lo + s.n * (size_t)b / (size_t)nb;
 		size_t r1 = lo + s.n * (size_t)(b + 1) / (size_t)nb;
@@ -149,14 +174,20 @@ static stats window_stats(const table *t, int k, int kt, double w0,
 		for (size_t r = r0; r < r1; r++)
 			bs += t->v[r * (size_t)t->nkeys + (size_t)k];
 		sum += bs;
-		bs /= (double)(r1 - r0);
-		bsum += bs;
-		bsq += bs * bs;
+		bmean[b] = bs / (double)(r1 - r0);
 	}
 	s.mean = sum / (double)s.n;
-	double bm = bsum / nb;
-	double var = fmax((bsq - nb * bm * bm) / (nb - 1), 0.0);
-	s.se = sqrt(var / nb);
+	s.se = se_of(bmean, (size_t)nb);
+	/* a constant column: its value and no error (rounded sums of
+	 * batches of unequal length would differ in the last bit) */
+	double v0 = t->v[lo * (size_t)t->nkeys + (size_t)k];
+	size_t r = lo;
+	while (r < hi && t->v[r * (size_t)t->nkeys + (size_t)k] == v0)
+		r++;
+	if (r == hi) {
+		s.mean = v0;
+		s.se = 0.0;
+	}
 	return s;
 }
 
@@ -316,7 +347,7 @@ static void common_span(const group *a, const group *b, double *s0,
 static int group_stats(const group *g, const char *key, double w0, double w1,
 		       int nb, stats *out)
 {
-	double sum = 0.0, sq = 0.0;
+	double means[MAX_RUNS], sum = 0.0;
 	out->n = (size_t)-1;
 	for (size_t i = 0; i < g->k; i++) {
 		const table *t = g->t[i];
@@ -330,13 +361,11 @@ static int group_stats(const group *g, const char *key, double w0, double w1,
 			*out = s;
 			return 0;
 		}
+		means[i] = s.mean;
 		sum += s.mean;
-		sq += s.mean * s.mean;
 	}
-	double K = (double)g->k;
-	out->mean = sum / K;
-	out->se = sqrt(fmax((sq - K * out->mean * out->mean) / (K - 1), 0.0) /
-		       K);
+	out->mean = sum / (double)g->k;
+	out->se = se_of(means, g->k);
 	return 0;
 }
 

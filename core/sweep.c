@@ -199,18 +199,21 @@ static int build(sweep *s, js_config *cfg, js_diag *d)
 					   "section [%s] to sweep",
 					   e->file, e->line, e->key, sec);
 	}
-	if (!s->npar)
+	/* no swept parameter but seeds: one setting, an ensemble of
+	 * realizations */
+	if (!s->npar && s->seeds->nitems < 2)
 		return js_diag_set(d, JS_ERR_CONFIG,
 				   "[sweep]: no swept parameter; write "
 				   "section.key = values (e.g. field.potential "
-				   "= 20 25 30)");
+				   "= 20 25 30), or seeds = two or more seeds "
+				   "for an ensemble of one setting");
 	int oaat = !strcmp(js_params_get(s->p, "mode")->str, "oaat");
 	size_t n = 1; /* oaat: the base case, then one case per value */
 	for (size_t i = 0; i < s->npar; i++)
 		n = oaat ? n + s->par[i].nvalues : n * s->par[i].nvalues;
 	s->ncases = n;
 	s->nseeds = s->seeds->nitems ? s->seeds->nitems : 1;
-	s->choice = malloc(n * s->npar * sizeof *s->choice);
+	s->choice = malloc((n * s->npar + 1) * sizeof *s->choice);
 	if (!s->choice)
 		return js_diag_set(d, JS_ERR_NOMEM, "out of memory");
 	for (size_t c = 0; c < n; c++) {
@@ -453,6 +456,100 @@ static void write_summary(const sweep *s, FILE *out_log)
 			total, failed, path);
 }
 
+/* The numeric fields of a case's result.csv: its status and, per key, the
+ * window mean and that run's own error. Returns 1 for a finished case. */
+static int read_result(const sweep *s, size_t idx, double *mean, double *se)
+{
+	char rp[4200], line[16384];
+	snprintf(rp, sizeof rp, "%s/case_%04zu/result.csv", s->dir, idx);
+	FILE *r = fopen(rp, "r");
+	int ok = r && fgets(line, sizeof line, r) && strstr(line, ",ok,");
+	if (r)
+		fclose(r);
+	if (!ok)
+		return 0;
+	char *p = line;
+	for (size_t f = 0; f < 3 + s->npar && p; f++) {
+		p = strchr(p, ',');
+		p = p ? p + 1 : NULL;
+	}
+	for (size_t k = 0; k < s->keys->nitems && p; k++) {
+		char *end;
+		mean[k] = strtod(p, &end);
+		p = *end == ',' ? end + 1 : NULL;
+		se[k] = p ? strtod(p, &end) : NAN;
+		p = p && *end == ',' ? end + 1 : NULL;
+	}
+	return p != NULL;
+}
+
+/* With two seeds or more, every parameter point is an ensemble of
+ * realizations: ensemble.csv gives, per point and key, the mean over the
+ * finished realizations, its standard error across them (sd/sqrt(K)) and,
+ * for comparison, the mean of the runs' own errors (from one run's rows). */
+static void write_ensemble(const sweep *s, FILE *out_log)
+{
+	size_t nk = s->keys->nitems;
+	if (s->nseeds < 2)
+		return;
+	char path[4200];
+	snprintf(path, sizeof path, "%s/ensemble.csv", s->dir);
+	FILE *f = fopen(path, "w");
+	double *m = calloc(2 * nk * s->nseeds + 1, sizeof *m);
+	if (!f || !m) {
+		if (f)
+			fclose(f);
+		free(m);
+		return;
+	}
+	fprintf(f, "point");
+	for (size_t i = 0; i < s->npar; i++)
+		fprintf(f, ",%s", s->par[i].key);
+	fprintf(f, ",realizations");
+	for (size_t k = 0; k < nk; k++)
+		fprintf(f, ",%s_mean,%s_se,%s_run_se", s->keys->items[k],
+			s->keys->items[k], s->keys->items[k]);
+	fputc('\n', f);
+	for (size_t c = 0; c < s->ncases; c++) {
+		size_t K = 0;
+		for (size_t si = 0; si < s->nseeds; si++)
+			K += (size_t)read_result(s, c * s->nseeds + si,
+						 m + 2 * nk * K,
+						 m + 2 * nk * K + nk);
+		fprintf(f, "%zu", c);
+		for (size_t i = 0; i < s->npar; i++)
+			fprintf(f, ",%s", value_of(s, c, i));
+		fprintf(f, ",%zu", K);
+		for (size_t k = 0; k < nk; k++) {
+			double sum = 0.0, ss = 0.0, run_se = 0.0;
+			for (size_t j = 0; j < K; j++) {
+				sum += m[2 * nk * j + k];
+				run_se += m[2 * nk * j + nk + k];
+			}
+			double mean = K ? sum / (double)K : NAN;
+			for (size_t j = 0; j < K; j++) /* two passes */
+				ss += (m[2 * nk * j + k] - mean) *
+				      (m[2 * nk * j + k] - mean);
+			size_t same = 1; /* equal values: exactly 0 */
+			for (size_t j = 1; j < K; j++)
+				same += m[2 * nk * j + k] == m[k];
+			if (same == K)
+				ss = 0.0;
+			double var = K > 1 ? ss / (double)(K - 1) : NAN;
+			fprintf(f, ",%.10g,%.4g,%.4g", mean,
+				K > 1 ? sqrt(var / (double)K) : NAN,
+				K ? run_se / (double)K : NAN);
+		}
+		fputc('\n', f);
+	}
+	fclose(f);
+	free(m);
+	if (out_log)
+		fprintf(out_log, "sweep: %zu points of %zu realizations; "
+				 "ensemble means and errors in %s\n",
+			s->ncases, s->nseeds, path);
+}
+
 /* One PNG per key and swept parameter: mean +- standard error. */
 static void plots(const sweep *s)
 {
@@ -545,6 +642,7 @@ int js_sweep_run(js_config *cfg, js_comm *world, const char *argv0,
 	js_comm_free(&group);
 	if (world->rank == 0) {
 		write_summary(&s, stdout);
+		write_ensemble(&s, stdout);
 		if (js_params_get(s.p, "plot")->b)
 			plots(&s);
 	}

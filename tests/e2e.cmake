@@ -28,6 +28,7 @@ js_script_test(stability check_stability.py)
 js_script_test(field_lorentz check_field_lorentz.py)
 js_script_test(job_time check_job_time.py)
 js_script_test(compare check_compare.py)
+js_script_test(ensemble check_ensemble.py)
 set_tests_properties(case3_log PROPERTIES LABELS long)
 # SIGTERM at a set size of a file, and 2-rank runs waiting on each other:
 # alone, so that a loaded machine does not stretch them (and the sanitizer

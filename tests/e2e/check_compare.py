@@ -55,8 +55,8 @@ rc, out, err = run(["compare", os.path.join(d, "a.dat"), os.path.join(d, "b.csv"
                     "--window", "0.1", "0.35", "--batches", "5"])
 print(out)
 t.check(rc == 1, "synthetic: exit %d, expected 1 (x differs): %s" % (rc, err))
-lo = next(i for i in range(rows) if ta[i] >= 0.1)
-hi = max(i for i in range(rows) if ta[i] <= 0.35) + 1
+lo = next(i for i in range(rows) if ta[i] >= 0.1 - 1e-12)  # the documented slack
+hi = max(i for i in range(rows) if ta[i] <= 0.35 + 1e-12) + 1
 ma, sa = batch_stats(xa, lo, hi, 5)
 mb, sb = batch_stats(xb, lo, hi, 5)
 se = math.sqrt(sa * sa + sb * sb)
@@ -92,8 +92,8 @@ for side_, shift in (("A", 0.0), ("B", 0.05)):
     ens[side_ + "names"] = ",".join(names)
 rc, out, err = run(["compare", ens["Anames"], ens["Bnames"], "--window", "0.2", "0.39"])
 print(out)
-lo = next(i for i in range(rows) if ta[i] >= 0.2)
-hi = max(i for i in range(rows) if ta[i] <= 0.39) + 1
+lo = next(i for i in range(rows) if ta[i] >= 0.2 - 1e-12)
+hi = max(i for i in range(rows) if ta[i] <= 0.39 + 1e-12) + 1
 want = []
 for side_ in ("A", "B"):
     means = [sum(v[lo:hi]) / (hi - lo) for v in ens[side_]]
