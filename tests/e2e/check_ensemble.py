@@ -9,12 +9,16 @@ demo, shortened to 0.3 ms.
   to that of `jetspin --config` with the same phase and seed.
 - `jetspin compare` of the two points as ensembles (comma-separated case
   folders, the sweep's window) gives the ensemble means of ensemble.csv.
+- On 2 MPI ranks (two groups, or one group of two ranks) ensemble.csv is
+  byte-identical to the serial one.
 - A sweep with seeds and no swept parameter is an ensemble of one setting."""
 import math
 import os
 import re
+import shutil
+import subprocess
 
-from jstest import SRC, Tally, run, tmpdir
+from jstest import JETSPIN, SRC, Tally, run, tmpdir
 
 t = Tally()
 demo = open(os.path.join(SRC, "configs", "demo.ini")).read()
@@ -73,6 +77,27 @@ for k in KEYS:
         for g, w in ((float(m.group(1)), float(ens[0][k + "_mean"])),
                      (float(m.group(2)), float(ens[1][k + "_mean"]))):
             t.check(abs(g - w) <= 1e-9 * abs(w), "compare %s: %.10g, ensemble.csv %.10g" % (k, g, w))
+
+# the same ensemble on 2 ranks (two groups of one rank sharing the cases,
+# and one group of two ranks): ensemble.csv byte for byte
+code, so, _ = run(["--version"])
+mpirun = shutil.which("mpirun")
+if "MPI" in so and mpirun:
+    env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
+               OMPI_MCA_rmaps_base_oversubscribe="1")
+    serial = open(os.path.join(d, "out", "ensemble.csv"), "rb").read()
+    for per in (1, 2):
+        dm = tmpdir("ensmpi")
+        path = os.path.join(dm, "ens.ini")
+        open(path, "w").write(open(ini).read().replace("plot = no\n", "plot = no\nranks_per_case = %d\n" % per))
+        p = subprocess.run([mpirun, "-np", "2", JETSPIN, "--config", path], cwd=dm, env=env,
+                           capture_output=True, text=True)
+        t.check(p.returncode == 0, "2 ranks, %d per case: %s" % (per, p.stderr[-800:]))
+        got = open(os.path.join(dm, "out", "ensemble.csv"), "rb").read() if p.returncode == 0 else b""
+        t.check(got == serial, "ensemble.csv on 2 ranks (%d per case) differs from 1 rank" % per)
+    print("ensemble.csv identical on 1 rank and on 2 ranks (2 groups, 1 group)")
+else:
+    print("serial build: the 2-rank comparison needs the MPI build")
 
 only = os.path.join(d, "only.ini")
 open(only, "w").write("[sweep]\nseeds = 4 5\nkeys = x n\nwindow = 1e-4 3e-4\nplot = no\n"
