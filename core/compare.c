@@ -150,8 +150,8 @@ static double se_of(const double *v, size_t n)
 
 /* Mean and batch-means standard error of column k over rows with t in
  * [w0, w1]. */
-static stats window_stats(const table *t, int k, int kt, double w0,
-			  double w1, int nb)
+static stats window_stats(const table *t, int k, int kt, double w0, double w1,
+			  int nb)
 {
 	size_t lo = t->nrows, hi = 0;
 	for (size_t r = 0; r < t->nrows; r++) {
@@ -249,8 +249,8 @@ static int parse_args(int argc, char **argv, opts *o, js_diag *d)
 /* Keys not compared by default: the clock, the step and wall times. */
 static int skipped(const char *key)
 {
-	static const char *const skip[] = {"step", "t", "ts", "cpu", "cpur",
-					   "cpue"};
+	static const char *const skip[] = {"step", "t",	   "ts",
+					   "cpu",  "cpur", "cpue"};
 	for (size_t i = 0; i < sizeof skip / sizeof skip[0]; i++)
 		if (!strcmp(key, skip[i]))
 			return 1;
@@ -325,8 +325,7 @@ static void free_group(group *g)
 }
 
 /* The span every run of both sides covers. */
-static void common_span(const group *a, const group *b, double *s0,
-			double *s1)
+static void common_span(const group *a, const group *b, double *s0, double *s1)
 {
 	*s0 = -INFINITY;
 	*s1 = INFINITY;
@@ -377,7 +376,8 @@ static int compare_key(FILE *out, const char *key, stats a, stats b,
 	double se = sqrt(a.se * a.se + b.se * b.se);
 	double z = diff == 0.0 ? 0.0 : diff / se; /* se = 0: +-inf */
 	int differs = !(fabs(z) <= 3.0);
-	fprintf(out, "%-6s %17.10g %11.4g %17.10g %11.4g %13.6g %11.4g %9.4f  %s\n",
+	fprintf(out,
+		"%-6s %17.10g %11.4g %17.10g %11.4g %13.6g %11.4g %9.4f  %s\n",
 		key, a.mean, a.se, b.mean, b.se, diff, se, z,
 		differs ? "DIFFERS" : "same");
 	if (fabs(z) > *zmax || !*kmax) {
@@ -391,13 +391,12 @@ static const char *side(const group *g, char *buf, size_t n)
 {
 	if (g->k == 1)
 		return g->t[0]->path;
-	snprintf(buf, n, "ensemble of %zu runs (%s, ...)", g->k,
-		 g->t[0]->path);
+	snprintf(buf, n, "ensemble of %zu runs (%s, ...)", g->k, g->t[0]->path);
 	return buf;
 }
 
-static int compare(const opts *o, const group *a, const group *b,
-		   FILE *out, int *ndiff, js_diag *d)
+static int compare(const opts *o, const group *a, const group *b, FILE *out,
+		   int *ndiff, js_diag *d)
 {
 	double w0 = o->w0, w1 = o->w1;
 	if (!o->window) {
@@ -414,8 +413,8 @@ static int compare(const opts *o, const group *a, const group *b,
 		a->k > 1 || b->k > 1 ? "across the runs of an ensemble, "
 				       "batch means of a single run"
 				     : "batch means");
-	fprintf(out, "%-6s %17s %11s %17s %11s %13s %11s %9s  verdict\n",
-		"key", "mean A", "se A", "mean B", "se B", "B - A", "se", "z");
+	fprintf(out, "%-6s %17s %11s %17s %11s %13s %11s %9s  verdict\n", "key",
+		"mean A", "se A", "mean B", "se B", "B - A", "se", "z");
 	int nkeys = 0;
 	double zmax = 0.0;
 	const char *kmax = NULL;
@@ -430,12 +429,13 @@ static int compare(const opts *o, const group *a, const group *b,
 		    group_stats(b, key, w0, w1, o->nb, &sb) < 0)
 			continue; /* not a key of every run */
 		if (sa.n < (size_t)o->nb || sb.n < (size_t)o->nb)
-			return js_diag_set(d, JS_ERR_CONFIG,
-					   "compare: the window %.6g .. %.6g s "
-					   "holds %zu rows of A and %zu of B, "
-					   "fewer than the %d batches; widen it "
-					   "(--window) or use fewer --batches",
-					   w0, w1, sa.n, sb.n, o->nb);
+			return js_diag_set(
+			    d, JS_ERR_CONFIG,
+			    "compare: the window %.6g .. %.6g s "
+			    "holds %zu rows of A and %zu of B, "
+			    "fewer than the %d batches; widen it "
+			    "(--window) or use fewer --batches",
+			    w0, w1, sa.n, sb.n, o->nb);
 		*ndiff += compare_key(out, key, sa, sb, &zmax, &kmax);
 		nkeys++;
 	}
@@ -444,21 +444,23 @@ static int compare(const opts *o, const group *a, const group *b,
 				   "compare: no key to compare: %s and %s "
 				   "share no print key%s",
 				   a->arg, b->arg,
-				   o->keys ? " of --keys" : " but t and the "
-							    "wall times");
+				   o->keys ? " of --keys"
+					   : " but t and the "
+					     "wall times");
 	if (*ndiff)
-		fprintf(out, "compare: DIFFERS: %d of %d keys differ at more "
-			     "than 3 standard errors (largest |z| = %.3g, %s)\n",
+		fprintf(out,
+			"compare: DIFFERS: %d of %d keys differ at more "
+			"than 3 standard errors (largest |z| = %.3g, %s)\n",
 			*ndiff, nkeys, zmax, kmax);
 	else
-		fprintf(out, "compare: no difference: all %d keys within 3 "
-			     "standard errors (largest |z| = %.3g, %s)\n",
+		fprintf(out,
+			"compare: no difference: all %d keys within 3 "
+			"standard errors (largest |z| = %.3g, %s)\n",
 			nkeys, zmax, kmax);
 	return JS_OK;
 }
 
-int js_compare_main(int argc, char **argv, FILE *out, int *differs,
-		    js_diag *d)
+int js_compare_main(int argc, char **argv, FILE *out, int *differs, js_diag *d)
 {
 	opts o = {0};
 	group *a = calloc(1, sizeof *a), *b = calloc(1, sizeof *b);

@@ -11,7 +11,6 @@
  * table and the verdict line to out. Returns JS_OK and sets *differs (1
  * when some key differs at more than 3 standard errors), or JS_ERR_CONFIG
  * (bad arguments or files) with the message in d. */
-int js_compare_main(int argc, char **argv, FILE *out, int *differs,
-		    js_diag *d);
+int js_compare_main(int argc, char **argv, FILE *out, int *differs, js_diag *d);
 
 #endif

@@ -31,7 +31,7 @@ static void usage(FILE *f)
 		"       jetspin compare A B [--window T0 T1] [--batches N] "
 		"[--keys \"k1 k2\"]\n"
 		"                                        steady-state means of "
-		"two runs: differences, errors, z\n"
+		"two runs (a,b,c: an ensemble): differences, errors, z\n"
 		"       jetspin --version\n");
 }
 
