@@ -41,10 +41,11 @@ set xlabel "arc length from the nozzle (cm)"
 set ylabel "radius (um)"
 set logscale y
 set y2label "polymer fraction cp"
-set y2range [0:1]
-set y2tics
+set y2range [0:1.4]
+set yrange [0.5:500]
+set y2tics 0, 0.2, 1
 set ytics nomirror
-set key bottom right
+set key top right
 plot "$dat" u 1:2 w l lw 2 t "radius without solvent loss (V0)", \
      "$dat" u 1:3 w l lw 2 t "radius sqrt(V/(pi l))", \
      "$dat" u 1:4 w l lw 2 dt 2 t "dry radius sqrt(cp0 V0/(pi l))", \
