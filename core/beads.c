@@ -56,7 +56,8 @@ static int add_slot(js_run *r, js_ctx *c, const js_bead_decl *dcl)
 	s->owner = c;
 	s->column = (r->dim == 1 ? 3 : 7) + (int)r->nbeads;
 	s->initial = dcl->initial;
-	const char *unit = js_dim_unit(dcl->dim);
+	char ubuf[48];
+	const char *unit = js_dim_text(dcl->dim, ubuf, sizeof ubuf);
 	if (*unit) {
 		snprintf(s->label, sizeof s->label, "%s(%s)", dcl->name, unit);
 		snprintf(s->clabel, sizeof s->clabel, "%s_collected(%s)",
