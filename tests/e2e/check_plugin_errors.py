@@ -7,6 +7,11 @@ it, and is listed with its reason."""
 import os
 from jstest import BIN, SRC, Tally, run
 
+# this build's plugin ABI, "major.minor", from its generated version.h
+_ver = open(os.path.join(BIN, "include", "jetspin", "version.h")).read()
+ABI = "%s.%s" % tuple(l.split()[2] for l in _ver.splitlines()
+                      if l.startswith(("#define JS_ABI_MAJOR", "#define JS_ABI_MINOR")))
+
 BAD = os.path.join(BIN, "tests", "badplugins")
 CASE = os.path.join(SRC, "configs", "case1.ini")
 SHORT = ["--set", "run.final_time=1e-6", "--set", "run.print_time=1e-6"]
@@ -19,8 +24,8 @@ def load(mod, pattern):
     t.check(pattern in err, "%s: %r not in %r" % (mod, pattern, err.strip()))
 
 
-load("tp_bad_abi.so", "was built for plugin ABI 99.0, this jetspin has ABI 2.0")
-load("tp_abi1.so", "plugin 'old_force' was built for plugin ABI 1.1, this jetspin has ABI 2.0: "
+load("tp_bad_abi.so", "was built for plugin ABI 99.0, this jetspin has ABI %s" % ABI)
+load("tp_abi1.so", "plugin 'old_force' was built for plugin ABI 1.1, this jetspin has ABI %s: " % ABI +
      "rebuild the module against this jetspin's headers")
 load("tp_no_entry.so", "no 'jetspin_plugin_init' entry point")
 load("tp_missing_symbol.so", "undefined symbol: js_symbol_that_does_not_exist")
