@@ -69,7 +69,9 @@ static int create(const js_host *host, js_ctx *ctx, const js_params *p,
 			       pow(u->t0, v->nidx - 1.0)
 		     : 1.0;
 	v->tension_only = host->param(p, "tension_only")->b;
-	v->ratios = host->derived_find(ctx, "viscosity_ratio", &v->id_mu) &&
+	/* a host before ABI 2.1 (or a test's mock) derives nothing */
+	v->ratios = host->abi_minor >= 1 && host->derived_find &&
+		    host->derived_find(ctx, "viscosity_ratio", &v->id_mu) &&
 		    host->derived_find(ctx, "relaxation_ratio", &v->id_th);
 	if (!v->hb && (host->param(p, "hb_index")->line ||
 		       host->param(p, "hb_consistency")->line)) {
