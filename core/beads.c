@@ -64,7 +64,8 @@ static int add_slot(js_run *r, js_ctx *c, const js_bead_decl *dcl)
 			 dcl->name, unit);
 	} else {
 		snprintf(s->label, sizeof s->label, "%s", dcl->name);
-		snprintf(s->clabel, sizeof s->clabel, "%s_collected", dcl->name);
+		snprintf(s->clabel, sizeof s->clabel, "%s_collected",
+			 dcl->name);
 	}
 	r->nbeads++;
 	return JS_OK;
@@ -208,8 +209,8 @@ int js_beads_lookup_collected(const js_run *r, const char *key)
 		return -1;
 	for (size_t k = 0; k < r->nbeads; k++) {
 		const js_bead_decl *d = r->beads[k].decl;
-		if ((d->flags & JS_BEAD_EXTENSIVE) && strlen(d->name) == n - t &&
-		    !strncmp(d->name, key, n - t))
+		if ((d->flags & JS_BEAD_EXTENSIVE) &&
+		    strlen(d->name) == n - t && !strncmp(d->name, key, n - t))
 			return (int)k;
 	}
 	return -1;

@@ -174,8 +174,8 @@ static int h_jet_remove_leading(js_ctx *ctx, js_jet *jet)
 	o->mass_out += jet->m[0];
 	for (size_t k = 0; k < r->nbeads; k++)
 		if (r->beads[k].decl->flags & JS_BEAD_EXTENSIVE)
-			r->beads[k].removed +=
-				js_bead_values(jet, (js_bead_comp){r->beads[k].column})[0];
+			r->beads[k].removed += js_bead_values(
+			    jet, (js_bead_comp){r->beads[k].column})[0];
 	o->rem_v += jet->dim == 3 ? sqrt(speed2) : v.vx[0];
 	o->rem_sv += sqrt(dv2) / l;
 	o->rem_r += sqrt(jet->vol[0] / (M_PI * l));
