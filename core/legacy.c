@@ -1558,9 +1558,9 @@ static void warn_dropped(reader *r)
 	warn_unused(r, S_MULTISTEP, ms, 3, "without 'multiple step yes'");
 	warn_unused(r, S_REFINE, ref, 4,
 		    "without 'dynamic refinement yes'");
-	static const int evap[] = {S_EVAP_POLYMER, S_EVAP_AIRVISC, S_EVAP_TEMP,
-				   S_EVAP_HUMIDITY, S_EVAP_B,	   S_EVAP_M,
-				   S_EVAP_TEV,	   S_EVAP_DIFF,	   S_EVAP_CEQ};
+	static const int evap[] = {S_EVAP_POLYMER,  S_EVAP_AIRVISC, S_EVAP_TEMP,
+				   S_EVAP_HUMIDITY, S_EVAP_B,	    S_EVAP_M,
+				   S_EVAP_TEV,	    S_EVAP_DIFF,    S_EVAP_CEQ};
 	warn_unused(r, S_EVAP, evap, 9, "without 'evaporation yes'");
 	static const int vm[] = {S_VM_DIST, S_VM_RADIUS, S_VM_DENSITY};
 	warn_unused(r, S_VM, vm, 3, "without 'variable mass yes'");

@@ -170,7 +170,7 @@ static int derive_stage(js_system *s, js_eval *ev)
 			first++;
 		out.own = s->d_ptr + (first < r->nderived ? first : 0);
 		int rc = ((const js_force_ops *)c->plugin->ops)
-				 ->derive(c->self, ev, &out);
+			     ->derive(c->self, ev, &out);
 		if (rc != JS_OK)
 			return rc;
 	}
@@ -212,9 +212,8 @@ static int make_eval(js_system *s, double t, const double *y, js_eval *ev,
 			return rc;
 	}
 	ev->g = g;
-	js_geom_in gin = {j->dim,	  j->n,		 j->blocked,
-			  ev->vol,	  r->units.a0s, r->air_vx,
-			  r->needs};
+	js_geom_in gin = {j->dim,	j->n,	   j->blocked, ev->vol,
+			  r->units.a0s, r->air_vx, r->needs};
 	js_geom_compute(&s->geom, &gin, &ev->s, g);
 	/* Frozen beads neither feel nor exert Coulomb forces. */
 	for (size_t i = 0; i < j->n; i++)

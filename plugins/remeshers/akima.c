@@ -608,7 +608,7 @@ static int remesh_components(const ak_self *s, const js_jet *jet,
 		const double *val = js_bead_values(jet, w->comps[c].bead);
 		const int ext = (w->comps[c].flags & JS_BEAD_EXTENSIVE) != 0;
 		const int bounded =
-			ext && (w->comps[c].flags & JS_BEAD_BOUNDED) != 0;
+		    ext && (w->comps[c].flags & JS_BEAD_BOUNDED) != 0;
 		for (size_t m = 0; m < me; m++) {
 			size_t r = w->erow[m];
 			ky[m] = ext ? val[r] / jet->vol[r] : val[r];
