@@ -311,6 +311,10 @@ static int setup(js_run *r)
 				   "missing mandatory section [integrator]");
 	if (!have_nozzle && bind_section(r, "nozzle", &r->nozzle) != JS_OK)
 		return d->status;
+	/* as run.c: every per-bead component and derived quantity is known
+	 * before the first create() */
+	if (js_beads_collect(r, r->outputs, r->noutputs) != JS_OK)
+		return d->status;
 
 	for (size_t k = 0; k < r->nforces; k++) {
 		if (create_ctx(r, r->forces[k]) != JS_OK)
