@@ -56,14 +56,16 @@ static int add_slot(js_run *r, js_ctx *c, const js_bead_decl *dcl)
 	s->owner = c;
 	s->column = (r->dim == 1 ? 3 : 7) + (int)r->nbeads;
 	s->initial = dcl->initial;
-	const char *unit = js_dim_unit(dcl->dim);
+	char ubuf[48];
+	const char *unit = js_dim_text(dcl->dim, ubuf, sizeof ubuf);
 	if (*unit) {
 		snprintf(s->label, sizeof s->label, "%s(%s)", dcl->name, unit);
 		snprintf(s->clabel, sizeof s->clabel, "%s_collected(%s)",
 			 dcl->name, unit);
 	} else {
 		snprintf(s->label, sizeof s->label, "%s", dcl->name);
-		snprintf(s->clabel, sizeof s->clabel, "%s_collected", dcl->name);
+		snprintf(s->clabel, sizeof s->clabel, "%s_collected",
+			 dcl->name);
 	}
 	r->nbeads++;
 	return JS_OK;
@@ -207,8 +209,8 @@ int js_beads_lookup_collected(const js_run *r, const char *key)
 		return -1;
 	for (size_t k = 0; k < r->nbeads; k++) {
 		const js_bead_decl *d = r->beads[k].decl;
-		if ((d->flags & JS_BEAD_EXTENSIVE) && strlen(d->name) == n - t &&
-		    !strncmp(d->name, key, n - t))
+		if ((d->flags & JS_BEAD_EXTENSIVE) &&
+		    strlen(d->name) == n - t && !strncmp(d->name, key, n - t))
 			return (int)k;
 	}
 	return -1;

@@ -311,8 +311,8 @@ static int setup(js_run *r)
 				   "missing mandatory section [integrator]");
 	if (!have_nozzle && bind_section(r, "nozzle", &r->nozzle) != JS_OK)
 		return d->status;
-	/* the per-bead components are known before the first create, as in
-	 * js_run_setup */
+	/* as run.c: every per-bead component and derived quantity is known
+	 * before the first create() */
 	if (js_beads_collect(r, r->outputs, r->noutputs) != JS_OK)
 		return d->status;
 
