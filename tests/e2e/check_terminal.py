@@ -63,6 +63,6 @@ t.check(code == 0 and "ETA" not in raw and "jetspin 0" not in raw,
         "--quiet on a TTY: no progress, no header: %r" % raw[:200])
 # no arguments: the usage, exit 2, no "error: failed"
 code, so, err = run([])
-t.check(code == 2 and err.startswith("usage: jetspin") and "error" not in err,
+t.check(code == 2 and err.startswith("usage: jetspin") and "error:" not in err,
         "no arguments: usage and exit 2: %d %r" % (code, err))
 t.finish()
