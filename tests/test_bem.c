@@ -14,7 +14,10 @@
  *  (6) the plugin bem_field: its (r, x) table against its panel sum, and
  *      its scaling against static_field far from the needle;
  *  (7) the plugin coulomb_images: with the images, the field of a charged
- *      jet on the grounded plane is normal to it and its potential 0.
+ *      jet on the grounded plane is normal to it and its potential 0;
+ *  (8) the lazily filled table gives the same doubles as the one built at
+ *      once, whatever the order of the points, and computes only the
+ *      nodes their stencils need.
  * Lengths cm, potentials statV, fields statV cm^-1.
  */
 #include <math.h>
@@ -503,6 +506,64 @@ static void test_images(void)
 	js_tk_free(tk);
 }
 
+/* Points in x in [0, 2] cm, r in [0, 1] cm (a part of the table), visited
+ * forwards by one lazy table and backwards by another: every field the
+ * same bits as the eagerly built table's, the same nodes computed with
+ * the same bits, and fewer than half the table's. */
+static void test_lazy_table(void)
+{
+	bem_problem b;
+	if (needle(&b, 114.0, 1, 24)) {
+		CHECK(0, "needle solve");
+		return;
+	}
+	enum { NPT = 300 };
+	double px[NPT], pr[NPT];
+	for (size_t i = 0; i < NPT; i++) {
+		double f = fabs(sin(12.9898 * (double)(i + 1)));
+		double g = fabs(sin(78.233 * (double)(i + 1)));
+		px[i] = 2.0 * f * f * f; /* most near the tip */
+		pr[i] = g * g * g;
+	}
+	bem_table e = {0}, a = {0}, z = {0};
+	int st = bem_table_build(&e, &b, 0.035, 64.0, 16.0, 0.3);
+	st = st ? st : bem_table_init(&a, &b, 0.035, 64.0, 16.0, 0.3);
+	st = st ? st : bem_table_init(&z, &b, 0.035, 64.0, 16.0, 0.3);
+	CHECK(st == 0, "tables: %d", st);
+	size_t same = 0;
+	for (size_t i = 0; i < NPT && !st; i++) {
+		size_t j = NPT - 1 - i;
+		double ex = 0, er = 0, ax = 1, ar = 1, zx = 0, zr = 0, wx = 1,
+		       wr = 1;
+		st = bem_table_eval(&e, px[i], pr[i], &ex, &er) ||
+		     bem_table_eval(&a, px[i], pr[i], &ax, &ar) ||
+		     bem_table_eval(&e, px[j], pr[j], &wx, &wr) ||
+		     bem_table_eval(&z, px[j], pr[j], &zx, &zr);
+		same += !memcmp(&ex, &ax, sizeof ex) &&
+			!memcmp(&er, &ar, sizeof er) &&
+			!memcmp(&wx, &zx, sizeof wx) &&
+			!memcmp(&wr, &zr, sizeof wr);
+	}
+	CHECK(st == 0 && same == NPT, "lazy table: %zu of %d points the same",
+	      same, NPT);
+	size_t n = e.nu * e.nv, nodes = 0;
+	for (size_t m = 0; m < n && !st; m++)
+		nodes += a.done[m] == z.done[m] &&
+			 (!a.done[m] ||
+			  (!memcmp(&a.ex[m], &e.ex[m], sizeof a.ex[m]) &&
+			   !memcmp(&a.er[m], &e.er[m], sizeof a.er[m])));
+	printf("lazy table: %zu of %zu nodes computed for %d points\n",
+	       a.filled, n, NPT);
+	CHECK(nodes == n && a.filled == z.filled && e.filled == n &&
+		  a.filled < n / 2,
+	      "lazy nodes: %zu of %zu the same, %zu and %zu computed", nodes, n,
+	      a.filled, z.filled);
+	bem_table_free(&e);
+	bem_table_free(&a);
+	bem_table_free(&z);
+	bem_free(&b);
+}
+
 int main(int argc, char **argv)
 {
 	bindir = argc > 1 ? argv[1] : getenv("JS_BINARY_DIR");
@@ -520,6 +581,7 @@ int main(int argc, char **argv)
 	test_field_plugin();
 	test_bad_geometry();
 	test_images();
+	test_lazy_table();
 	printf("%d passed, %d failed\n", n_pass, n_fail);
 	return n_fail ? 1 : 0;
 }

@@ -226,20 +226,19 @@ static int solve(const js_host *host, js_ctx *ctx, const js_params *p, field *f)
 
 /* The table, at the first evaluation: create() validates and solves
  * (fast), so that checking a config (the fuzz harness) does not pay for
- * the table. */
-static int build_table(field *f)
+ * the table; its nodes are computed as beads first need them
+ * (bem_table_eval), so that a run pays only for the part of the gap its
+ * jet visits. */
+static int init_table(field *f)
 {
-	clock_t c0 = clock();
-	int st = bem_table_build(&f->t, &f->b, f->R, f->rmax, f->h, f->step);
-	if (st) {
+	if (bem_table_init(&f->t, &f->b, f->R, f->rmax, f->h, f->step)) {
 		bem_table_free(&f->t);
-		return f->host->error(f->ctx, st < 0 ? JS_ERR_NOMEM : JS_ERR,
-				      "field table failed: %s",
-				      st < 0 ? "out of memory"
-					     : gsl_strerror(st));
+		return f->host->error(f->ctx, JS_ERR_NOMEM, "out of memory");
 	}
-	f->host->info(f->ctx, "%zu x %zu field table in %.2f s", f->t.nu,
-		      f->t.nv, (double)(clock() - c0) / CLOCKS_PER_SEC);
+	f->host->info(f->ctx,
+		      "%zu x %zu field table, its nodes computed as the beads "
+		      "need them",
+		      f->t.nu, f->t.nv);
 	return JS_OK;
 }
 
@@ -266,7 +265,8 @@ static int create(const js_host *host, js_ctx *ctx, const js_params *p,
 }
 
 /* The field at every row by the table: branch-free except for the
- * check of the table's radius after the loop. */
+ * check that a bead's stencil is computed (bem_table_eval) and that of
+ * the table's radius after the loop. */
 static int accel_table(field *f, const js_eval *ev, js_state_view *d, size_t lo,
 		       size_t hi)
 {
@@ -278,7 +278,13 @@ static int accel_table(field *f, const js_eval *ev, js_state_view *d, size_t lo,
 		double r = f->L0 * sqrt(y * y + z * z);
 		/* behind the tip's plane a bead sees the field at x = 0 */
 		double x = fmin(fmax(f->L0 * s->x[i], 0.0), f->h), ex, er;
-		bem_table_eval(&f->t, x, fmin(r, f->t.rmax), &ex, &er);
+		int st = bem_table_eval(&f->t, x, fmin(r, f->t.rmax), &ex, &er);
+		if (st)
+			return f->host->error(f->ctx, JS_ERR,
+					      "field table failed near x = %g "
+					      "cm, r = %g cm: %s",
+					      x, fmin(r, f->t.rmax),
+					      gsl_strerror(st));
 		double a = (ev->q[i] / ev->m[i]) * f->K,
 		       c = er / fmax(r, 1e-300);
 		d->vx[i] += a * ex;
@@ -331,7 +337,7 @@ static int accel(void *self, const js_eval *ev, js_state_view *d, size_t lo,
 {
 	field *f = self;
 	gsl_error_handler_t *old = gsl_set_error_handler_off();
-	int st = !f->panels && !f->t.ex ? build_table(f) : JS_OK;
+	int st = !f->panels && !f->t.ex ? init_table(f) : JS_OK;
 	if (!st)
 		st = f->panels ? accel_panels(f, ev, d, lo, hi)
 			       : accel_table(f, ev, d, lo, hi);

@@ -9,6 +9,8 @@
 #ifndef JS_PLUGINS_BEM_TABLE_H
 #define JS_PLUGINS_BEM_TABLE_H
 
+#include <time.h>
+
 #include "bem_solve.h"
 
 typedef struct bem_table {
@@ -17,13 +19,27 @@ typedef struct bem_table {
 	double iu, iv;	   /* 1/du, 1/dv */
 	double rmax, xmax; /* table extent, cm */
 	double *ex, *er;   /* ex[k * nu + i]: node r_i, x_k */
+	/* Filled lazily: done[k * nu + i] once node (i, k) is computed, ready
+	 * once the 4x4 stencil starting there is (bem_table_eval's only
+	 * check). A node's value depends on (i, k) alone, never on the order
+	 * of the requests. */
+	unsigned char *done, *ready;
+	size_t filled;	      /* nodes computed */
+	double seconds;	      /* CPU spent computing them */
+	const bem_problem *b; /* the solved problem (the caller keeps it) */
+	bem_quad q;
 } bem_table;
 
 static inline void bem_table_free(bem_table *t)
 {
 	free(t->ex);
 	free(t->er);
+	free(t->done);
+	free(t->ready);
+	bem_quad_free(&t->q);
 	t->ex = t->er = NULL;
+	t->done = t->ready = NULL;
+	t->q = (bem_quad){0};
 }
 
 /* Field of all panels at (x, r) with both components per quadrature node
@@ -98,11 +114,13 @@ static inline int bem_field_node(const bem_problem *b, bem_quad *q, double x,
 	return 0;
 }
 
-/* Builds the table over r in [0, rmax], x in [0, xmax] with mapped steps
- * of at most `step`. Returns 0, -1 out of memory, or a GSL status. */
-static inline int bem_table_build(bem_table *t, const bem_problem *b, double c,
-				  double rmax, double xmax, double step)
+/* Sets up the table over r in [0, rmax], x in [0, xmax] with mapped steps
+ * of at most `step`, no node computed yet; keeps b, which must outlive
+ * it. Returns 0 or -1 out of memory (then bem_table_free). */
+static inline int bem_table_init(bem_table *t, const bem_problem *b, double c,
+				 double rmax, double xmax, double step)
 {
+	*t = (bem_table){0};
 	double U = asinh(rmax / c), V = asinh(xmax / c);
 	t->nu = (size_t)ceil(U / step) + 1;
 	t->nv = (size_t)ceil(V / step) + 1;
@@ -113,19 +131,59 @@ static inline int bem_table_build(bem_table *t, const bem_problem *b, double c,
 	t->iv = (double)(t->nv - 1) / V;
 	t->rmax = rmax;
 	t->xmax = xmax;
-	t->ex = malloc(t->nu * t->nv * sizeof *t->ex);
-	t->er = malloc(t->nu * t->nv * sizeof *t->er);
-	bem_quad q = {0};
-	int st = (!t->ex || !t->er || bem_quad_init(&q)) ? -1 : 0;
-	for (size_t k = 0; k < t->nv && !st; k++) {
-		double x = c * sinh((double)k / t->iv);
-		for (size_t i = 0; i < t->nu && !st; i++) {
-			double r = c * sinh((double)i / t->iu);
-			st = bem_field_node(b, &q, x, r, &t->ex[k * t->nu + i],
-					    &t->er[k * t->nu + i]);
-		}
+	t->b = b;
+	size_t n = t->nu * t->nv;
+	t->ex = malloc(n * sizeof *t->ex);
+	t->er = malloc(n * sizeof *t->er);
+	t->done = calloc(n, 1);
+	t->ready = calloc(n, 1);
+	return t->ex && t->er && t->done && t->ready && !bem_quad_init(&t->q)
+		   ? 0
+		   : -1;
+}
+
+/* Computes node (i, k) unless done. Returns 0 or a GSL status. */
+static inline int bem_table_node(bem_table *t, size_t i, size_t k)
+{
+	size_t m = k * t->nu + i;
+	if (t->done[m])
+		return 0;
+	double x = t->c * sinh((double)k / t->iv);
+	double r = t->c * sinh((double)i / t->iu);
+	int st = bem_field_node(t->b, &t->q, x, r, &t->ex[m], &t->er[m]);
+	if (!st) {
+		t->done[m] = 1;
+		t->filled++;
 	}
-	bem_quad_free(&q);
+	return st;
+}
+
+/* Computes the nodes of the 4x4 stencil starting at node (i0, k0) that are
+ * not done yet (off the hot path: once per stencil; unused in a file
+ * that includes this header for the panel sum alone). */
+static __attribute__((unused, noinline, cold)) int
+bem_table_fill(bem_table *t, size_t i0, size_t k0)
+{
+	clock_t c0 = clock();
+	int st = 0;
+	for (size_t k = k0; k < k0 + 4 && !st; k++)
+		for (size_t i = i0; i < i0 + 4 && !st; i++)
+			st = bem_table_node(t, i, k);
+	if (!st)
+		t->ready[k0 * t->nu + i0] = 1;
+	t->seconds += (double)(clock() - c0) / CLOCKS_PER_SEC;
+	return st;
+}
+
+/* The whole table at once (checks: the same doubles as filled lazily).
+ * Returns 0, -1 out of memory, or a GSL status. */
+static inline int bem_table_build(bem_table *t, const bem_problem *b, double c,
+				  double rmax, double xmax, double step)
+{
+	int st = bem_table_init(t, b, c, rmax, xmax, step);
+	for (size_t k = 0; k + 4 <= t->nv && !st; k++)
+		for (size_t i = 0; i + 4 <= t->nu && !st; i++)
+			st = bem_table_fill(t, i, k);
 	return st;
 }
 
@@ -149,13 +207,20 @@ static inline size_t bem_stencil(double s, size_t n, double *off)
 	return (size_t)i0;
 }
 
-/* The interpolated field at (x, r), cm; no branch on the values. */
-static inline void bem_table_eval(const bem_table *t, double x, double r,
-				  double *ex, double *er)
+/* The interpolated field at (x, r), cm, computing the stencil's nodes the
+ * first time it is used; no branch on the values. Returns 0 or a GSL
+ * status. */
+static inline int bem_table_eval(bem_table *t, double x, double r, double *ex,
+				 double *er)
 {
 	double ou, ov, wu[4], wv[4];
 	size_t i0 = bem_stencil(asinh(r / t->c) * t->iu, t->nu, &ou);
 	size_t k0 = bem_stencil(asinh(x / t->c) * t->iv, t->nv, &ov);
+	if (__builtin_expect(!t->ready[k0 * t->nu + i0], 0)) {
+		int st = bem_table_fill(t, i0, k0);
+		if (st)
+			return st;
+	}
 	bem_lagrange4(ou, wu);
 	bem_lagrange4(ov, wv);
 	double sx = 0.0, sr = 0.0;
@@ -171,6 +236,7 @@ static inline void bem_table_eval(const bem_table *t, double x, double r,
 	}
 	*ex = sx;
 	*er = sr;
+	return 0;
 }
 
 #endif
