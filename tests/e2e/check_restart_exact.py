@@ -23,6 +23,7 @@ run is well inside its span), after a further random delay of up to 0.3 s:
 where the run stops is not chosen by the test."""
 import os
 import random
+import re
 import shutil
 import signal
 import subprocess
@@ -277,8 +278,11 @@ def fnv1a(data):
     return h
 
 
+# the format this build writes, from its source (core/checkpoint.h)
+CKPT = int(re.search(r"#define JS_CKPT_VERSION (\d+)u",
+                     open(os.path.join(SRC, "core", "checkpoint.h")).read()).group(1))
 raw = bytearray(open(ck, "rb").read())
-t.check(int.from_bytes(raw[8:16], "little") == 2, "the checkpoint is of format 2")
+t.check(int.from_bytes(raw[8:16], "little") == CKPT, "the checkpoint is of format %d" % CKPT)
 raw[8:16] = (1).to_bytes(8, "little")
 body = bytes(raw[:-8])
 old_ck = os.path.join(root, "format1.jsck")
