@@ -33,6 +33,16 @@ static int add_slot(js_run *r, js_ctx *c, const js_bead_decl *dcl)
 				   "integrated per-bead component ('%s'): its "
 				   "rate comes from accel",
 				   where, c->plugin->name, dcl->name);
+	if ((dcl->flags & JS_BEAD_DISCRETE) &&
+	    ((dcl->flags & (JS_BEAD_EXTENSIVE | JS_BEAD_INTEGRATED)) !=
+	     JS_BEAD_EXTENSIVE))
+		return js_diag_set(r->d, JS_ERR_PLUGIN,
+				   "[%s] %s: a discrete per-bead component "
+				   "('%s') must be extensive and carried "
+				   "(JS_BEAD_EXTENSIVE, not "
+				   "JS_BEAD_INTEGRATED): whole units move with "
+				   "their bead",
+				   where, c->plugin->name, dcl->name);
 	int k = js_beads_lookup(r, dcl->name);
 	if (k >= 0)
 		return js_diag_set(r->d, JS_ERR_CONFIG,

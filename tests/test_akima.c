@@ -6,7 +6,8 @@
  * points are reproduced with the error falling at a measured order; a
  * straight uniform jet is resampled without change of its fields; mass,
  * charge and volume hold to 1e-12 over 1000 remeshes of a moving jet with
- * frozen and blocked beads; kinked, hairpin and random jets give no NaN and
+ * frozen and blocked beads; discrete components (particles) move whole,
+ * by less than one new element; kinked, hairpin and random jets give no NaN and
  * no new element shorter than min_fraction * spacing; 1-D; the timing keys.
  */
 #include <dlfcn.h>
@@ -827,6 +828,10 @@ static void place_blocked(js_jet *j, size_t b, size_t to)
 	v.z[b] = v.z[nz] + g * (v.z[to] - v.z[nz]);
 }
 
+/* The plugins' components of rows the collector took in move_jet (a jet
+ * with components: test_discrete), summed since the reset. */
+static double comp_removed[2];
+
 /* One step of a flowing, stretching jet: the free beads 3..n-3 move out
  * along a bent centre line (its bend turning with the step) by half an
  * l_step, each element stretched by 1 + 3 beta (d/L)^2, most at the tip;
@@ -870,6 +875,8 @@ static void move_jet(js_jet *j, int it, double io[2][3], double ioc[2][3])
 		kahan_add(&io[0][0], &ioc[0][0], j->m[3]);
 		kahan_add(&io[0][1], &ioc[0][1], j->q[3]);
 		kahan_add(&io[0][2], &ioc[0][2], j->vol[3]);
+		for (int c = 7; c < j->ncomp && c < 9; c++)
+			comp_removed[c - 7] += j->state[(size_t)c * j->n + 3];
 		erase_row(j, 3);
 	}
 	/* the nozzle */
@@ -1007,6 +1014,223 @@ static void test_conservation(void)
 	CHECK(nmax < 200, "moving jet: the bead count ran away (%zu)", nmax);
 	js_jet_free(&j);
 	rm_free(&r);
+}
+
+/* JS_BEAD_DISCRETE: particles (a count and their added mass, as the
+ * particles force declares them) on the moving jet of test_conservation,
+ * one on every second inserted bead and a few on the initial jet, through
+ * 500 remeshes with frozen beads, insertion and removal. Every remesh:
+ * each bead keeps a whole number of particles and a mass that is that
+ * number of particle masses (to rounding), the particles keep their order,
+ * and each one's arc length from bead 0 moves by at most the length of the
+ * new element it sits on; the rows outside the stretch (frozen, blocked,
+ * nozzle) keep their values bit for bit; the count in the jet + removed =
+ * placed exactly, the mass to 1e-12. With plain JS_BEAD_EXTENSIVE the same
+ * jet smears the particles over the new elements (counted, to show the
+ * checks can fail). */
+typedef struct disc_stats {
+	int remeshes;
+	size_t placed, moved, nonint, badmass, order, bad_rows;
+	double worst_ds;  /* largest |ds| / new element length */
+	double mass_bal;  /* jet + removed - placed, relative */
+	double count_bal; /* the same for the count, absolute */
+	double drift;     /* largest change of the chain's length, l_step */
+} disc_stats;
+
+/* Arc length from bead 0 of chain positions 0..ne-1 into s. */
+static void chain_arc(const js_jet *j, double *s)
+{
+	size_t ne = n_elem(j);
+	s[0] = 0.0;
+	for (size_t i = 1; i < ne; i++)
+		s[i] = s[i - 1] + elem_len(j, i - 1, i);
+}
+
+static void run_discrete(unsigned flags, int nrem, disc_stats *st)
+{
+	memset(st, 0, sizeof *st);
+	remesher r;
+	rm_init(&r, 3);
+	param_set(&r.par, "threshold", 1.5 * LSTEP_CM);
+	CHECK(rm_create(&r) == JS_OK, "discrete: create");
+	mock_ncomps = 2;
+	mock_comp_flags[0] = mock_comp_flags[1] = flags;
+	const size_t N = 40;
+	const double mp = 0.0371; /* one particle's mass, internal */
+	js_jet j;
+	CHECK(js_jet_alloc(&j, 3, 2, N) == JS_OK, "discrete: alloc");
+	CHECK(js_jet_set_count(&j, N) == JS_OK, "discrete: count");
+	memset(j.state, 0, (size_t)j.ncomp * N * sizeof(double));
+	js_state_view v = js_jet_view(&j);
+	const double V0s = case5_units().V0s;
+	double *cnt = js_bead_values(&j, (js_bead_comp){7}),
+	       *pm = js_bead_values(&j, (js_bead_comp){8});
+	for (size_t i = 0; i < N; i++) {
+		double p[3];
+		centre(LS * (double)(N - 1 - i), 0.0, p);
+		v.x[i] = p[0];
+		v.y[i] = p[1];
+		v.z[i] = p[2];
+		j.vol[i] = V0s * (1.0 + 0.3 * sin((double)i));
+		j.m[i] = j.vol[i] / V0s;
+		j.q[i] = 1.0;
+		j.frozen[i] = 0;
+		/* 1 on every third free bead, 2 on some, and the frozen and
+		 * nozzle rows carry theirs too */
+		double c = i % 3 == 0 ? (i % 9 == 0 ? 2.0 : 1.0) : 0.0;
+		for (int k = 0; k < (int)c; k++) {
+			cnt[i] += 1.0;
+			pm[i] += mp;
+		}
+		st->placed += (size_t)c;
+	}
+	double placed_m = 0.0;
+	for (size_t i = 0; i < N; i++)
+		placed_m += pm[i];
+	for (size_t i = 0; i < 3; i++) {
+		v.x[i] = 60.0 * LS - (double)i * LS;
+		v.y[i] = v.z[i] = 0.0;
+		j.frozen[i] = 1;
+	}
+	j.blocked = N - 2;
+	j.m[N - 2] = j.q[N - 2] = 1.0;
+	j.vol[N - 2] = V0s;
+	place_blocked(&j, N - 2, N - 3);
+	double io[2][3] = {{0, 0, 0}, {0, 0, 0}},
+	       ioc[2][3] = {{0, 0, 0}, {0, 0, 0}};
+	comp_removed[0] = comp_removed[1] = 0.0;
+	enum { CAP = 1024 };
+	double *s0 = malloc(CAP * sizeof *s0), *s1 = malloc(CAP * sizeof *s1);
+	int inserted = 0;
+	for (int it = 0; st->remeshes < nrem && it < 5 * nrem; it++) {
+		double before = io[1][0];
+		move_jet(&j, it, io, ioc);
+		if (io[1][0] > before && ++inserted % 2 == 0) {
+			/* the new blocked bead gets a particle */
+			js_bead_values(&j, (js_bead_comp){7})[j.n - 2] += 1.0;
+			js_bead_values(&j, (js_bead_comp){8})[j.n - 2] += mp;
+			placed_m += mp;
+			st->placed++;
+		}
+		size_t n = j.n, ne = n_elem(&j);
+		if (n >= CAP) {
+			CHECK(0, "discrete: the jet grew to %zu beads", n);
+			break;
+		}
+		/* the particles' arc lengths before, in chain order */
+		cnt = js_bead_values(&j, (js_bead_comp){7});
+		chain_arc(&j, s0);
+		size_t np0 = 0;
+		double *pos0 = malloc((size_t)(st->placed + 1) * sizeof *pos0);
+		for (size_t i = 0; i < ne; i++)
+			for (double c = cnt[i]; c >= 0.5; c -= 1.0)
+				pos0[np0++] = s0[i];
+		/* the rows a remesh may not touch: frozen, blocked, nozzle */
+		double fixed[2][5];
+		for (int c = 0; c < 2; c++) {
+			const double *x = js_bead_values(&j, (js_bead_comp){7 + c});
+			fixed[c][0] = x[0], fixed[c][1] = x[1], fixed[c][2] = x[2];
+			fixed[c][3] = x[n - 2], fixed[c][4] = x[n - 1];
+		}
+		const double len0 = s0[ne - 1];
+		int ch = step(&r, &j);
+		st->remeshes += ch;
+		n = j.n;
+		ne = n_elem(&j);
+		if (n >= CAP) {
+			CHECK(0, "discrete: the jet grew to %zu beads", n);
+			break;
+		}
+		cnt = js_bead_values(&j, (js_bead_comp){7});
+		pm = js_bead_values(&j, (js_bead_comp){8});
+		for (int c = 0; c < 2; c++) {
+			const double *x = js_bead_values(&j, (js_bead_comp){7 + c});
+			st->bad_rows += fixed[c][0] != x[0] || fixed[c][1] != x[1] ||
+					fixed[c][2] != x[2] ||
+					fixed[c][3] != x[n - 2] ||
+					fixed[c][4] != x[n - 1];
+		}
+		for (size_t i = 0; i < n; i++) {
+			st->nonint += cnt[i] != floor(cnt[i]) || cnt[i] < 0.0;
+			st->badmass += cnt[i] == 0.0
+					       ? pm[i] != 0.0
+					       : fabs(pm[i] - cnt[i] * mp) >
+							 1e-14 * cnt[i] * mp;
+		}
+		chain_arc(&j, s1);
+		st->drift = fmax(st->drift, fabs(s1[ne - 1] - len0) / LS);
+		size_t np1 = 0;
+		for (size_t i = 0; i < ne; i++)
+			for (double c = cnt[i]; c >= 0.5; c -= 1.0) {
+				if (np1 < np0 && ch) {
+					double l = elem_len(&j, i, up_of(&j, i));
+					double d = fabs(s1[i] - pos0[np1]) / l;
+					st->worst_ds = fmax(st->worst_ds, d);
+					st->moved += s1[i] != pos0[np1];
+				}
+				np1++;
+			}
+		st->order += ch && np1 != np0;
+		free(pos0);
+		/* the balances: in the jet (every row) + removed = placed */
+		double cj = 0.0, mj = 0.0;
+		for (size_t i = 0; i < n; i++) {
+			cj += cnt[i];
+			mj += pm[i];
+		}
+		st->count_bal = fmax(st->count_bal,
+				     fabs(cj + comp_removed[0] - (double)st->placed));
+		st->mass_bal = fmax(st->mass_bal,
+				    fabs(mj + comp_removed[1] - placed_m) / placed_m);
+	}
+	free(s0);
+	free(s1);
+	mock_ncomps = 0;
+	mock_comp_flags[0] = JS_BEAD_EXTENSIVE;
+	mock_comp_flags[1] = 0;
+	js_jet_free(&j);
+	rm_free(&r);
+}
+
+static void test_discrete(void)
+{
+	disc_stats d, e;
+	run_discrete(JS_BEAD_EXTENSIVE | JS_BEAD_DISCRETE, 500, &d);
+	printf("discrete: %d remeshes, %zu particles placed (%.0f removed), "
+	       "%zu moved; beads with a fractional count %zu, with a mass not "
+	       "the count's %zu; largest arc-length shift %.3f new element "
+	       "lengths (the chain's length changed by at most %.1e l_step "
+	       "in a remesh); balances: count %.1e, mass %.1e; rows outside "
+	       "the stretch changed %zu\n",
+	       d.remeshes, d.placed, comp_removed[0], d.moved, d.nonint,
+	       d.badmass, d.worst_ds, d.drift, d.count_bal, d.mass_bal,
+	       d.bad_rows);
+	CHECK(d.remeshes == 500, "discrete: only %d remeshes", d.remeshes);
+	CHECK(comp_removed[0] > 10.0 && d.placed > 100,
+	      "discrete: too few particles placed (%zu) or removed (%g)",
+	      d.placed, comp_removed[0]);
+	CHECK(d.moved > 0, "discrete: no particle changed its bead");
+	CHECK(d.nonint == 0, "discrete: %zu fractional counts", d.nonint);
+	CHECK(d.badmass == 0, "discrete: %zu masses not whole particles",
+	      d.badmass);
+	CHECK(d.order == 0, "discrete: particles lost or gained (%zu)",
+	      d.order);
+	/* measured 0.997: the remesher's bound is 1 in the old polygon's arc
+	 * length; the slack is for the new polygon's (its beads lie on the
+	 * fitted curve: the chain's length changes by up to 1.5e-3 l_step in
+	 * a remesh here, new elements are 0.25..1 l_step) */
+	CHECK(d.worst_ds <= 1.0 + 1e-2,
+	      "discrete: a particle moved %.3f elements", d.worst_ds);
+	CHECK(d.count_bal == 0.0, "discrete: count balance %g", d.count_bal);
+	CHECK(d.mass_bal <= 1e-12, "discrete: mass balance %g", d.mass_bal);
+	CHECK(d.bad_rows == 0, "discrete: %zu fixed rows changed",
+	      d.bad_rows);
+	/* the same jet, the components plain extensive */
+	run_discrete(JS_BEAD_EXTENSIVE, 100, &e);
+	printf("discrete: the same jet with JS_BEAD_EXTENSIVE alone: %zu "
+	       "fractional counts in %d remeshes\n",
+	       e.nonint, e.remeshes);
+	CHECK(e.nonint > 0, "discrete: plain extensive kept whole counts");
 }
 
 /* ---- kinks, hairpins, random jets ------------------------------------------- */
@@ -1371,6 +1595,7 @@ int main(int argc, char **argv)
 		test_components();
 		test_bounded();
 		test_conservation();
+		test_discrete();
 		test_volume_loss();
 		test_kinks();
 		test_1d();

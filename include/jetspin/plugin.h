@@ -424,7 +424,15 @@ enum {
 	 * element's density (value per element volume) within the range of
 	 * the old densities it replaces, besides conserving the sum (a
 	 * drying jet's lost solvent never passes its floor) */
-	JS_BEAD_BOUNDED = 4u
+	JS_BEAD_BOUNDED = 4u,
+	/* ABI 2.1, with JS_BEAD_EXTENSIVE, carried only: the value is made of
+	 * whole units riding on a material point (a particle count and its
+	 * mass). A remesher neither fits nor spreads it: each replaced
+	 * element's value goes whole to the one new element that contains
+	 * the old bead's arc-length position (two old values landing in one
+	 * new element add up), so the sum holds to rounding and every value
+	 * stays a sum of old values. Takes precedence over JS_BEAD_BOUNDED */
+	JS_BEAD_DISCRETE = 8u
 };
 
 /* One per-bead component, declared in a descriptor's `beads`. The core

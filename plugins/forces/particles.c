@@ -5,18 +5,21 @@
  * bead's density is (rho (V - V_p) + rho_p V_p) / V, V_p = 4/3 pi r^3: its
  * mass grows by (rho_p - rho) V_p.
  *
- * State: two carried extensive per-bead components, `particles` (the count)
- * and `particle_mass` (the mass a bead's particles add), so that insertion,
- * removal (the core keeps NAME_collected), remeshing (the sums over a
- * remeshed stretch are conserved), MPI and checkpoints carry them; and a
+ * State: two carried extensive discrete per-bead components, `particles`
+ * (the count) and `particle_mass` (the mass a bead's particles add), so
+ * that insertion, removal (the core keeps NAME_collected), remeshing, MPI
+ * and checkpoints carry them; and a
  * carried marker `particle_new`, 1 on every bead the core creates, which
  * update() clears after placing the particles, oldest bead first: the arc
  * length inserted since the last particle advances by l_step per new bead
  * and a bead gets a particle when it reaches d (the original's counter,
  * reset to 0 then; the first bead of the run carries none).
- * Remeshing conserves the count and the mass of every remeshed stretch but
- * spreads them over its new elements (the Akima remesher fits extensive
- * components per volume): a particle then no longer sits on one bead.
+ * A particle stays with its material point: the components are
+ * JS_BEAD_DISCRETE, so a remesher moves a bead's particles whole, count and
+ * mass together, to the new bead whose element holds the old bead's
+ * arc-length position (it neither fits nor spreads them), and every bead
+ * keeps a whole number of particles and a whole multiple of one particle's
+ * mass.
  * Coupling (derive): mass_add += particle_mass, a mass that no factor
  * scales (an evaporating jet does not evaporate its particles). The charge
  * is unchanged. The force adds no acceleration of its own.
@@ -55,9 +58,10 @@ static const js_param_decl params[] = {
 };
 
 static const js_bead_decl beads[] = {
-    {"particles", JS_DIM_NONE, JS_BEAD_EXTENSIVE, 0.0,
+    {"particles", JS_DIM_NONE, JS_BEAD_EXTENSIVE | JS_BEAD_DISCRETE, 0.0,
      "number of particles the element carries"},
-    {"particle_mass", JS_DIM_CGS(1, 0, 0, 0), JS_BEAD_EXTENSIVE, 0.0,
+    {"particle_mass", JS_DIM_CGS(1, 0, 0, 0),
+     JS_BEAD_EXTENSIVE | JS_BEAD_DISCRETE, 0.0,
      "mass the element's particles add, (rho_p - rho) V_p each"},
     {"particle_new", JS_DIM_NONE, 0, 1.0,
      "1 on a bead not yet seen by the particles plugin"},
@@ -194,7 +198,7 @@ static const js_plugin plugin = {
     .abi_flags = JS_ABI_FLAGS,
     .kind = JS_PLUGIN_FORCE,
     .name = "particles",
-    .version = "1.0",
+    .version = "1.1",
     .summary = "particle-laden jets: a particle of radius r and density "
 	       "rho_p every d of inserted jet",
     .params = params,

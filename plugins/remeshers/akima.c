@@ -46,9 +46,13 @@
  * per volume) are interpolated at element midpoints; the new volumes are
  * pi a^2 l and are then scaled so that the stretch keeps its volume, mass
  * and charge exactly (the last rounding residual is put on the largest
- * element). The original shifted the kept volumes by one or two indices
- * and lost that many beads' worth per refinement (spec §8.2, §11.11): not
- * reproduced. Its decision guard (refine only when the estimated bead
+ * element). Plugins' components follow the same paths (intensive like
+ * the stress, extensive like the mass, JS_BEAD_BOUNDED within the old
+ * densities), except discrete ones (JS_BEAD_DISCRETE, whole particles):
+ * each old bead's value goes unchanged to the new bead whose element holds
+ * the old bead's arc-length position. The original shifted the kept
+ * volumes by one or two indices and lost that many beads' worth per
+ * refinement (spec §8.2, §11.11): not reproduced. Its decision guard (refine only when the estimated bead
  * count grows) is kept in this form: a remesh must give the stretch more
  * elements than it had (estimated from the polygon before any fitting, so
  * the test costs O(n)). That matters with spacing = threshold, the
@@ -587,10 +591,31 @@ static int merge_short(ak_work *w, double lim, int dim)
 
 #define ALLOC(p, n) (((p) = calloc((n) ? (n) : 1, sizeof *(p))) == NULL)
 
+/* Discrete components (JS_BEAD_DISCRETE): whole units on material points.
+ * The value of replaced row ro + i (old bead a + i, at arc length S[i] of
+ * the old polygon, the coordinate the new points ps are placed in) goes
+ * whole to the new element j whose arc-length interval [ps[j], ps[j+1])
+ * holds S[i]; values meeting in one new element add up. Nothing is
+ * fitted or scaled, so a bead's value stays a sum of old values and the
+ * stretch's sum holds to rounding. ps[0] = S[0] = 0 and ps[E] = S[nr]
+ * (beads a and b are kept), both nondecreasing: one forward walk. */
+static void move_discrete(const ak_work *w, const double *old, size_t nr,
+			  double *out, size_t E)
+{
+	memset(out, 0, E * sizeof *out);
+	size_t j = 0;
+	for (size_t i = 0; i < nr; i++) {
+		while (j + 1 < E && w->ps[j + 1] <= w->S[i])
+			j++;
+		out[j] += old[i];
+	}
+}
+
 /* The plugins' components of the new elements E, from the element data
  * of the window (rows erow, midpoints ex): intensive ones fitted like the
  * stress, extensive ones like the mass (per volume, times the new volumes,
- * their sum over the replaced rows ro..ro+nr-1 conserved). */
+ * their sum over the replaced rows ro..ro+nr-1 conserved), discrete ones
+ * moved whole (move_discrete). */
 static int remesh_components(const ak_self *s, const js_jet *jet,
 			     ak_work *w, size_t me, size_t E, size_t ro,
 			     size_t nr)
@@ -609,6 +634,10 @@ static int remesh_components(const ak_self *s, const js_jet *jet,
 		const int ext = (w->comps[c].flags & JS_BEAD_EXTENSIVE) != 0;
 		const int bounded =
 		    ext && (w->comps[c].flags & JS_BEAD_BOUNDED) != 0;
+		if (ext && (w->comps[c].flags & JS_BEAD_DISCRETE)) {
+			move_discrete(w, val + ro, nr, w->ecomp + c * E, E);
+			continue;
+		}
 		for (size_t m = 0; m < me; m++) {
 			size_t r = w->erow[m];
 			ky[m] = ext ? val[r] / jet->vol[r] : val[r];

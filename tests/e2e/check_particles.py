@@ -5,10 +5,14 @@ place none in this short run: the spacing only sets how many). Checks:
 without remeshing, the particle count on every bead is a whole number and
 the count in the jet plus the collected count equals the number placed,
 exactly, which is one on every second new bead (l_step = 0.02 cm); with
-the akima remesher the total mass (solution and particles, in the jet and
-collected) equals the inserted mass to 1e-14 relative and the count
-balances to rounding; a restart continues bit for bit; `variable mass`
-converts."""
+the akima remesher (the particle components are JS_BEAD_DISCRETE: moved
+whole, never spread) every bead of every frame still carries a whole
+number of particles and that many particle masses, the total mass
+(solution and particles, in the jet and collected) equals the inserted
+mass to 5e-15 relative and the count balances exactly; a restart
+continues bit for bit; `variable mass` converts. (The particle's
+arc-length position through a remesh is checked in tests/test_akima.c,
+test_discrete.)"""
 import os
 from jstest import SRC, Tally, read_table, run, tmpdir
 
@@ -37,6 +41,36 @@ def case(name, extra):
     return out, table(out)
 
 
+def frames(out):
+    """(particles, particle_mass) of every bead of every extxyz frame."""
+    got, cols = [], None
+    for line in open(os.path.join(out, "traj.extxyz")):
+        if "Properties=" in line:
+            props = line.split("Properties=")[1].split()[0].split(":")
+            cols, k = {}, 0
+            for nm, wd in zip(props[0::3], [int(x) for x in props[2::3]]):
+                cols[nm] = k
+                k += wd
+            got.append([])
+        elif len(line.split()) > 5 and cols is not None:
+            f = line.split()
+            got[-1].append((float(f[cols["particles"]]), float(f[cols["particle_mass"]])))
+    return got
+
+
+def whole(out, mp):
+    """Beads (with a particle) checked, beads with a fractional count, beads
+    whose added mass is not their count of particle masses (the file has 11
+    digits)."""
+    seen = frac = off = 0
+    for fr in frames(out):
+        for n, m in fr:
+            seen += n != 0.0
+            frac += n != round(n)
+            off += abs(m - round(n) * mp) > 1e-9 * max(abs(m), mp)
+    return seen, frac, off
+
+
 # no remeshing: whole particles, an exact count
 out, c = case("plain", [])
 m_bead = c["mins"][0] / c["n"][0]  # one bead of the undeformed jet, g
@@ -48,22 +82,23 @@ t.check(all(p == n // 2 for p, n in zip(c["npi"], seen)),
         % (c["npi"][-1], seen[-1]))
 t.check(c["particles_collected"][-1] > 0 and c["npi"][-1] >= 10,
         "particles reached the collector (%g of %g)" % (c["particles_collected"][-1], c["npi"][-1]))
-whole = True
-for line in open(os.path.join(out, "traj.extxyz")):
-    if "Properties=" in line:
-        props = line.split("Properties=")[1].split()[0].split(":")
-        col, k = None, 0
-        for nm, wd in zip(props[0::3], [int(x) for x in props[2::3]]):
-            if nm == "particles":
-                col = k
-            k += wd
-    elif len(line.split()) > 5 and col is not None:
-        v = float(line.split()[col])
-        whole &= v == round(v)
-t.check(whole, "every bead carries a whole number of particles")
+MP = c["mpi"][-1] / c["npi"][-1]  # one particle's added mass, g
+seen, frac, off = whole(out, MP)
+t.check(seen > 0 and frac == 0 and off == 0,
+        "every bead carries a whole number of particles and their mass: %d of %d "
+        "fractional, %d off" % (frac, seen, off))
 
-# the remesher on: the sums hold
-out, c = case("remesh", ["--set", "remesh.plugin=akima", "--set", "remesh.threshold=0.03"])
+# the remesher on: whole particles, the sums hold
+out, c = case("remesh", ["--set", "remesh.plugin=akima", "--set", "remesh.threshold=0.03",
+                         "--set", "output.extxyz.every=%g" % (T / 20)])
+seen, frac, off = whole(out, MP)
+print("remesh: %d beads with particles in %d frames: %d with a fractional count, "
+      "%d with a mass not that many particles'" % (seen, len(frames(out)), frac, off))
+t.check(seen > 0 and frac == 0,
+        "remesh: every bead carries a whole number of particles (%d of %d fractional)"
+        % (frac, seen))
+t.check(off == 0, "remesh: every bead's added mass is its count of particle masses "
+        "(%d of %d off)" % (off, seen))
 tot = [a + b + x + y for a, b, x, y in zip(c["mjet"], c["mcol"], c["particle_mass"],
                                            c["particle_mass_collected"])]
 ins = [m + p for m, p in zip(c["mins"], c["mpi"])]
@@ -72,9 +107,9 @@ cnt = max(abs(a + b - p) for a, b, p in zip(c["particles"], c["particles_collect
 print("remesh: %d remeshes, mass balance %.2e, count balance %.2e of %g particles"
       % (c["nref"][-1], bal, cnt, c["npi"][-1]))
 t.check(c["nref"][-1] > 0, "the remesher ran")
-# measured: 4.6e-16 and 5.3e-15
+# measured: 4.9e-16 and 0 (5.3e-15 while the remesher spread particles)
 t.check(bal < 5e-15, "jet + collected - inserted mass: %.2e" % bal)
-t.check(cnt < 5e-14, "particle count balance: %.2e" % cnt)
+t.check(cnt == 0, "particle count balance: %.2e" % cnt)
 
 # restart halfway: the same bytes
 half = os.path.join(work, "half")
