@@ -3,14 +3,19 @@
   field (potential -277.8141 statV, V = -2), which compresses the element
   (sigma < 0 from t ~ 2) to t = 3 (0.03 s), against the ODE
   dL/dt = W, dsigma/dt = W/L - sigma, dW/dt = V + Q/L^2 - Fve max(sigma, 0)/L
-  integrated here by RK4."""
+  integrated here by RK4;
+- force.airdrag direction = original: the same case with air drag, where the
+  bead moves back towards the nozzle (W < 0 from t ~ 1.4): against the ODE
+  with the drag -Gamma L^0.905 |W|^1.19 (original: whatever the sign of W;
+  opposed: times sign(W)), Gamma read from the run's log."""
 import os
+import re
 import sys
 from jstest import SRC, Tally, read_table, run, tmpdir
 
 t = Tally()
 d = tmpdir("tension_drag")
-WHICH = sys.argv[1:] or ["tension"]
+WHICH = sys.argv[1:] or ["tension", "drag"]
 Q, V, FVE = 12.0, -2.000000121, 12.0
 T_END = 3.0  # time units of t0 = 0.01 s
 
@@ -71,4 +76,27 @@ if "tension" in WHICH:
         # achieved (2026-12-16): 9.3e-11 relative (jetspin's RK4 at 1e-5 against
         # this one at 2.5e-5, both first order at the kink) -> 10x
         t.check(ex < 9.3e-10, "tension_only: sigma < 0 transmits no force")
+
+if "drag" in WHICH:
+    # ---- airdrag direction = original ----
+    AIR = ["air.density=0.00121", "air.viscosity=0.1511", "force.airdrag.plugin=airdrag"]
+    for direction in ("original", "opposed"):
+        xs, log = case1("drag-" + direction, "force.airdrag.direction=" + direction, *AIR)
+        if xs is None:
+            continue
+        m = re.search(r"Gamma\s*=?\s*([0-9.eE+-]+)", log)
+        if not t.check(m is not None, "the log reports Gamma"):
+            continue
+        gam = float(m.group(1))
+        ref, _, wmin = ode(gamma=gam, original=(direction == "original"))
+        other = ode(gamma=gam, original=(direction != "original"))[0]
+        ex = abs(xs / ref[0] - 1)
+        print("airdrag %s: Gamma %.9g, xs %.12g (ODE %.12g, rel %.1e; other direction %.12g; "
+              "min W %.3g)" % (direction, gam, xs, ref[0], ex, other[0], wmin))
+        t.check(wmin < -0.05, "the bead moves back towards the nozzle (min W %.3g)" % wmin)
+        t.check(abs(other[0] / ref[0] - 1) > 1e-3, "the direction moves L (%.6g against %.6g)"
+                % (ref[0], other[0]))
+        # achieved (2026-12-16): 6.3e-11 (original), 5.7e-11 (opposed) relative,
+        # Gamma printed to 9 digits moves L by ~1e-12 -> 10x the larger
+        t.check(ex < 6.3e-10, "airdrag direction = %s follows its ODE" % direction)
 t.finish()
