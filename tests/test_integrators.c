@@ -1118,7 +1118,9 @@ static void test_sde_misc(const plug *platen, const plug *em,
 
 /* ---- adaptive pairs ------------------------------------------------------ */
 
-static void test_tolerance(const plug *p, int k_lo, int k_hi)
+/* limit: error/tol held below it at every tolerance; each call's is about 3x
+ * the largest achieved (issue 22: at most 10x above what is achieved) */
+static void test_tolerance(const plug *p, int k_lo, int k_hi, double limit)
 {
 	if (!p->pl)
 		return;
@@ -1146,8 +1148,8 @@ static void test_tolerance(const plug *p, int k_lo, int k_hi)
 		printf("  tol %.0e: error %.3e (%.2f tol), %lu steps, "
 		       "%llu rhs\n",
 		       tol, errs[n], errs[n] / tol, steps, s.nrhs);
-		CHECK(errs[n] < 100.0 * tol, "%s: error %g at tolerance %g",
-		      p->pl->name, errs[n], tol);
+		CHECK(errs[n] < limit * tol, "%s: error %g at tolerance %g "
+		      "(limit %g tol)", p->pl->name, errs[n], tol, limit);
 		inst_free(&g);
 		sys_free(&s);
 	}
@@ -1430,20 +1432,30 @@ static void test_gsl(const plug *p)
 {
 	if (!p->pl)
 		return;
+	/* error/tol held below kepler and stiff: about 3x the achieved
+	 * (2026-12-16, GSL 2.x: kepler | stiff) and never 10x above it */
 	static const struct {
 		const char *name;
-		int kepler; /* held to 100 tol on kepler too */
+		double kepler, stiff;
 	} methods[] = {
-		{"rkf45", 1},	{"rkck", 1},   {"rk8pd", 1},   {"rk2", 1},
-		{"rk4", 1},	{"rk1imp", 0}, {"rk2imp", 0},  {"rk4imp", 1},
-		{"bsimp", 1},	{"msadams", 0}, {"msbdf", 0},
+		{"rkf45", 180, 0.2},	/* 59.1 | 0.057 */
+		{"rkck", 90, 1.1},	/* 30.0 | 0.35 */
+		{"rk8pd", 5, 0.08},	/* 1.4 | 0.023 */
+		{"rk2", 100, 0.5},	/* 34.5 | 0.15 */
+		{"rk4", 100, 0.15},	/* 31.9 | 0.044 */
+		{"rk1imp", 1.3e5, 5.4}, /* 41400 | 1.78 */
+		{"rk2imp", 900, 0.26},	/* 286 | 0.086 */
+		{"rk4imp", 40, 2.7},	/* 12.1 | 0.87 */
+		{"bsimp", 15, 1.0},	/* 4.7 | 0.31 */
+		{"msadams", 2800, 4.0}, /* 911 | 1.30 */
+		{"msbdf", 4700, 0.45},	/* 1541 | 0.15 */
 	};
 	const double tol = 1e-6;
 	/* Kepler: the multistep methods and the low-order implicit ones
 	 * accumulate their local errors along the orbit (global error ~ the
-	 * number of steps times tol), so they are only reported there; the
-	 * stiff dissipative problem damps errors and holds every method to
-	 * its tolerance. */
+	 * number of steps times tol), so they are held there only to what they
+	 * achieve; the stiff dissipative problem damps errors and holds every
+	 * method to its tolerance. */
 	printf("gsl_odeiv2, rtol = atol = %g: kepler (T = 10) | stiff "
 	       "(rate %g, T = 10)\n",
 	       tol, STIFF_L);
@@ -1481,13 +1493,12 @@ static void test_gsl(const plug *p)
 		       err[1], err[1] / tol, steps[1], nrhs[1]);
 		CHECK(rc[0] == JS_OK && rc[1] == JS_OK, "gsl %s: rc %d, %d",
 		      methods[m].name, rc[0], rc[1]);
-		if (methods[m].kepler)
-			CHECK(err[0] < 100.0 * tol,
-			      "gsl %s on kepler: error %g (%g tol)",
-			      methods[m].name, err[0], err[0] / tol);
-		CHECK(err[1] < 100.0 * tol, "gsl %s on the stiff problem: "
-		      "error %g (%g tol)", methods[m].name, err[1],
-		      err[1] / tol);
+		CHECK(err[0] < methods[m].kepler * tol,
+		      "gsl %s on kepler: error %g (%g tol, limit %g)",
+		      methods[m].name, err[0], err[0] / tol, methods[m].kepler);
+		CHECK(err[1] < methods[m].stiff * tol, "gsl %s on the stiff "
+		      "problem: error %g (%g tol, limit %g)", methods[m].name,
+		      err[1], err[1] / tol, methods[m].stiff);
 	}
 	/* stiffness: the implicit methods take far fewer steps than rkf45 */
 	for (size_t m = 0; m < sizeof methods / sizeof methods[0]; m++)
@@ -1588,12 +1599,14 @@ int main(int argc, char **argv)
 	test_descriptors(plugs, names, N_PLUGS);
 	test_sde_misc(&plugs[0], &plugs[1], &plugs[5]);
 	test_strong_order(plugs, names, N_PLUGS);
-	test_tolerance(&plugs[2], 4, 8);
+	/* bs32: achieved 6.7 to 11.8 tol (2026-12-16) */
+	test_tolerance(&plugs[2], 4, 8, 36.0);
 	/* dp54 below 1e-8 only: at looser tolerances it crosses the pericentre
 	 * in a few large steps where the fourth-order estimate overstates
 	 * the fifth-order error less and less as h shrinks (error/tol falls
 	 * from 150 to 10 between 1e-5 and 1e-8, slope 1.36 there) */
-	test_tolerance(&plugs[3], 8, 12);
+	/* achieved 8.0 to 12.9 tol (2026-12-16) */
+	test_tolerance(&plugs[3], 8, 12, 39.0);
 	test_rejection(&plugs[2], 3);
 	test_rejection(&plugs[3], 6);
 	test_dense(&plugs[2], 3);
