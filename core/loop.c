@@ -96,6 +96,7 @@ static int write_due(js_run *r, int print_now)
 			due = r->jet.t >= c->next_write - 1e-9 * r->dt;
 			if (due)
 				c->next_write += c->every;
+			due |= print_now && c->prints_too;
 		} else
 			due = print_now;
 		any |= due;

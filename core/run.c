@@ -552,6 +552,11 @@ static int check_output_periods(js_run *r, js_ctx **outs, size_t nouts)
 		if (!every || !every->set)
 			continue;
 		outs[k]->every = every->d / r->units.t0;
+		const js_plugin *pl = outs[k]->plugin;
+		for (size_t i = 0; i < pl->nparams; i++)
+			if (strcmp(pl->params[i].key, "every") == 0)
+				outs[k]->prints_too = (pl->params[i].flags &
+						       JS_PF_PRINTS_TOO) != 0;
 		if (outs[k]->every < r->dt * (1.0 - 1e-9))
 			return js_diag_set(r->d, JS_ERR_CONFIG,
 					   "%s:%d: %s.every: %g s is shorter "

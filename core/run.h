@@ -29,6 +29,7 @@ struct js_ctx {
 	void *self;
 	double every;      /* outputs: period (internal time), 0 = print time */
 	double next_write; /* outputs: next due time */
+	int prints_too;    /* outputs: at print times too (JS_PF_PRINTS_TOO) */
 	double seconds;    /* wall time measured in this instance */
 	unsigned long long calls;
 	js_tile_plan *tiles; /* host->tiles of this instance, or NULL */

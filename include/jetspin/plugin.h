@@ -65,7 +65,11 @@ enum {
 	JS_PF_MIN = 1u,      /* value >= min (> min with JS_PF_MIN_OPEN) */
 	JS_PF_MAX = 2u,      /* value <= max (< max with JS_PF_MAX_OPEN) */
 	JS_PF_MIN_OPEN = 4u,
-	JS_PF_MAX_OPEN = 8u
+	JS_PF_MAX_OPEN = 8u,
+	/* an output's `every` only: the core calls write at every print time
+	 * as well as at the period; the output tells its period's calls apart
+	 * itself (plot: statistics at every print, pictures at `every`) */
+	JS_PF_PRINTS_TOO = 16u
 };
 
 /* One configurable key of a plugin (or of a core section). `def` is the

@@ -2,17 +2,17 @@
  *  - the jet: side view (x-y) and end view (y-z, to scale), both centred on
  *    the nozzle axis, the beads coloured by the radius of their element
  *    (palette; log scale when the radii span more than a decade). With
- *    `every` set, one picture per write, JET_STEP.png (STEP = steps taken,
+ *    `every` set, one picture per period, JET_STEP.png (STEP = steps taken,
  *    10 digits, so that the names sort in time order; one file per picture
  *    rather than one overwritten, so that a run leaves its history); at the
  *    end always JET.png, the final jet (JET = `jet`, default "jet");
  *  - the statistics: the print keys of `keys` against time, one panel per
- *    key, sampled at every write and drawn at the end into STATS.png.
- * Without `every` the core calls this output at every print time: the
- * statistics are sampled there and the jet is drawn at the end only. For
- * pictures of the jet at a coarser interval than the statistics use two
- * sections (plugin = plot), one with keys and one with every and other
- * names.
+ *    key, sampled at every print time (the rows of statout.dat, with or
+ *    without `every`; `every` adds its pictures' times when they are not
+ *    print times) and drawn at the end into STATS.png.
+ * The core calls this output at every print time and at the times of
+ * `every` (JS_PF_PRINTS_TOO); without `every` the jet is drawn at the end
+ * only.
  *
  * Each picture is drawn by a gnuplot script written beside it, JET.gp or
  * STATS.gp (the last one drawn), with its data inline: rerun
@@ -41,7 +41,9 @@ typedef struct plot {
 	const js_units *u;
 	char dir[JS_PATH_MAX];
 	const char *gnuplot, *terminal, *jet_name, *stats_name;
-	int frames; /* `every` given: a picture of the jet at each write */
+	int frames; /* `every` given: a picture of the jet at each period */
+	double every, next_frame; /* the period and its next time (internal) */
+	int resumed;		  /* next_frame to be found from jet->t */
 	long width, height;
 	js_obs_key *keys;
 	size_t nkeys;
@@ -51,11 +53,11 @@ typedef struct plot {
 } plot;
 
 static const js_param_decl params[] = {
-	{"every", JS_PT_DOUBLE, "", JS_DIM_TIME, JS_PF_MIN | JS_PF_MIN_OPEN, 0,
-	 0, NULL,
+	{"every", JS_PT_DOUBLE, "", JS_DIM_TIME,
+	 JS_PF_MIN | JS_PF_MIN_OPEN | JS_PF_PRINTS_TOO, 0, 0, NULL,
 	 "interval between pictures of the jet (JET_STEP.png, STEP the steps "
-	 "taken) and samples of the statistics (default: statistics at every "
-	 "print time, the jet at the end only)"},
+	 "taken; default: the jet at the end only); the statistics are "
+	 "sampled at every print time (and at these pictures) either way"},
 	{"keys", JS_PT_LIST, "", JS_DIM_NONE, 0, 0, 0, NULL,
 	 "print keys drawn against time into STATS.png at the end (none: no "
 	 "statistics picture)"},
@@ -216,6 +218,8 @@ static int create(const js_host *host, js_ctx *ctx, const js_params *p,
 	g->ctx = ctx;
 	g->u = host->units(ctx);
 	g->frames = host->param(p, "every")->set;
+	g->every = g->frames ? host->param(p, "every")->d / host->units(ctx)->t0
+			     : 0.0;
 	g->gnuplot = host->param(p, "gnuplot")->str;
 	g->terminal = host->param(p, "terminal")->str;
 	g->jet_name = host->param(p, "jet")->str;
@@ -452,6 +456,16 @@ static int write_frame(void *self, const js_jet *jet)
 	}
 	if (!g->frames)
 		return JS_OK;
+	/* called at print times too (JS_PF_PRINTS_TOO): a picture only on the
+	 * core's schedule of `every` (loop.c), restarted as checkpoint.c does */
+	if (g->resumed) {
+		g->resumed = 0;
+		g->next_frame = (floor(jet->t / g->every * (1.0 + 1e-12)) + 1.0) *
+				g->every;
+	}
+	if (jet->t < g->next_frame - 1e-9 * g->every)
+		return JS_OK;
+	g->next_frame += g->every;
 	if (js_beads_fill(&g->beads, jet, g->u) != JS_OK)
 		return g->host->error(g->ctx, JS_ERR_NOMEM, "out of memory");
 	char png[JS_PATH_MAX];
@@ -512,6 +526,7 @@ static int save(void *self, js_ckpt *ck)
 static int load(void *self, js_ckpt *ck)
 {
 	plot *g = self;
+	g->resumed = 1;
 	uint64_t head[2];
 	int rc = g->host->ckpt_read(ck, head, sizeof head);
 	if (rc == JS_OK && (head[0] > 4096 || head[1] > ((uint64_t)1 << 32)))
