@@ -77,6 +77,7 @@ typedef struct coulomb {
 	/* workspace, W-aligned and padded: positions, charges, radii */
 	size_t cap;
 	double *x, *y, *z, *qc, *rad;
+	double *im; /* 1/m, pair_mass = downstream only */
 	/* the partials of the tiles (3 components of len + W doubles) and
 	 * the row sums (3 components of hi - lo) */
 	double *part, *sum;
@@ -89,19 +90,19 @@ typedef struct coulomb {
 	/* the tile loop of the instruction set chosen at create */
 	void (*tiles)(const struct coulomb *c, const js_tile *t, size_t nt,
 		      size_t bsize, size_t n, size_t w, int dim3, int soften,
-		      double *part, size_t len);
+		      int mscale, double *part, size_t len);
 } coulomb;
 
 static const js_param_decl params[] = {
     COULOMB_OPTION_PARAMS(", which is the same while all masses are equal "
 			  "and not after dynamic refinement (reproduces the "
-			  "case-5 log; a plain loop, about four times slower "
-			  "than the vector kernel)"),
+			  "case-5 log; the same vector kernel, with both terms "
+			  "of a pair scaled by 1/m_i)"),
 };
 
 static void free_ws(coulomb *c)
 {
-	double **b[] = {&c->x, &c->y, &c->z, &c->qc, &c->rad};
+	double **b[] = {&c->x, &c->y, &c->z, &c->qc, &c->rad, &c->im};
 	for (size_t k = 0; k < sizeof b / sizeof b[0]; k++) {
 		free(*b[k]);
 		*b[k] = NULL;
@@ -130,7 +131,8 @@ static int reserve(coulomb *c, size_t n)
 	c->z = alloc_aligned(cap);
 	c->qc = alloc_aligned(cap);
 	c->rad = alloc_aligned(cap);
-	if (!c->x || !c->y || !c->z || !c->qc || !c->rad) {
+	c->im = alloc_aligned(cap);
+	if (!c->x || !c->y || !c->z || !c->qc || !c->rad || !c->im) {
 		free_ws(c);
 		return -1;
 	}
@@ -159,7 +161,7 @@ static int grow(double **buf, size_t *cap, size_t count)
 
 typedef void (*tiles_fn)(const coulomb *c, const js_tile *t, size_t nt,
 			 size_t bsize, size_t n, size_t w, int dim3, int soften,
-			 double *part, size_t len);
+			 int mscale, double *part, size_t len);
 
 /* the kernel of each variant, by js_simd_choose's index */
 static const tiles_fn tiles_of[JS_SIMD_NVARIANTS] = {
@@ -193,51 +195,6 @@ static int create(const js_host *host, js_ctx *ctx, const js_params *p,
 	c->tiles = tiles_of[v];
 	*self = c;
 	return JS_OK;
-}
-
-/* pair_mass = downstream: version 1.21's rule, for reproducing its logs
- * only, so a plain loop over whole rows rather than a variant of every
- * vector kernel. The term of j on row i is divided by m_min(i, j); each row
- * is summed in ascending j, so the result does not depend on [lo, hi). */
-static void accel_downstream(const coulomb *c, const js_eval *ev,
-			     js_state_view *d, size_t lo, size_t hi)
-{
-	const size_t n = ev->n;
-	const int dim3 = ev->dim != 1;
-	const double *x = ev->s.x, *y = ev->s.y, *z = ev->s.z, *qc = ev->qc;
-	const double *m = ev->m, *rad = ev->g->radius;
-	const size_t w = c->window >= 0 ? (size_t)c->window : n;
-	for (size_t i = lo; i < hi; i++) {
-		size_t ja = i > w ? i - w : 0;
-		size_t jb = w < n - i ? i + w + 1 : n;
-		double sx = 0.0, sy = 0.0, sz = 0.0;
-		for (size_t j = ja; j < jb; j++) {
-			if (j == i)
-				continue;
-			double dx = x[i] - x[j];
-			double dy = dim3 ? y[i] - y[j] : 0.0;
-			double dz = dim3 ? z[i] - z[j] : 0.0;
-			double d2 = dx * dx + dy * dy + dz * dz + R2_FLOOR;
-			double f;
-			if (c->soften) {
-				double r = sqrt(d2);
-				double sr = r + rad[j > i ? j : i];
-				f = 1.0 / (sr * sr * r);
-			} else {
-				f = 1.0 / (d2 * sqrt(d2));
-			}
-			double wq = qc[j] * f / m[j < i ? j : i];
-			sx += wq * dx;
-			sy += wq * dy;
-			sz += wq * dz;
-		}
-		double k = c->Q * ev->q[i];
-		d->vx[i] += k * sx;
-		if (dim3) {
-			d->vy[i] += k * sy;
-			d->vz[i] += k * sz;
-		}
-	}
 }
 
 /* The tiles that rows [lo, hi) need, all computed here, when the host
@@ -301,12 +258,6 @@ static int accel(void *self, const js_eval *ev, js_state_view *d, size_t lo,
 	const size_t n = ev->n;
 	if (hi > n)
 		hi = n;
-	/* no tiles: every rank of the run takes this branch alike */
-	if (c->downstream_mass) {
-		if (lo < hi)
-			accel_downstream(c, ev, d, lo, hi);
-		return JS_OK;
-	}
 	const size_t w =
 	    c->window >= 0 && (size_t)c->window < n ? (size_t)c->window : n;
 	const js_host *h = c->host;
@@ -350,15 +301,20 @@ static int accel(void *self, const js_eval *ev, js_state_view *d, size_t lo,
 	}
 	if (c->soften)
 		memcpy(c->rad, ev->g->radius, n * sizeof(double));
+	if (c->downstream_mass)
+		for (size_t j = 0; j < n; j++)
+			c->im[j] = 1.0 / ev->m[j];
 	for (size_t j = n; j < np; j++) {
 		c->x[j] = c->y[j] = c->z[j] = 1e10;
 		c->qc[j] = 0.0;
 		c->rad[j] = 0.0;
+		c->im[j] = 0.0;
 	}
 	/* the host's block size: its tiles are cut with it */
 	size_t bs = plan ? plan->bsize : js_tile_size(n);
 	size_t nb = plan ? plan->nblocks : js_tile_blocks(n);
-	c->tiles(c, tl, nt, bs, n, w, dim3, c->soften, c->part, len);
+	c->tiles(c, tl, nt, bs, n, w, dim3, c->soften, c->downstream_mass,
+		 c->part, len);
 	size_t nr = hi - lo;
 	if (plan) {
 		int rc = h->tiles_reduce(c->ctx, plan, c->part, nc, c->sum);
@@ -386,8 +342,10 @@ static int accel(void *self, const js_eval *ev, js_state_view *d, size_t lo,
 			}
 		}
 	}
+	/* pair_mass = downstream: the masses are in the sums already */
 	for (size_t i = lo; i < hi; i++) {
-		double k = c->Q * ev->q[i] / ev->m[i];
+		double k = c->downstream_mass ? c->Q * ev->q[i]
+					      : c->Q * ev->q[i] / ev->m[i];
 		d->vx[i] += k * c->sum[i - lo];
 		if (dim3) {
 			d->vy[i] += k * c->sum[nr + i - lo];
@@ -419,17 +377,17 @@ static const js_force_ops ops = {
 };
 
 static const js_plugin plugin = {
-	.abi_major = JS_ABI_MAJOR,
-	.abi_minor = JS_ABI_MINOR,
-	.abi_flags = JS_ABI_FLAGS,
-	.kind = JS_PLUGIN_FORCE,
-	.name = "coulomb_direct",
-	.version = "1.1",
-	.summary = "Coulomb repulsion between all bead pairs, direct O(N^2) "
-		   "sum",
-	.params = params,
-	.nparams = JS_NPARAMS(params),
-	.ops = &ops,
+    .abi_major = JS_ABI_MAJOR,
+    .abi_minor = JS_ABI_MINOR,
+    .abi_flags = JS_ABI_FLAGS,
+    .kind = JS_PLUGIN_FORCE,
+    .name = "coulomb_direct",
+    .version = "1.1",
+    .summary = "Coulomb repulsion between all bead pairs, direct O(N^2) "
+	       "sum",
+    .params = params,
+    .nparams = JS_NPARAMS(params),
+    .ops = &ops,
 };
 
 JS_PLUGIN_MODULE(&plugin)

@@ -37,17 +37,23 @@ typedef int64_t KNAME(vm) __attribute__((vector_size(8 * KW)));
 /* Row i against the beads j in [ja, jb), all j > i. The lanes of row i
  * come in and go out in ax, ay, az (G registers each); the term of each
  * pair is also handed to row j: subtracted from hx, hy, hz at j - h0 (h0
- * a multiple of W). Constant flags specialise the inlined copies. */
+ * a multiple of W). With mscale (pair_mass = downstream) both terms of
+ * the pair are divided by m_i, the lower index's mass: row i's terms are
+ * multiplied by 1/m_i and the term handed over carries qc_i/m_i, so every
+ * row then takes Q q_i without its own mass. Constant flags specialise
+ * the inlined copies. */
 static inline __attribute__((always_inline)) void
 KNAME(pass)(const coulomb *c, size_t i, size_t ja, size_t jb, int dim3,
-	    int soften, vn *ax, vn *ay, vn *az, double *hx, double *hy,
-	    double *hz, size_t h0)
+	    int soften, int mscale, vn *ax, vn *ay, vn *az, double *hx,
+	    double *hy, double *hz, size_t h0)
 {
 	if (ja >= jb)
 		return;
 	const double *x = c->x, *y = c->y, *z = c->z, *qc = c->qc;
 	const double *rad = c->rad;
-	const vn xi = VSPLAT(x[i]), qi = VSPLAT(qc[i]);
+	const vn xi = VSPLAT(x[i]);
+	const vn qi = VSPLAT(mscale ? qc[i] * c->im[i] : qc[i]);
+	const vn imi = VSPLAT(mscale ? c->im[i] : 1.0);
 	const vn yi = VSPLAT(dim3 ? y[i] : 0.0), zi = VSPLAT(dim3 ? z[i] : 0.0);
 	const vn floor2 = VSPLAT(R2_FLOOR);
 	const vn nzero = VSPLAT(-0.0), pzero = VSPLAT(0.0);
@@ -113,6 +119,8 @@ KNAME(pass)(const coulomb *c, size_t i, size_t ja, size_t jb, int dim3,
 		vn f;                                                          \
 		PAIR_FACTOR(f, d2, j);                                         \
 		vn w = VLOAD(qc + (j)) * f;                                    \
+		if (mscale)                                                    \
+			w = w * imi;                                           \
 		vn tx = w * dx, ty = w * dy, tz = w * dz;                      \
 		if (MASKED) {                                                  \
 			tx = VSEL(m, tx, nzero);                               \
@@ -199,7 +207,8 @@ KNAME(pass)(const coulomb *c, size_t i, size_t ja, size_t jb, int dim3,
  * order depends on the tile alone, never on which rank computes it. */
 static inline __attribute__((always_inline)) void
 KNAME(tile)(const coulomb *c, size_t i0, size_t i1, size_t j0, size_t j1,
-	    size_t w, int dim3, int soften, double *const *p, double *const *q)
+	    size_t w, int dim3, int soften, int mscale, double *const *p,
+	    double *const *q)
 {
 	const vn zero = VSPLAT(0.0);
 	int diag = i0 == j0;
@@ -215,7 +224,8 @@ KNAME(tile)(const coulomb *c, size_t i0, size_t i1, size_t j0, size_t j1,
 		size_t ja = diag ? i + 1 : j0;
 		size_t jb = i + w + 1 < j1 ? i + w + 1 : j1;
 		KNAME(pass)
-		(c, i, ja, jb, dim3, soften, ax, ay, az, h[0], hy, hz, j0);
+		(c, i, ja, jb, dim3, soften, mscale, ax, ay, az, h[0], hy, hz,
+		 j0);
 		size_t r = i - i0;
 		p[0][r] = LANESUM(diag ? p[0][r] : 0.0, ax);
 		if (dim3) {
@@ -226,13 +236,18 @@ KNAME(tile)(const coulomb *c, size_t i0, size_t i1, size_t j0, size_t j1,
 }
 
 /* the entry of this variant: the tiles of a list, each specialised for
- * the dimension and the softening so the inner loop tests neither; the
- * partials of tile k start at part + t[k].row (and .col), component k of
- * len doubles apart */
+ * the dimension, the softening and the pair mass so the inner loop tests
+ * none of them; the partials of tile k start at part + t[k].row (and
+ * .col), component k of len doubles apart */
+#define TILE_CASE(d3, so, ms)                                                  \
+	case (d3)*4 + (so)*2 + (ms):                                           \
+		KNAME(tile)(c, i0, i1, j0, j1, w, d3, so, ms, p, q);           \
+		break
 static void KNAME(tiles)(const coulomb *c, const js_tile *t, size_t nt,
 			 size_t bsize, size_t n, size_t w, int dim3, int soften,
-			 double *part, size_t len)
+			 int mscale, double *part, size_t len)
 {
+	const int which = (dim3 != 0) * 4 + (soften != 0) * 2 + (mscale != 0);
 	for (size_t k = 0; k < nt; k++) {
 		size_t i0 = t[k].I * bsize, j0 = t[k].J * bsize;
 		size_t i1 = i0 + bsize < n ? i0 + bsize : n;
@@ -242,16 +257,19 @@ static void KNAME(tiles)(const coulomb *c, const js_tile *t, size_t nt,
 			p[m] = part + (size_t)m * len + t[k].row;
 			q[m] = part + (size_t)m * len + t[k].col;
 		}
-		if (dim3 && soften)
-			KNAME(tile)(c, i0, i1, j0, j1, w, 1, 1, p, q);
-		else if (dim3)
-			KNAME(tile)(c, i0, i1, j0, j1, w, 1, 0, p, q);
-		else if (soften)
-			KNAME(tile)(c, i0, i1, j0, j1, w, 0, 1, p, q);
-		else
-			KNAME(tile)(c, i0, i1, j0, j1, w, 0, 0, p, q);
+		switch (which) {
+			TILE_CASE(0, 0, 0);
+			TILE_CASE(0, 0, 1);
+			TILE_CASE(0, 1, 0);
+			TILE_CASE(0, 1, 1);
+			TILE_CASE(1, 0, 0);
+			TILE_CASE(1, 0, 1);
+			TILE_CASE(1, 1, 0);
+			TILE_CASE(1, 1, 1);
+		}
 	}
 }
+#undef TILE_CASE
 
 #undef LANESUM
 #undef VSEL
