@@ -30,6 +30,7 @@
 #include "../plugins/forces/bem_geom.h"
 #include "../plugins/forces/bem_table.h"
 #include "check.h"
+#include "tk_check.h"
 
 /* Sphere of radius R about x = 0 at potential V, n arc panels from pole
  * to pole; a grounded plane at x = s if plane. */
@@ -289,27 +290,7 @@ static const char *bindir;
 
 static js_tk *kit(const char *names[])
 {
-	js_tk *tk = NULL;
-	int rc = js_tk_create(&tk, "[run]\nmodel = 3d\n" JS_TK_DEMO_JET);
-	for (size_t k = 0; rc == JS_OK && names[k]; k++) {
-		char path[4096];
-		snprintf(path, sizeof path, "%s/plugins/js_%s.so", bindir,
-			 names[k]);
-		rc = js_tk_load(tk, path);
-	}
-	CHECK(rc == JS_OK, "kit: %s", js_tk_error(tk));
-	if (rc == JS_OK)
-		return tk;
-	js_tk_free(tk);
-	return NULL;
-}
-
-static js_ctx *instance(js_tk *tk, const char *section, const char *params)
-{
-	js_ctx *c = NULL;
-	CHECK(js_tk_plugin(tk, section, params, &c) == JS_OK && c, "[%s]: %s",
-	      section, js_tk_error(tk));
-	return c;
+	return tk_kit(bindir, "[run]\nmodel = 3d\n" JS_TK_DEMO_JET, names);
 }
 
 /* n beads spread over the gap: x from 0 to 15.9 cm, r up to 9 cm. */
@@ -340,10 +321,10 @@ static void test_field_plugin(void)
 			  "plate_radius = 114\n";
 	char pan[256];
 	snprintf(pan, sizeof pan, "%smethod = panels\n", geo);
-	js_ctx *t = instance(tk, "field", geo);
-	js_ctx *p = instance(tk, "force.check", pan);
-	js_ctx *s = instance(tk, "force.uniform",
-			     "plugin = static_field\npotential = 30\n");
+	js_ctx *t = tk_instance(tk, "field", geo);
+	js_ctx *p = tk_instance(tk, "force.check", pan);
+	js_ctx *s = tk_instance(tk, "force.uniform",
+				"plugin = static_field\npotential = 30\n");
 	if (!t || !p || !s) {
 		js_tk_free(tk);
 		return;
@@ -430,7 +411,8 @@ static void test_images(void)
 	const char *names[] = {"coulomb_images", NULL};
 	js_tk *tk = kit(names);
 	js_ctx *c =
-	    tk ? instance(tk, "force.images", "plugin = coulomb_images") : NULL;
+	    tk ? tk_instance(tk, "force.images", "plugin = coulomb_images")
+	       : NULL;
 	if (!c) {
 		js_tk_free(tk);
 		return;

@@ -16,6 +16,7 @@
 #include <jetspin/testkit.h>
 
 #include "check.h"
+#include "tk_check.h"
 
 #define CHECK_REL(a, b, tol, what)                                             \
 	CHECK(fabs((a) - (b)) <= (tol)*fabs(b), "%s: %.17g vs %.17g", (what),  \
@@ -31,28 +32,9 @@ static js_tk *kit(const char *model, const char *sections)
 		 "[air]\nviscosity = 0.15\n"
 		 "%s",
 		 model, sections);
-	js_tk *tk = NULL;
-	int rc = js_tk_create(&tk, ini);
-	const char *names[] = {"evaporation", "viscoelastic"};
-	for (size_t k = 0; rc == JS_OK && k < 2; k++) {
-		char path[4096];
-		snprintf(path, sizeof path, "%s/plugins/js_%s.so", bindir,
-			 names[k]);
-		rc = js_tk_load(tk, path);
-	}
-	CHECK(rc == JS_OK, "kit: %s", js_tk_error(tk));
-	if (rc == JS_OK)
-		return tk;
-	js_tk_free(tk);
-	return NULL;
-}
-
-static js_ctx *instance(js_tk *tk, const char *section, const char *params)
-{
-	js_ctx *c = NULL;
-	CHECK(js_tk_plugin(tk, section, params, &c) == JS_OK && c, "[%s]: %s",
-	      section, js_tk_error(tk));
-	return c;
+	static const char *const names[] = {"evaporation", "viscoelastic",
+					    NULL};
+	return tk_kit(bindir, ini, names);
 }
 
 #define YARIN                                                                  \
@@ -68,7 +50,7 @@ static void test_derived_values(void)
 	if (!tk || !log)
 		return;
 	js_tk_set_log(tk, log);
-	js_ctx *ev_c = instance(tk, "force.evaporation", YARIN);
+	js_ctx *ev_c = tk_instance(tk, "force.evaporation", YARIN);
 	if (!ev_c || js_tk_chain_straight(tk, 3, 0.0) != JS_OK) {
 		js_tk_free(tk);
 		return;
@@ -132,8 +114,8 @@ static void test_viscoelastic_ratios(void)
 	js_tk *tk = kit("1d", "");
 	if (!tk)
 		return;
-	js_ctx *e = instance(tk, "force.evaporation", YARIN);
-	js_ctx *v = instance(tk, "force.viscoelastic", NULL);
+	js_ctx *e = tk_instance(tk, "force.evaporation", YARIN);
+	js_ctx *v = tk_instance(tk, "force.viscoelastic", NULL);
 	if (!e || !v || js_tk_chain_straight(tk, 3, 0.0) != JS_OK) {
 		js_tk_free(tk);
 		return;
@@ -232,9 +214,9 @@ static void test_single_element(void)
 	js_tk *tk = kit("1d", "");
 	if (!tk)
 		return;
-	js_ctx *e = instance(tk, "force.evaporation",
-			     YARIN "diffusivity = 0.242\nsaturation_ratio = "
-				   "0.0147\n");
+	js_ctx *e = tk_instance(tk, "force.evaporation",
+				YARIN "diffusivity = 0.242\nsaturation_ratio = "
+				      "0.0147\n");
 	if (!e || js_tk_chain_straight(tk, 2, 0.0) != JS_OK) {
 		js_tk_free(tk);
 		return;

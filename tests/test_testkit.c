@@ -18,14 +18,15 @@
 #include <jetspin/testkit.h>
 
 #include "check.h"
+#include "tk_check.h"
 #include "coulomb_oracle.h"
 
 #define CHECK_ABS(a, b, tol, what)                                             \
 	CHECK(fabs((a) - (b)) <= (tol), "%s: %.17g vs %.17g", (what),          \
 	      (double)(a), (double)(b))
 #define CHECK_REL(a, b, tol, what)                                             \
-	CHECK(fabs((a) - (b)) <= (tol) * fabs(b), "%s: %.17g vs %.17g",        \
-	      (what), (double)(a), (double)(b))
+	CHECK(fabs((a) - (b)) <= (tol)*fabs(b), "%s: %.17g vs %.17g", (what),  \
+	      (double)(a), (double)(b))
 
 static const char *bindir;
 
@@ -35,29 +36,10 @@ static js_tk *kit(const char *model, const char *sections,
 		  const char *const *names)
 {
 	char ini[4096];
-	snprintf(ini, sizeof ini, "[run]\nmodel = %s\nseed = 5\n" JS_TK_DEMO_JET
-		 "%s", model, sections ? sections : "");
-	js_tk *tk = NULL;
-	int rc = js_tk_create(&tk, ini);
-	for (size_t k = 0; rc == JS_OK && names && names[k]; k++) {
-		char path[4096];
-		snprintf(path, sizeof path, "%s/plugins/js_%s.so", bindir,
-			 names[k]);
-		rc = js_tk_load(tk, path);
-	}
-	CHECK(rc == JS_OK, "kit: %s", js_tk_error(tk));
-	if (rc == JS_OK)
-		return tk;
-	js_tk_free(tk);
-	return NULL;
-}
-
-static js_ctx *instance(js_tk *tk, const char *section, const char *params)
-{
-	js_ctx *c = NULL;
-	CHECK(js_tk_plugin(tk, section, params, &c) == JS_OK && c,
-	      "[%s]: %s", section, js_tk_error(tk));
-	return c;
+	snprintf(ini, sizeof ini,
+		 "[run]\nmodel = %s\nseed = 5\n" JS_TK_DEMO_JET "%s", model,
+		 sections ? sections : "");
+	return tk_kit(bindir, ini, names);
 }
 
 static double group(js_tk *tk, const char *name)
@@ -82,15 +64,14 @@ static void test_units(void)
 	CHECK_REL(u->V0s, M_PI * u->a0 * u->a0 * u->lstep / pow(u->L0, 3.0),
 		  1e-14, "V0s");
 	CHECK(js_tk_dim(tk) == 3 && js_tk_host(tk) &&
-		      js_tk_host(tk)->abi_major == JS_ABI_MAJOR,
+		  js_tk_host(tk)->abi_major == JS_ABI_MAJOR,
 	      "3-D, the core's host table");
 	/* the initial jet of the core: nozzle at 0, one element of l_step */
 	CHECK(js_tk_chain_initial(tk) == JS_OK, "initial: %s", js_tk_error(tk));
 	js_jet *j = js_tk_jet(tk);
 	js_state_view s = js_jet_view(j);
 	CHECK(j->n == 2 && s.x[1] == 0.0 &&
-		      fabs(s.x[0] - u->Lstep) <= 1e-15 * u->Lstep &&
-		      s.vx[0] > 0.0,
+		  fabs(s.x[0] - u->Lstep) <= 1e-15 * u->Lstep && s.vx[0] > 0.0,
 	      "initial jet: n %zu, x %g %g", j->n, s.x[0], s.x[1]);
 	js_tk_free(tk);
 }
@@ -99,12 +80,12 @@ static void test_refusals(void)
 {
 	js_tk *tk = NULL;
 	CHECK(js_tk_create(&tk, "[run]\nmodel = 3d\n") == JS_ERR_CONFIG &&
-		      strstr(js_tk_error(tk), "[jet]"),
+		  strstr(js_tk_error(tk), "[jet]"),
 	      "no [jet]: %s", js_tk_error(tk));
 	js_tk_free(tk);
 	CHECK(js_tk_create(&tk, "[jet]\ninitial_length = 0.02\npoints = 1\n") ==
-			      JS_ERR_CONFIG &&
-		      strstr(js_tk_error(tk), "nozzle_radius"),
+		      JS_ERR_CONFIG &&
+		  strstr(js_tk_error(tk), "nozzle_radius"),
 	      "a mandatory [jet] key missing: %s", js_tk_error(tk));
 	js_tk_free(tk);
 
@@ -113,21 +94,21 @@ static void test_refusals(void)
 	if (!tk)
 		return;
 	js_ctx *c = NULL;
-	CHECK(js_tk_plugin(tk, "force.g", "gg = 3", &c) == JS_ERR_CONFIG && !c &&
-		      strstr(js_tk_error(tk), "gg"),
+	CHECK(js_tk_plugin(tk, "force.g", "gg = 3", &c) == JS_ERR_CONFIG &&
+		  !c && strstr(js_tk_error(tk), "gg"),
 	      "unknown key: %s", js_tk_error(tk));
 	CHECK(js_tk_plugin(tk, "force.x", "plugin = gravty", &c) ==
-			      JS_ERR_CONFIG &&
-		      strstr(js_tk_error(tk), "gravity"),
+		      JS_ERR_CONFIG &&
+		  strstr(js_tk_error(tk), "gravity"),
 	      "unknown plugin, with the nearest name: %s", js_tk_error(tk));
 	CHECK(js_tk_plugin(tk, "jet", NULL, &c) == JS_ERR_CONFIG,
 	      "[jet] is no plugin section: %s", js_tk_error(tk));
 	CHECK(js_tk_load(tk, "/nonexistent/x.so") == JS_ERR_PLUGIN &&
-		      strstr(js_tk_error(tk), "/nonexistent/x.so"),
+		  strstr(js_tk_error(tk), "/nonexistent/x.so"),
 	      "a missing module: %s", js_tk_error(tk));
 	const js_eval *ev = NULL;
 	CHECK(js_tk_eval(tk, &ev) != JS_OK && !ev &&
-		      strstr(js_tk_error(tk), "no chain"),
+		  strstr(js_tk_error(tk), "no chain"),
 	      "no chain yet: %s", js_tk_error(tk));
 	CHECK(js_tk_chain(tk, 1) == JS_ERR_CONFIG, "one bead is no chain");
 	js_tk_free(tk);
@@ -158,8 +139,8 @@ static void test_eval(void)
 		js_tk_free(tk);
 		return;
 	}
-	const unsigned char want[6] = {JS_ROLE_FROZEN, 0, 0, 0,
-				       JS_ROLE_BLOCKED, JS_ROLE_NOZZLE};
+	const unsigned char want[6] = {JS_ROLE_FROZEN, 0, 0, 0, JS_ROLE_BLOCKED,
+				       JS_ROLE_NOZZLE};
 	int ok = ev->n == 6 && ev->dim == 3 && ev->blocked == 4;
 	for (size_t i = 0; i < 6; i++)
 		ok &= ev->role[i] == want[i] &&
@@ -170,13 +151,13 @@ static void test_eval(void)
 	/* element 3 runs straight to the nozzle past the blocked bead */
 	const double l = js_tk_units(tk)->Lstep;
 	CHECK(fabs(ev->g->len[3] - 2.0 * l) <= 1e-14 && ev->g->len[4] == 1.0 &&
-		      fabs(ev->g->len[1] - l) <= 1e-14 && ev->g->tx[1] == 1.0,
+		  fabs(ev->g->len[1] - l) <= 1e-14 && ev->g->tx[1] == 1.0,
 	      "geometry of the core: len %g %g %g", ev->g->len[1],
 	      ev->g->len[3], ev->g->len[4]);
 	unsigned long long chain = ev->chain;
 	j->frozen[1] = 1; /* no js_tk_chain_changed: the kit notices */
 	CHECK(js_tk_eval(tk, &ev) == JS_OK && ev->role[1] == JS_ROLE_FROZEN &&
-		      ev->chain == chain + 1 && ev->qc[1] == 0.0,
+		  ev->chain == chain + 1 && ev->qc[1] == 0.0,
 	      "a frozen bead is noticed, chain moves on");
 	CHECK(js_tk_eval(tk, &ev) == JS_OK && ev->chain == chain + 1,
 	      "no change, same chain");
@@ -196,16 +177,16 @@ static void test_chain_state(void)
 	const double vol[4] = {0.02, 0.03, 0.04, 0.05};
 	const js_eval *ev = NULL;
 	CHECK(js_tk_chain_state(tk, 4, y, vol) == JS_OK &&
-		      js_tk_size(tk) == 12 && js_tk_eval(tk, &ev) == JS_OK,
+		  js_tk_size(tk) == 12 && js_tk_eval(tk, &ev) == JS_OK,
 	      "chain from values: %s", js_tk_error(tk));
 	if (ev) {
 		CHECK(ev->s.st[2] == 0.3 && ev->vol[1] == 0.03 &&
-			      ev->g->len[0] == 1.5 && ev->g->len[1] == 0.5 &&
-			      ev->g->dv[2] == 0.25 && ev->g->tx[0] == 1.0,
+			  ev->g->len[0] == 1.5 && ev->g->len[1] == 0.5 &&
+			  ev->g->dv[2] == 0.25 && ev->g->tx[0] == 1.0,
 		      "1-D geometry of the given chain");
 		double f[12];
 		CHECK(js_tk_rhs(tk, f) == JS_OK && f[0] == 2.0 && f[3] == 0.0 &&
-			      f[4] == 0.0,
+			  f[4] == 0.0,
 		      "rhs without forces: dx/dt = v, nozzle still");
 	}
 	js_tk_free(tk);
@@ -244,24 +225,26 @@ static void push_destroy(void *self)
 }
 
 static const js_param_decl push_params[] = {
-	{.key = "a", .type = JS_PT_DOUBLE, .dim = JS_DIM_ACCEL,
-	 .doc = "acceleration along x"},
+    {.key = "a",
+     .type = JS_PT_DOUBLE,
+     .dim = JS_DIM_ACCEL,
+     .doc = "acceleration along x"},
 };
 
 static const js_force_ops push_ops = {
-	.create = push_create, .accel = push_accel, .destroy = push_destroy};
+    .create = push_create, .accel = push_accel, .destroy = push_destroy};
 
 static const js_plugin push_plugin = {
-	.abi_major = JS_ABI_MAJOR,
-	.abi_minor = JS_ABI_MINOR,
-	.abi_flags = JS_ABI_FLAGS,
-	.kind = JS_PLUGIN_FORCE,
-	.name = "push",
-	.version = "1.0",
-	.summary = "a constant acceleration (test)",
-	.params = push_params,
-	.nparams = JS_NPARAMS(push_params),
-	.ops = &push_ops,
+    .abi_major = JS_ABI_MAJOR,
+    .abi_minor = JS_ABI_MINOR,
+    .abi_flags = JS_ABI_FLAGS,
+    .kind = JS_PLUGIN_FORCE,
+    .name = "push",
+    .version = "1.0",
+    .summary = "a constant acceleration (test)",
+    .params = push_params,
+    .nparams = JS_NPARAMS(push_params),
+    .ops = &push_ops,
 };
 
 static void test_descriptor(void)
@@ -271,20 +254,20 @@ static void test_descriptor(void)
 		return;
 	CHECK(js_tk_add(tk, &push_plugin) == JS_OK, "add: %s", js_tk_error(tk));
 	CHECK(js_tk_add(tk, &push_plugin) == JS_ERR_PLUGIN &&
-		      strstr(js_tk_error(tk), "already registered"),
+		  strstr(js_tk_error(tk), "already registered"),
 	      "a name twice: %s", js_tk_error(tk));
-	js_ctx *c = instance(tk, "force.push", NULL);
+	js_ctx *c = tk_instance(tk, "force.push", NULL);
 	double f[7 * 3] = {0};
 	const js_units *u = js_tk_units(tk);
 	CHECK(c && js_tk_chain_straight(tk, 3, 0.0) == JS_OK &&
-		      js_tk_accel(tk, c, 0, 3, f) == JS_OK,
+		  js_tk_accel(tk, c, 0, 3, f) == JS_OK,
 	      "push: %s", js_tk_error(tk));
 	CHECK_REL(f[3 * 3 + 1], 250.0 * u->t0 * u->t0 / u->L0, 1e-15,
 		  "push: a in internal units");
 	js_ctx *bad = NULL;
 	CHECK(js_tk_plugin(tk, "force.push", "a = fast", &bad) ==
-			      JS_ERR_CONFIG && !bad &&
-		      strstr(js_tk_error(tk), "force.push.a"),
+		      JS_ERR_CONFIG &&
+		  !bad && strstr(js_tk_error(tk), "force.push.a"),
 	      "push: a bad number: %s", js_tk_error(tk));
 	js_tk_free(tk);
 }
@@ -293,8 +276,11 @@ static void test_descriptor(void)
  * carries its column after the core's, initial values included, and the
  * kit's right-hand side holds its rate, cleared on the nozzle row. */
 static const js_bead_decl grow_beads[] = {
-	{.name = "load", .dim = JS_DIM_NONE, .flags = JS_BEAD_INTEGRATED,
-	 .initial = 0.5, .doc = "grows as dc/dt = 2 c"},
+    {.name = "load",
+     .dim = JS_DIM_NONE,
+     .flags = JS_BEAD_INTEGRATED,
+     .initial = 0.5,
+     .doc = "grows as dc/dt = 2 c"},
 };
 
 static int grow_create(const js_host *host, js_ctx *ctx, const js_params *p,
@@ -320,19 +306,19 @@ static int grow_accel(void *self, const js_eval *ev, js_state_view *d,
 }
 
 static const js_force_ops grow_ops = {
-	.create = grow_create, .accel = grow_accel, .destroy = push_destroy};
+    .create = grow_create, .accel = grow_accel, .destroy = push_destroy};
 
 static const js_plugin grow_plugin = {
-	.abi_major = JS_ABI_MAJOR,
-	.abi_minor = JS_ABI_MINOR,
-	.abi_flags = JS_ABI_FLAGS,
-	.kind = JS_PLUGIN_FORCE,
-	.name = "grow",
-	.version = "1.0",
-	.summary = "a per-bead component (test)",
-	.ops = &grow_ops,
-	.beads = grow_beads,
-	.nbeads = 1,
+    .abi_major = JS_ABI_MAJOR,
+    .abi_minor = JS_ABI_MINOR,
+    .abi_flags = JS_ABI_FLAGS,
+    .kind = JS_PLUGIN_FORCE,
+    .name = "grow",
+    .version = "1.0",
+    .summary = "a per-bead component (test)",
+    .ops = &grow_ops,
+    .beads = grow_beads,
+    .nbeads = 1,
 };
 
 static void test_bead_component(void)
@@ -341,11 +327,11 @@ static void test_bead_component(void)
 	if (!tk)
 		return;
 	CHECK(js_tk_add(tk, &grow_plugin) == JS_OK, "add: %s", js_tk_error(tk));
-	js_ctx *c = instance(tk, "force.grow", NULL);
+	js_ctx *c = tk_instance(tk, "force.grow", NULL);
 	enum { N = 4 };
 	double f[8 * N];
 	CHECK(c && js_tk_chain_straight(tk, N, 0.0) == JS_OK &&
-		      js_tk_size(tk) == 8 * N && js_tk_rhs(tk, f) == JS_OK,
+		  js_tk_size(tk) == 8 * N && js_tk_rhs(tk, f) == JS_OK,
 	      "grow: %s", js_tk_error(tk));
 	const js_jet *j = js_tk_jet(tk);
 	int ok = j->ncomp == 8 && j->nbase == 7;
@@ -357,13 +343,15 @@ static void test_bead_component(void)
 	CHECK(js_tk_plugin(tk, "force.grow", NULL, &late) != JS_OK && !late,
 	      "grow: a second instance after the chain is refused");
 	js_tk_drop(tk, c);
-	CHECK(js_tk_chain_straight(tk, N, 0.0) == JS_OK && js_tk_size(tk) == 7 * N,
+	CHECK(js_tk_chain_straight(tk, N, 0.0) == JS_OK &&
+		  js_tk_size(tk) == 7 * N,
 	      "grow: dropped, the chain has the core's columns only: %s",
 	      js_tk_error(tk));
 	js_tk_free(tk);
 }
 
-/* ---- forces ------------------------------------------------------------------ */
+/* ---- forces
+ * ------------------------------------------------------------------ */
 
 static void test_gravity(void)
 {
@@ -371,7 +359,7 @@ static void test_gravity(void)
 	js_tk *tk = kit("3d", "[force.gravity]\ng = 500\n", names);
 	if (!tk)
 		return;
-	js_ctx *g = instance(tk, "force.gravity", NULL);
+	js_ctx *g = tk_instance(tk, "force.gravity", NULL);
 	if (!g || js_tk_chain_helix(tk, 6, 0.3, 0.2, 0.4) != JS_OK) {
 		js_tk_free(tk);
 		return;
@@ -402,7 +390,7 @@ static void test_gravity(void)
 	free(f);
 	/* another value: drop the instance, make a new one */
 	js_tk_drop(tk, g);
-	g = instance(tk, "force.gravity", "g = 980.665");
+	g = tk_instance(tk, "force.gravity", "g = 980.665");
 	CHECK(g && fabs(group(tk, "Fg") / (980.665 * u->t0 * u->t0 / u->L0) -
 			1.0) < 1e-15,
 	      "Fg(g = 980.665)");
@@ -429,12 +417,13 @@ static void circle_point(size_t j, double r, double dphi, double p[3],
 static void test_surface_tension(void)
 {
 	const char *const names[] = {"surface_tension", NULL};
-	js_tk *tk = kit("3d", "[force.st]\nplugin = surface_tension\n"
-			      "tension = 21.133\n",
+	js_tk *tk = kit("3d",
+			"[force.st]\nplugin = surface_tension\n"
+			"tension = 21.133\n",
 			names);
 	if (!tk)
 		return;
-	js_ctx *st = instance(tk, "force.st", NULL);
+	js_ctx *st = tk_instance(tk, "force.st", NULL);
 	const size_t n = 20;
 	const double r = 0.7, dphi = 2.0 * M_PI / 100.0;
 	if (!st || js_tk_chain(tk, n) != JS_OK) {
@@ -487,12 +476,13 @@ static void test_surface_tension(void)
 static void test_coulomb(void)
 {
 	const char *const names[] = {"coulomb_direct", NULL};
-	js_tk *tk = kit("3d", "[force.coulomb]\nplugin = coulomb_direct\n"
-			      "softening = radius\n",
+	js_tk *tk = kit("3d",
+			"[force.coulomb]\nplugin = coulomb_direct\n"
+			"softening = radius\n",
 			names);
 	if (!tk)
 		return;
-	js_ctx *c = instance(tk, "force.coulomb", NULL);
+	js_ctx *c = tk_instance(tk, "force.coulomb", NULL);
 	const size_t n = 40;
 	if (!c || js_tk_chain_helix(tk, n, 0.8, 0.3, 0.35) != JS_OK) {
 		js_tk_free(tk);
@@ -516,18 +506,27 @@ static void test_coulomb(void)
 	}
 	const js_units *u = js_tk_units(tk);
 	double s = u->q0 * u->mu;
-	coulomb_input in = {
-		.dim = 3, .n = n, .x = ev->s.x, .y = ev->s.y, .z = ev->s.z,
-		.qc = ev->qc, .q = ev->q, .m = ev->m, .rad = ev->g->radius,
-		.Q = (s * s) / ((pow(u->L0, 3.0) * u->m0) * (u->G * u->G)),
-		.window = -1, .soften = 1};
+	coulomb_input in = {.dim = 3,
+			    .n = n,
+			    .x = ev->s.x,
+			    .y = ev->s.y,
+			    .z = ev->s.z,
+			    .qc = ev->qc,
+			    .q = ev->q,
+			    .m = ev->m,
+			    .rad = ev->g->radius,
+			    .Q = (s * s) /
+				 ((pow(u->L0, 3.0) * u->m0) * (u->G * u->G)),
+			    .window = -1,
+			    .soften = 1};
 	coulomb_oracle(&in, 0, n, ax, ay, az);
 	CHECK(js_tk_accel(tk, c, 0, n, f) == JS_OK, "accel: %s",
 	      js_tk_error(tk));
 	js_state_view d = js_view_of(f, n, 3);
 	double worst = 0.0;
 	for (size_t i = 0; i < n; i++) {
-		double norm = sqrt(ax[i] * ax[i] + ay[i] * ay[i] + az[i] * az[i]);
+		double norm =
+		    sqrt(ax[i] * ax[i] + ay[i] * ay[i] + az[i] * az[i]);
 		double e = fabs(d.vx[i] - ax[i]) + fabs(d.vy[i] - ay[i]) +
 			   fabs(d.vz[i] - az[i]);
 		if (e > worst * norm)
@@ -558,28 +557,28 @@ static void test_coulomb_options(void)
 			names);
 	if (!tk)
 		return;
-	js_ctx *a = instance(tk, "force.a", NULL);
-	js_ctx *b = instance(tk, "force.b", NULL);
+	js_ctx *a = tk_instance(tk, "force.a", NULL);
+	js_ctx *b = tk_instance(tk, "force.b", NULL);
 	const char *const keys[] = {"cutoff", "softening", "pair_mass"};
 	for (size_t k = 0; a && b && k < 3; k++) {
 		const js_param_decl *da = decl_of(js_tk_descriptor(a), keys[k]);
 		const js_param_decl *db = decl_of(js_tk_descriptor(b), keys[k]);
 		CHECK(da && db && da->type == db->type && da->dim == db->dim &&
-			      da->flags == db->flags &&
-			      strcmp(da->def, db->def) == 0 &&
-			      (da->choices == db->choices ||
-			       (da->choices && db->choices &&
-				strcmp(da->choices, db->choices) == 0)),
+			  da->flags == db->flags &&
+			  strcmp(da->def, db->def) == 0 &&
+			  (da->choices == db->choices ||
+			   (da->choices && db->choices &&
+			    strcmp(da->choices, db->choices) == 0)),
 		      "%s declared alike", keys[k]);
 	}
 	js_ctx *c = NULL;
 	CHECK(js_tk_plugin(tk, "force.a", "softening = radial", &c) ==
-			      JS_ERR_CONFIG &&
-		      strstr(js_tk_error(tk), "none|radius"),
+		      JS_ERR_CONFIG &&
+		  strstr(js_tk_error(tk), "none|radius"),
 	      "coulomb_direct: bad softening: %s", js_tk_error(tk));
 	CHECK(js_tk_plugin(tk, "force.b", "pair_mass = upstream", &c) ==
-			      JS_ERR_CONFIG &&
-		      strstr(js_tk_error(tk), "own|downstream"),
+		      JS_ERR_CONFIG &&
+		  strstr(js_tk_error(tk), "own|downstream"),
 	      "coulomb_mts: bad pair_mass: %s", js_tk_error(tk));
 	js_tk_free(tk);
 }
@@ -634,12 +633,12 @@ static void rows_of(js_tk *tk, js_ctx *c, int blocked)
 		for (size_t i = 0; i < n; i++)
 			b[i] = bf[i] = 42.0;
 		CHECK(js_tk_noise(tk, c, 0, n, bf) == JS_OK &&
-			      js_tk_noise(tk, c, lo, hi, b) == JS_OK,
+			  js_tk_noise(tk, c, lo, hi, b) == JS_OK,
 		      "%s noise: %s", name, js_tk_error(tk));
 		int okb = 1;
 		for (size_t i = 0; i < n; i++)
-			okb &= (i >= lo && i < hi) ? b[i] == bf[i]
-						   : b[i] == 42.0;
+			okb &=
+			    (i >= lo && i < hi) ? b[i] == bf[i] : b[i] == 42.0;
 		CHECK(okb, "%s: noise rows", name);
 		/* the core's amplitudes: the same on free rows, 0 elsewhere */
 		double bs[7 * 14];
@@ -659,8 +658,8 @@ static void rows_of(js_tk *tk, js_ctx *c, int blocked)
 
 static void test_rows(void)
 {
-	const char *const names[] = {"surface_tension", "gravity", "airdrag",
-				     "lift", "noise", NULL};
+	const char *const names[] = {
+	    "surface_tension", "gravity", "airdrag", "lift", "noise", NULL};
 	js_tk *tk = kit("3d",
 			"[force.surface_tension]\ntension = 21.133\n"
 			"[force.gravity]\n"
@@ -675,7 +674,7 @@ static void test_rows(void)
 	for (size_t w = 0; names[w]; w++) {
 		char sec[64];
 		snprintf(sec, sizeof sec, "force.%s", names[w]);
-		js_ctx *c = instance(tk, sec, NULL);
+		js_ctx *c = tk_instance(tk, sec, NULL);
 		for (int blocked = 0; c && blocked < 2; blocked++)
 			rows_of(tk, c, blocked);
 	}

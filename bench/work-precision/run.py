@@ -3,21 +3,26 @@
 tolerances on case 1 (error against the exact solution), case 2 to 0.1 s
 and case 3 to 0.02 s (error against a reference computed once at a much
 tighter setting, whose own convergence is shown). Prints a table
-(integrator, setting, steps, rhs evaluations, wall seconds, relative error
-of each compared quantity) and draws work-precision.png (wall time against
-error, one curve per integrator). Usage: bench/work-precision/run.py [build]
+(integrator, setting, steps, rhs evaluations, CPU seconds of the run
+(user + system, from the child's rusage: robust to a loaded machine,
+unlike wall time), relative error of each compared quantity) and draws
+work-precision.png (CPU time against error, one curve per integrator).
+The first line names the CPU and the Coulomb kernel's SIMD variant
+(JETSPIN_SIMD in the environment chooses it as for a run). Usage: bench/work-precision/run.py [build]
 """
 import math
 import os
 import subprocess
 import sys
 import tempfile
+import resource
 import time
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 BUILD = os.path.abspath(sys.argv[1]) if len(sys.argv) > 1 else os.path.join(ROOT, "build")
 JETSPIN = os.path.join(BUILD, "jetspin")
 OUT = tempfile.mkdtemp(prefix="js-wp-")
+SIMD = None
 
 CASES = {
     "case1": dict(cfg="configs/case1.ini", t_end=0.1, keys="ts xs sts vxs", cmp=("xs", "sts", "vxs")),
@@ -47,9 +52,14 @@ def run(case, plugin, setting, kind, tag):
         args += ["--set", "integrator.rtol=%g" % setting, "--set", "integrator.atol=%g" % (setting * 1e-3)]
         if plugin == "gsl_odeiv2":
             args += ["--set", "integrator.method=rk8pd"]
-    t0 = time.time()
+    r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
     p = subprocess.run(args, capture_output=True, text=True)
-    wall = time.time() - t0
+    r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    wall = (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)
+    global SIMD
+    for line in p.stdout.splitlines() + p.stderr.splitlines():
+        if "pair kernel:" in line and SIMD is None:
+            SIMD = line.split("pair kernel:")[1].split(",")[0].strip()
     if p.returncode != 0:
         return None
     steps = rhs = 0
@@ -104,7 +114,12 @@ for case in CASES:
             rows.append((case, plugin, s, r, err))
 
 print()
-print("%-6s %-11s %9s %10s %10s %9s  %s" % ("case", "integrator", "setting", "steps", "rhs", "wall s", "relative errors"))
+cpu = [l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name")][:1]
+fam = [l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("cpu family")][:1]
+print("# %s, CPU family %s, Coulomb kernel %s, %s, load %s" % (
+    (cpu or ["?"])[0], (fam or ["?"])[0], SIMD or "?", time.strftime("%Y-%m-%d", time.gmtime()),
+    open("/proc/loadavg").read().split()[0]))
+print("%-6s %-11s %9s %10s %10s %9s  %s" % ("case", "integrator", "setting", "steps", "rhs", "cpu s", "relative errors"))
 for row in rows:
     case, plugin, s = row[:3]
     if row[3] is None:
@@ -118,8 +133,8 @@ for row in rows:
 gp = os.path.join(OUT, "wp.gp")
 with open(gp, "w") as g:
     g.write("set terminal pngcairo size 1500,500 noenhanced\nset output '%s'\n" % os.path.join(ROOT, "bench", "work-precision", "work-precision.png"))
-    g.write("set multiplot layout 1,3 title 'work-precision: wall time against max relative error'\n")
-    g.write("set logscale xy\nset grid\nset xlabel 'max relative error'\nset ylabel 'wall time (s)'\nset key left bottom\n")
+    g.write("set multiplot layout 1,3 title 'work-precision: CPU time against max relative error'\n")
+    g.write("set logscale xy\nset grid\nset xlabel 'max relative error'\nset ylabel 'CPU time (s)'\nset key left bottom\n")
     for case in CASES:
         g.write("set title '%s'\nplot " % case)
         parts = []
