@@ -42,7 +42,7 @@ PLAN = [("euler", "fixed"), ("heun", "fixed"), ("rk4", "fixed"), ("bs32", "tol")
 def run(case, plugin, setting, kind, tag):
     c = CASES[case]
     out = os.path.join(OUT, "%s-%s-%s" % (case, plugin, tag))
-    args = [JETSPIN, "--config", os.path.join(ROOT, c["cfg"]), "--quiet",
+    args = [JETSPIN, "--config", os.path.join(ROOT, c["cfg"]),
             "--set", "run.output_dir=" + out, "--set", "run.final_time=%g" % c["t_end"],
             "--set", "run.print_time=%g" % c["t_end"], "--set", "output.statdat.keys=" + c["keys"],
             "--set", "integrator.plugin=" + plugin] + c.get("extra", [])
