@@ -182,17 +182,25 @@ static void test_convergence(void)
 	CHECK(sf < -2.5 && sf > -3.4, "field slope %.3f", sf);
 }
 
-/* The needle of configs/needle-plate.ini: R = 0.035 cm, L = 3 cm, tip
- * 16 cm from the collector; V = 1 statV. */
-static int needle(bem_problem *b, double plate, int hemi, size_t tip)
+/* A needle of radius 0.035 cm (configs/needle-plate.ini's), length L (cm,
+ * the hemispherical cap included), tip 16 cm from the collector, V = 1
+ * statV, on a plate of radius `plate` (0: none). */
+static int needle_len(bem_problem *b, double L, double plate, int hemi,
+		      size_t tip)
 {
-	bem_needle nd = {0.035, 3.0, hemi, tip, 1.15, 0.5, plate, 1.0};
+	bem_needle nd = {0.035, L, hemi, tip, 1.15, 0.5, plate, 1.0};
 	*b = (bem_problem){0};
 	b->plane = 1;
 	b->h = 16.0;
 	if (bem_add_needle(b, &nd))
 		return -1;
 	return bem_solve(b);
+}
+
+/* The needle of configs/needle-plate.ini: L = 3 cm. */
+static int needle(bem_problem *b, double plate, int hemi, size_t tip)
+{
+	return needle_len(b, 3.0, plate, hemi, tip);
 }
 
 /* A hyperboloid of revolution, tip radius rho at x = 0, facing its
@@ -238,8 +246,8 @@ static void test_needle_tip(void)
 	CHECK(fabs(E / est - 1.0) < 0.02, "hyperboloid tip %g vs %g", E, est);
 	bem_free(&b);
 	/* the needles of configs/needle-plate.ini (on its plate) and alone:
-	 * a rod is no hyperboloid, their ratios are printed for the record;
-	 * what is checked is that the tip field has converged in panels */
+	 * converged in the tip panels (24 against 48) */
+	double Ecfg[2];
 	for (int plate = 0; plate < 2; plate++) {
 		double Et[2];
 		for (int k = 0; k < 2; k++) {
@@ -248,6 +256,7 @@ static void test_needle_tip(void)
 			Et[k] = 4.0 * M_PI * b.sigma[0];
 			bem_free(&b);
 		}
+		Ecfg[plate] = Et[0];
 		printf("needle%s: tip field %.5g statV/cm (%.2e from 48 tip "
 		       "panels), estimate %.5g, ratio %.4f\n",
 		       plate ? " on a plate" : " alone", Et[0],
@@ -255,6 +264,48 @@ static void test_needle_tip(void)
 		/* measured: 4.7e-5 */
 		CHECK(fabs(Et[0] / Et[1] - 1.0) < 4e-4, "tip field %g vs %g",
 		      Et[0], Et[1]);
+	}
+	/* A needle on a plate is the "hemisphere on a post" of field
+	 * emission: tip field beta V / (h + L), beta a function of L/R alone
+	 * while the counter-electrode is far. Independent numerics (CPO2D,
+	 * electronoptics.com example xmpl2d30, posts of l/a = 31 .. 3001,
+	 * anode 9 post heights away) fit beta = 1.0782 (L/R + 4.7)^0.9152 to
+	 * 0.3 %; Edgcombe and Valdre (Solid-State Electron. 45 (2001) 857)
+	 * 1.2 (L/R + 2.15)^0.9. Plates of radius 6 (h + L). And the
+	 * hyperboloid estimate: the post's field grows almost as L/R while
+	 * the plate's V/(h + L) falls slowly, so the ratio to the estimate
+	 * rises through 1 near L = 10 cm = 0.6 h: within 20 % for L from 7
+	 * to 15 cm, where beta(L/R) / (h + L) = 2 / (R ln(4h/R)); a shorter
+	 * needle is shielded by its plate (0.46 at L = 3 cm), a longer one
+	 * or one without a plate is a thin rod whose charge crowds at its
+	 * end (2.46 at 3 cm alone, 2.09 for a rod 1000 cm long, bench/bem/
+	 * results.txt): a capped cylinder is a hyperboloid in no limit. */
+	const double Ls[] = {1.0, 3.0, 8.0, 10.0, 14.0};
+	for (size_t k = 0; k < sizeof Ls / sizeof *Ls; k++) {
+		double L = Ls[k], a = L / R;
+		CHECK(needle_len(&b, L, 6.0 * (16.0 + L), 1, 24) == 0,
+		      "needle solve L = %g", L);
+		double Et = 4.0 * M_PI * b.sigma[0];
+		double beta = Et * (16.0 + L),
+		       cpo = 1.0782 * pow(a + 4.7, 0.9152);
+		double ev = 1.2 * pow(a + 2.15, 0.9);
+		printf("needle on a plate, L = %4.1f cm: beta %.2f, CPO2D fit "
+		       "%.2f (%.4f), Edgcombe-Valdre %.2f (%.4f), tip field "
+		       "%.4g = %.4f x estimate\n",
+		       L, beta, cpo, beta / cpo, ev, beta / ev, Et, Et / est);
+		/* measured: 0.9974, 1.0042, 0.9997, 0.9997, 1.0011 */
+		CHECK(fabs(beta / cpo - 1.0) < 0.01, "L = %g: beta %g vs %g", L,
+		      beta, cpo);
+		if (L == 3.0) /* the same needle as above, plate 114 cm */
+			CHECK(fabs(Et / Ecfg[1] - 1.0) < 1e-9,
+			      "L = 3: %g vs %g", Et, Ecfg[1]);
+		/* measured: 0.8673, 0.9784, 1.1504 for L = 8, 10, 14 (0.8033
+		 * at 7, 1.2184 at 16) */
+		if (L >= 8.0)
+			CHECK(fabs(Et / est - 1.0) < 0.2,
+			      "L = %g: %g = %g x the estimate", L, Et,
+			      Et / est);
+		bem_free(&b);
 	}
 }
 

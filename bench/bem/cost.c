@@ -3,8 +3,11 @@
  * with its table, coulomb_direct, viscoelastic, surface_tension, gravity)
  * on a whipping-like helix of N beads (default 150), through the plugin
  * test kit. Prints the time of one whole evaluation (js_tk_rhs, the
- * geometry included) and of bem_field's accel alone, best of 7 rounds
- * interleaved (the machine may be shared), and their ratio.
+ * geometry included) and of bem_field's accel alone, best of 21 rounds
+ * interleaved, and their ratio: in CPU time of the thread
+ * (CLOCK_THREAD_CPUTIME_ID), which a shared machine's other processes do
+ * not inflate, and in wall time, which they do (under a load of 13 on 2
+ * cores the wall times were 3-20 times the CPU times).
  *
  *   cost PLUGIN_DIR [N] [METHOD]      METHOD = table (default) or panels */
 #include <stdio.h>
@@ -13,10 +16,10 @@
 
 #include <jetspin/testkit.h>
 
-static double now(void)
+static double now(clockid_t c)
 {
 	struct timespec t;
-	clock_gettime(CLOCK_MONOTONIC, &t);
+	clock_gettime(c, &t);
 	return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
@@ -65,27 +68,36 @@ int main(int argc, char **argv)
 		return 1;
 	}
 	size_t m = js_tk_size(tk);
-	double *d = calloc(m, sizeof *d), best_rhs = 1e30, best_f = 1e30;
-	int reps = 200;
+	double *d = calloc(m, sizeof *d),
+	       best[2][2] = {{1e30, 1e30}, {1e30, 1e30}};
+	int reps = 100;
 	/* the field's op itself on one evaluation's js_eval */
 	const js_force_ops *ops = js_tk_descriptor(f)->ops;
 	js_state_view dv = js_view_of(d, n, 3);
-	for (int round = 0; round < 7 && d; round++) {
-		double t0 = now();
+	const clockid_t clk[2] = {CLOCK_THREAD_CPUTIME_ID, CLOCK_MONOTONIC};
+	for (int round = 0; round < 21 && d; round++) {
+		double t0[2], t1[2], t2[2];
+		for (int c = 0; c < 2; c++)
+			t0[c] = now(clk[c]);
 		for (int k = 0; k < reps; k++)
 			js_tk_rhs(tk, d);
-		double t1 = now();
+		for (int c = 0; c < 2; c++)
+			t1[c] = now(clk[c]);
 		for (int k = 0; k < reps; k++)
 			ops->accel(js_tk_self(f), ev, &dv, 0, n - 1);
-		double t2 = now();
-		best_rhs =
-		    (t1 - t0) / reps < best_rhs ? (t1 - t0) / reps : best_rhs;
-		best_f = (t2 - t1) / reps < best_f ? (t2 - t1) / reps : best_f;
+		for (int c = 0; c < 2; c++) {
+			t2[c] = now(clk[c]);
+			double r = (t1[c] - t0[c]) / reps,
+			       a = (t2[c] - t1[c]) / reps;
+			best[c][0] = r < best[c][0] ? r : best[c][0];
+			best[c][1] = a < best[c][1] ? a : best[c][1];
+		}
 	}
-	printf("N = %zu, method %s: one evaluation %.3g us, bem_field "
-	       "%.3g us (%.1f%% of it)\n",
-	       n, method, 1e6 * best_rhs, 1e6 * best_f,
-	       100.0 * best_f / best_rhs);
+	for (int c = 0; c < 2; c++)
+		printf("N = %zu, method %s, %s time: one evaluation %.3g us, "
+		       "bem_field %.3g us (%.1f%% of it)\n",
+		       n, method, c ? "wall" : "CPU", 1e6 * best[c][0],
+		       1e6 * best[c][1], 100.0 * best[c][1] / best[c][0]);
 	free(d);
 	js_tk_free(tk);
 	return 0;

@@ -125,26 +125,95 @@ static double bin_width(const js_landing_log *g, double L0)
 	return dmax > 0.0 ? dmax / 30.0 : 1.0;
 }
 
+static int cmp_double(const void *a, const void *b)
+{
+	double x = *(const double *)a, y = *(const double *)b;
+	return (x > y) - (x < y);
+}
+
+/* The stretch of u the picture shows (cm): from u0 over span. On a drum
+ * (period P) the landed points are taken round the circle and the window
+ * starts after the widest empty arc, so that a mat across u = 0 is drawn
+ * whole (a drum at rest lays it about the front, u near 0 and near P,
+ * drawn from below 0);
+ * elsewhere from the smallest u. A mat longer than three times its width
+ * is shown over three widths from its start, to scale (the title says
+ * so), else a long drum strip would be a line. Returns 1 when cut. */
+static int window_u(const js_landing_log *g, double L0, double *u0,
+		    double *span)
+{
+	size_t n = g->n;
+	double P = g->period_u * L0, wlo = 0.0, whi = 0.0;
+	double *u = malloc((n ? n : 1) * sizeof *u);
+	*u0 = 0.0;
+	*span = P > 0.0 ? P : 1.0;
+	if (!u || !n) {
+		free(u);
+		return 0;
+	}
+	for (size_t k = 0; k < n; k++) {
+		u[k] = g->rows[k].u * L0;
+		wlo = k ? fmin(wlo, g->rows[k].w * L0) : g->rows[k].w * L0;
+		whi = k ? fmax(whi, g->rows[k].w * L0) : g->rows[k].w * L0;
+	}
+	qsort(u, n, sizeof *u, cmp_double);
+	if (P > 0.0) {
+		size_t best = 0; /* the arc after u[best] is the widest */
+		double gap = u[0] + P - u[n - 1];
+		for (size_t k = 0; k + 1 < n; k++)
+			if (u[k + 1] - u[k] > gap) {
+				gap = u[k + 1] - u[k];
+				best = k + 1;
+			}
+		/* about the front: a window starting past P/2 starts below 0 */
+		*u0 = u[best] > 0.5 * P ? u[best] - P : u[best];
+		*span = P - gap;
+	} else {
+		*u0 = u[0];
+		*span = u[n - 1] - u[0];
+	}
+	free(u);
+	double width = fmax(whi - wlo, 1e-3);
+	*u0 -= 0.05 * width; /* a margin for the segments' ends */
+	*span += 0.1 * width;
+	if (*span > 3.0 * width) {
+		*span = 3.0 * width;
+		return 1;
+	}
+	return 0;
+}
+
 static void script(const deposit *d, FILE *f, const js_landing_log *g)
 {
 	double S = d->host->obs_value(d->ctx, d->ks);
 	double se = d->host->obs_value(d->ctx, d->kse);
-	char range[64] = ""; /* the unrolled drum, one turn */
-	if (g->period_u > 0.0)
-		snprintf(range, sizeof range, "set xrange [0:%.6g]\n",
-			 g->period_u * d->u->L0);
+	double L0 = d->u->L0, P = g->period_u * L0, u0, span;
+	int cut = window_u(g, L0, &u0, &span);
+	char ucol[160], cutnote[96] = "";
+	/* u taken round the drum into [u0, u0 + P) */
+	if (P > 0.0)
+		snprintf(ucol, sizeof ucol,
+			 "(%.10g + ($2 - %.10g) - %.10g * floor(($2 - %.10g) / "
+			 "%.10g))",
+			 u0, u0, P, u0, P);
+	else
+		snprintf(ucol, sizeof ucol, "($2)");
+	if (cut)
+		snprintf(cutnote, sizeof cutnote,
+			 ": u from %.4g to %.4g cm of a mat %s", u0, u0 + span,
+			 P > 0.0 ? "round the whole drum" : "longer");
 	fprintf(f,
 		"# the mat of %s (jetspin deposit): cd %s; gnuplot %s.gp\n"
 		"set datafile separator ','\nset terminal pngcairo size "
 		"1000,800\nset output '%s.png'\nset size ratio -1\n"
 		"set title 'landed fibre, %zu beads: S = <cos 2 theta> = "
-		"%.4f +- %.4f'\nset xlabel 'u (cm), take-up direction'\n"
+		"%.4f +- %.4f'\nset xlabel 'u (cm), take-up direction%s'\n"
 		"set ylabel 'w (cm)'\nset cblabel 'fibre diameter (um)'\n"
-		"set palette rgb 33,13,10\n%s"
-		"plot '%s' skip 5 using ($13 > 0 ? $2 - $14 : 1/0):($3 - $15)"
+		"set palette rgb 33,13,10\nset xrange [%.6g:%.6g]\n"
+		"plot '%s' skip 5 using ($13 > 0 ? %s - $14 : 1/0):($3 - $15)"
 		":14:15:(2e4 * $7) with vectors nohead lc palette notitle\n",
 		d->name, d->host->output_dir(d->ctx), d->mat, d->mat, g->n, S,
-		se, range, d->name);
+		se, cutnote, u0, u0 + span, d->name, ucol);
 	fprintf(f,
 		"set output '%s_diameters.png'\nset size noratio\n"
 		"set title 'fibre diameters of the %zu landed beads'\n"
