@@ -124,15 +124,29 @@ static size_t mock_bead_count(js_ctx *ctx)
 	return mock_ncomps;
 }
 
+static const char *const mock_load_names[2] = {"load", "field"};
+static const char *const *mock_names = mock_load_names;
+
 static void mock_bead_info(js_ctx *ctx, size_t k, js_bead_info *out)
 {
-	static const char *const names[2] = {"load", "field"};
 	memset(out, 0, sizeof *out);
-	out->name = names[k];
+	out->name = mock_names[k];
 	out->flags = mock_comp_flags[k];
 	out->bead.column = 7 + (int)k;
 	out->owner = "force.mock";
 	(void)ctx;
+}
+
+static int mock_bead_find(js_ctx *ctx, const char *name, js_bead_comp *out)
+{
+	(void)ctx;
+	for (size_t k = 0; k < mock_ncomps; k++)
+		if (!strcmp(mock_names[k], name)) {
+			out->column = 7 + (int)k;
+			return JS_OK;
+		}
+	CHECK(0, "bead_find: no component %s", name);
+	return JS_ERR_PLUGIN;
 }
 
 static const js_host mock_host = {
@@ -149,6 +163,7 @@ static const js_host mock_host = {
 	.note_refinement = mock_note_refinement,
 	.bead_count = mock_bead_count,
 	.bead_info = mock_bead_info,
+	.bead_find = mock_bead_find,
 };
 
 /* ---- units: the material of examples 3/4/5 (spec §2.2) ------------------ */
@@ -646,6 +661,142 @@ static void test_components(void)
 	mock_ncomps = 0;
 	js_jet_free(&j);
 	rm_free(&r);
+}
+
+/* One bead inserted at the nozzle end, as the core does it: the jet moves
+ * downstream by l_step, the nozzle row moves one row on, the new bead
+ * (marker 1, no tag) sits l_step from the nozzle. */
+static void insert_bead(js_jet *j)
+{
+	const size_t n = j->n;
+	CHECK(js_jet_resize_state(j, n + 1) == JS_OK, "anchors: resize");
+	js_state_view v = js_jet_view(j);
+	for (int c = 0; c < j->ncomp; c++) {
+		double *col = j->state + (size_t)c * (n + 1);
+		col[n] = col[n - 1];
+	}
+	j->m[n] = j->m[n - 1];
+	j->q[n] = j->q[n - 1];
+	j->vol[n] = j->vol[n - 1];
+	j->frozen[n] = 0;
+	for (size_t i = 0; i + 1 < n; i++)
+		v.x[i] += LS;
+	for (int c = 0; c < j->ncomp; c++)
+		j->state[(size_t)c * (n + 1) + n - 1] = 0.0;
+	v.x[n - 1] = LS;
+	v.vx[n - 1] = 0.1;
+	js_bead_values(j, (js_bead_comp){8})[n - 1] = 1.0;
+	j->m[n - 1] = j->q[n - 1] = 1.0;
+	j->vol[n - 1] = case5_units().V0s;
+}
+
+/* Anchors (the development line's `dynamic refinement anchor`): the
+ * initial jet's interior beads one per anchor of arc length from the
+ * nozzle, then one inserted bead per anchor of inserted jet (the first
+ * inserted bead starts the count); a remesh keeps every tagged bead
+ * bit for bit (position, velocity, tag) and gives each stretch between
+ * two of them ceil(length / spacing) equal elements: on a straight jet
+ * stretched to 2.5 l_step per element, the stretches of 1, 5, 10, 5 and 1
+ * old elements get 3 + 13 + 25 + 13 + 3 = 57 new elements (without
+ * anchors ceil(55) = 55). */
+static void test_anchors(void)
+{
+	static const char *const names[2] = {"anchor", "anchor_new"};
+	const unsigned flags0 = mock_comp_flags[0], flags1 = mock_comp_flags[1];
+	mock_names = names;
+	mock_comp_flags[0] = JS_BEAD_EXTENSIVE | JS_BEAD_DISCRETE;
+	mock_comp_flags[1] = 0;
+	mock_ncomps = 2;
+	remesher r;
+	rm_init(&r, 3);
+	param_set(&r.par, "threshold", 2.0 * LSTEP_CM);
+	param_set(&r.par, "anchor", 5.0 * LSTEP_CM);
+	CHECK(rm_create(&r) == JS_OK, "anchors: create");
+	const size_t N = 12;
+	const js_bead_comp tagc = {7}, newc = {8};
+	js_jet j;
+	CHECK(js_jet_alloc(&j, 3, 2, N) == JS_OK, "anchors: alloc");
+	CHECK(js_jet_set_count(&j, N) == JS_OK, "anchors: count");
+	memset(j.state, 0, (size_t)j.ncomp * N * sizeof(double));
+	js_state_view v = js_jet_view(&j);
+	for (size_t i = 0; i < N; i++) {
+		v.x[i] = LS * (double)(N - 1 - i); /* nozzle at 0 */
+		v.vx[i] = 0.1;
+		j.m[i] = j.q[i] = 1.0;
+		j.vol[i] = case5_units().V0s;
+		j.frozen[i] = 0;
+		js_bead_values(&j, newc)[i] = 1.0;
+	}
+	/* t = 0: the initial jet, elements of l_step: tags 5 and 10 l_step
+	 * from the nozzle, rows 6 and 1 */
+	CHECK(step(&r, &j) == 0, "anchors: remeshed a jet without long "
+				 "elements");
+	for (int k = 0; k < 11; k++) {
+		j.nstep++;
+		insert_bead(&j);
+		CHECK(step(&r, &j) == 0, "anchors: remesh at insertion %d", k);
+	}
+	/* inserted bead k (1..11) is row N - 2 + k: k = 6 and 11 tagged */
+	const size_t want[4] = {1, 6, N + 4, N + 9};
+	size_t ntag = 0, bad = 0;
+	double *tag = js_bead_values(&j, tagc), *fr = js_bead_values(&j, newc);
+	for (size_t i = 0; i < j.n; i++) {
+		int t = tag[i] != 0.0;
+		int w = 0;
+		for (int k = 0; k < 4; k++)
+			w |= i == want[k];
+		ntag += (size_t)t;
+		bad += (size_t)(t != w) + (fr[i] != 0.0);
+	}
+	printf("anchors: %zu beads, %zu tags (rows 1, 6, %zu, %zu wanted), "
+	       "%zu wrong\n",
+	       j.n, ntag, want[2], want[3], bad);
+	CHECK(j.n == N + 11 && ntag == 4 && bad == 0,
+	      "anchors: %zu tags, %zu rows wrong", ntag, bad);
+	/* stretch to 2.5 l_step per element and remesh */
+	v = js_jet_view(&j);
+	double tx[4], tv[4];
+	for (size_t i = 0; i < j.n; i++) {
+		v.x[i] *= 2.5;
+		v.vx[i] = 0.1 + 0.01 * (double)i;
+	}
+	for (int k = 0; k < 4; k++) {
+		tx[k] = v.x[want[k]];
+		tv[k] = v.vx[want[k]];
+	}
+	j.nstep++;
+	CHECK(step(&r, &j) == 1, "anchors: no remesh of the stretched jet");
+	v = js_jet_view(&j);
+	tag = js_bead_values(&j, tagc);
+	size_t kk = 0, same = 0, last = 0;
+	double dev = 0.0;
+	for (size_t i = 0; i < j.n; i++) {
+		if (tag[i] == 0.0 && i + 1 < j.n)
+			continue;
+		if (tag[i] != 0.0 && kk < 4) {
+			same += v.x[i] == tx[kk] && v.vx[i] == tv[kk];
+			kk++;
+		}
+		/* the elements since the last kept bead: equal */
+		double seg = v.x[last] - v.x[i], q = (double)(i - last);
+		for (size_t e = last; e < i; e++)
+			dev = fmax(dev, fabs((v.x[e] - v.x[e + 1]) - seg / q) /
+					    (seg / q));
+		last = i;
+	}
+	printf("anchors: remeshed to %zu elements (57 wanted), %zu of 4 "
+	       "anchors kept bit for bit, element spread %.1e\n",
+	       j.n - 1, same, dev);
+	CHECK(j.n - 1 == 57, "anchors: %zu new elements", j.n - 1);
+	CHECK(kk == 4 && same == 4, "anchors: %zu tags, %zu kept", kk, same);
+	/* achieved 9.1e-15 (rounding of the fitted positions) */
+	CHECK(dev < 5e-14, "anchors: unequal elements, spread %g", dev);
+	js_jet_free(&j);
+	rm_free(&r);
+	mock_ncomps = 0;
+	mock_names = mock_load_names;
+	mock_comp_flags[0] = flags0;
+	mock_comp_flags[1] = flags1;
 }
 
 /* JS_BEAD_BOUNDED: a drying jet's lost solvent, per element volume between
@@ -1365,11 +1516,10 @@ static void test_kinks(void)
 	for (int trial = 0; trial < 400; trial++) {
 		remesher r;
 		rm_init(&r, 3);
-		param_set(&r.par, "threshold", (1.5 + 3.0 * urand()) * LSTEP_CM);
+		param_set(&r.par, "threshold",
+			  (1.5 + 3.0 * urand()) * LSTEP_CM);
 		if (trial % 3 == 1)
 			param_set(&r.par, "corner", 180.0 * urand());
-		if (trial % 5 == 2)
-			param_set(&r.par, "anchor", 5.0 * LSTEP_CM * urand() + 1e-3);
 		CHECK(rm_create(&r) == JS_OK, "create");
 		size_t n = 4 + (size_t)(40.0 * urand());
 		js_jet j;
@@ -1593,6 +1743,7 @@ int main(int argc, char **argv)
 		test_curves();
 		test_straight();
 		test_components();
+		test_anchors();
 		test_bounded();
 		test_conservation();
 		test_discrete();

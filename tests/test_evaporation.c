@@ -75,13 +75,19 @@ static void test_derived_values(void)
 	}
 	char line[512] = "";
 	rewind(log);
-	double D = 0, floor_r = 0;
+	double D = 0, floor_r = 0, ceq = 0;
 	while (fgets(line, sizeof line, log))
 		if (strstr(line, "D_a ="))
 			sscanf(strstr(line, "D_a ="), "D_a = %lf", &D),
 			    sscanf(strstr(line, "floor V/V0 ="),
-				   "floor V/V0 = %lf", &floor_r);
+				   "floor V/V0 = %lf", &floor_r),
+			    sscanf(strstr(line, "c_eq ="), "c_eq = %lf", &ceq);
 	fclose(log);
+	/* Seaver et al. (1989): e_s(20 C) = 23.37116 mbar (Lowe's polynomial,
+	 * its 7 coefficients summed by hand), / 1013.25 mbar = 0.02306554;
+	 * printed to 6 digits (achieved 1.6e-6, the printing); Buck's formula,
+	 * the old default, gave 0.01447 */
+	CHECK_REL(ceq, 0.02306554, 5e-6, "default c_eq at 20 C (Seaver)");
 	/* 0.211 (293.15/273.15)^1.94, printed to 7 digits */
 	CHECK_REL(D, 0.2420018, 5e-8, "default D_a (cm^2/s)");
 	CHECK_REL(floor_r, 0.0666667, 5e-7, "floor V/V0 = cp0/0.9");

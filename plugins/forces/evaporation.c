@@ -65,8 +65,9 @@ static const js_param_decl params[] = {
      "cm^2 s^-1 (one atmosphere)"},
     {"saturation_ratio", JS_PT_DOUBLE, "", JS_DIM_NONE,
      JS_PF_MIN | JS_PF_MAX | JS_PF_MAX_OPEN, 0, 1, NULL,
-     "saturation vapour mass ratio c_eq(T); default: water at T and one "
-     "atmosphere (Buck 1981 vapour pressure, docs/model.md)"},
+     "saturation vapour ratio c_eq(T); default: water at T over one "
+     "atmosphere, the Seaver et al. (1989) polynomial in T - 273.15 C "
+     "(docs/model.md)"},
     {"b_constant", JS_PT_DOUBLE, "7", JS_DIM_NONE, 0, 0, 0, NULL,
      "B of mu/mu0 = 10^(B (cp^m - cp0^m)) (Yarin: 7 for PEO)"},
     {"m_constant", JS_PT_DOUBLE, "0.1", JS_DIM_NONE, JS_PF_MIN | JS_PF_MIN_OPEN,
@@ -95,16 +96,21 @@ static const js_derived_decl derived[] = {
     {"relaxation_ratio", "theta/theta0 = (cp/cp0)^tev"},
 };
 
-/* Saturation vapour mass ratio of water at T (K) and one atmosphere:
- * Buck's (1981) vapour pressure over water, e = 6.1121 exp((18.678 -
- * T_c/234.5) T_c / (257.14 + T_c)) hPa, and the specific humidity
- * 0.622 e / (p - 0.378 e), p = 1013.25 hPa. */
+/* Saturation vapour ratio of water at T (K), the development line's
+ * default after Seaver, Galloway and Manuccia, Rev. Sci. Instrum. 60
+ * (1989) 3452: the saturation vapour pressure over water as a sixth-degree
+ * polynomial in T_c = T - 273.15 C (Lowe's 1977 fit), in mbar, over one
+ * atmosphere (1013.25 mbar): a pressure ratio, 0.0230655 at 20 C. */
 static double water_saturation(double T)
 {
+	static const double a[7] = {
+	    6.107799961,    4.436518521e-1, 1.428945805e-2, 2.650648731e-4,
+	    3.031240396e-6, 2.034080948e-8, 6.136820929e-11}; /* mbar C^-k */
 	const double tc = T - 273.15;
-	const double e =
-	    6.1121 * exp((18.678 - tc / 234.5) * (tc / (257.14 + tc)));
-	return 0.622 * e / (1013.25 - 0.378 * e);
+	double e = a[6];
+	for (int k = 5; k >= 0; k--)
+		e = e * tc + a[k];
+	return e / 1013.25;
 }
 
 static int create(const js_host *host, js_ctx *ctx, const js_params *p,

@@ -33,8 +33,18 @@
  * replaced. Beads where the polygon turns by more than `corner` degrees are
  * kept too and break the spline (a kink stays a kink: interpolating
  * across it would draw a loop and put beads a hair apart either side of a
- * hairpin); `anchor` keeps one old bead about every `anchor` of arc length
- * (the original tagged one bead per anchor length at insertion).
+ * hairpin). Anchor beads (`anchor`, the original's development line and
+ * version 1.21) are kept too: material points tagged as the jet leaves the
+ * nozzle, one inserted bead per `anchor` of inserted jet (a counter that
+ * advances by l_step per inserted bead, tags the bead when it reaches
+ * `anchor` and restarts from 0; the first inserted bead of the run is not
+ * tagged), and the interior beads of the initial jet at `anchor` of arc
+ * length from the nozzle. The tag is a per-bead component (`anchor`,
+ * discrete: it rides on its bead through insertion, removal, remeshing and
+ * checkpoints); a remesh keeps every tagged bead where it is, with its
+ * velocity, and gives each stretch between two of them
+ * ceil(length / spacing) new elements of equal arc length, as the original
+ * gave each anchored segment ceil(length / threshold) points.
  *
  * The splines are functions of the old polygon's arc length (the manual's
  * lambda, knots at the beads); the new beads go at equal arc length along
@@ -84,6 +94,12 @@ typedef struct ak_self {
 	const js_host *host;
 	js_ctx *ctx;
 	double threshold, spacing, every, start, anchor; /* internal units */
+	double lstep;       /* l_step, internal */
+	js_bead_comp tag;   /* `anchor`: 1 on an anchor bead */
+	js_bead_comp fresh; /* `anchor_new`: 1 on a bead not yet seen */
+	double since;	    /* inserted length since the last tag; -1 before
+			       the first inserted bead */
+	int seen;	    /* the initial jet has been tagged */
 	double corner_cos;  /* cosine of the corner angle */
 	double min_frac;    /* shortest new element, in units of spacing */
 	int lose_volume;    /* volume_loss = original */
@@ -110,7 +126,12 @@ static const js_param_decl ak_params[] = {
 	 "l_step (the manual); the original spaced at the threshold"},
 	{"anchor", JS_PT_DOUBLE, "", JS_DIM_LENGTH,
 	 JS_PF_MIN | JS_PF_MIN_OPEN, 0.0, 0.0, NULL,
-	 "keep one old bead about every this much arc length (default: none)"},
+	 "tag one inserted bead per this much inserted jet (and the initial "
+	 "jet's interior beads this far apart); tagged beads are material "
+	 "anchors that every remesh keeps in place and splits the stretch at "
+	 "(the original's `dynamic refinement anchor`; its default was 5 "
+	 "l_step; default here: none). Shorter than l_step: 5 l_step, as the "
+	 "original"},
 	{"corner", JS_PT_DOUBLE, "90", JS_DIM_NONE, JS_PF_MIN | JS_PF_MAX,
 	 0.0, 180.0, NULL,
 	 "turning angle (degrees) above which a bead is kept and the spline "
@@ -127,6 +148,13 @@ static const js_param_decl ak_params[] = {
 	 "nozzle-side volumes move one bead towards the nozzle (two while no "
 	 "bead is frozen) and the last ones are dropped, so each remesh loses "
 	 "about one inserted bead of volume, mass and charge"},
+};
+
+static const js_bead_decl ak_beads[] = {
+	{"anchor", JS_DIM_NONE, JS_BEAD_EXTENSIVE | JS_BEAD_DISCRETE, 0.0,
+	 "1 on an anchor bead of the dynamic refinement (remesh.anchor)"},
+	{"anchor_new", JS_DIM_NONE, 0, 1.0,
+	 "1 on a bead the remesher has not yet seen (for the anchor tags)"},
 };
 
 static int ak_create(const js_host *host, js_ctx *ctx, const js_params *p,
@@ -161,6 +189,21 @@ static int ak_create(const js_host *host, js_ctx *ctx, const js_params *p,
 	s->every = every->s;
 	s->start = start->s;
 	s->anchor = anchor->set ? anchor->s : 0.0;
+	s->lstep = u->Lstep;
+	s->since = -1.0;
+	if (s->anchor > 0.0 && s->anchor < u->Lstep) {
+		host->warn(ctx,
+			   "anchor %g cm is shorter than l_step %g cm: set to "
+			   "5 l_step = %g cm, as the original does",
+			   anchor->d, u->lstep, 5.0 * u->lstep);
+		s->anchor = 5.0 * u->Lstep;
+	}
+	if (s->anchor > 0.0 &&
+	    (host->bead_find(ctx, "anchor", &s->tag) != JS_OK ||
+	     host->bead_find(ctx, "anchor_new", &s->fresh) != JS_OK)) {
+		free(s);
+		return JS_ERR_PLUGIN; /* bead_find said why */
+	}
 	s->corner_cos = cos(corner->d * (M_PI / 180.0));
 	s->min_frac = minf->d;
 	s->lose_volume = loss->str[0] == 'o';
@@ -757,8 +800,8 @@ static int load_knots(ak_work *w)
 }
 
 /* Kept beads: the ends, the corners (turning angle above the limit) and
- * one bead about every `anchor` of arc length. */
-static void mark_fixed(const ak_self *s, ak_work *w)
+ * the anchor beads. */
+static void mark_fixed(const ak_self *s, const js_jet *jet, ak_work *w)
 {
 	const size_t K = w->K, ib = w->ib;
 	for (size_t i = 1; i + 1 < K; i++) {
@@ -772,15 +815,10 @@ static void mark_fixed(const ak_self *s, ak_work *w)
 		w->corner[i] = dot / (d1 * d2) < s->corner_cos;
 	}
 	w->fixed[0] = w->fixed[ib] = 1;
-	double last_anchor = 0.0;
-	for (size_t i = 1; i < ib; i++) {
-		if (w->corner[i])
-			w->fixed[i] = 1;
-		else if (s->anchor > 0.0 && w->S[i] - last_anchor >= s->anchor)
-			w->fixed[i] = 1;
-		if (w->fixed[i])
-			last_anchor = w->S[i];
-	}
+	const double *tag =
+	    s->anchor > 0.0 ? js_bead_values(jet, s->tag) : NULL;
+	for (size_t i = 1; i < ib; i++)
+		w->fixed[i] = w->corner[i] || (tag && tag[w->row[i]] != 0.0);
 }
 
 /* Refine only: whether the stretch would gain elements. */
@@ -1014,7 +1052,7 @@ static int ak_remesh(ak_self *s, js_jet *jet, int *changed)
 		rc = load_knots(&w);
 	w.eps = 1e-10 * s->spacing;
 	if (rc == JS_OK) {
-		mark_fixed(s, &w);
+		mark_fixed(s, jet, &w);
 		rc = gains_elements(s, &w) ? JS_OK : AK_SKIP;
 	}
 	if (rc == JS_OK)
@@ -1050,10 +1088,66 @@ static int ak_remesh(ak_self *s, js_jet *jet, int *changed)
 	return rc == AK_SKIP || rc == AK_ABANDON ? JS_OK : rc;
 }
 
+/* The anchor tags of the beads not yet seen (marker `anchor_new`, which
+ * the core gives every new bead): at the first call the initial jet's
+ * interior beads, one per `anchor` of arc length from the nozzle; later
+ * each inserted bead, oldest first, advances the inserted length by l_step
+ * and is tagged when it reaches `anchor` (the first inserted bead starts
+ * the count at 0). The relative slack keeps n l_step from missing
+ * n l_step through rounding. */
+static void tag_anchors(ak_self *s, js_jet *jet)
+{
+	const size_t n = jet->n;
+	if (n == 0)
+		return;
+	double *tag = js_bead_values(jet, s->tag),
+	       *fresh = js_bead_values(jet, s->fresh);
+	const double reach = s->anchor * (1.0 - 1e-9);
+	if (!s->seen) {
+		js_state_view v = js_jet_view(jet);
+		double arc = 0.0;
+		for (size_t i = n - 1; i-- > 0;) {
+			double d2 =
+			    (v.x[i] - v.x[i + 1]) * (v.x[i] - v.x[i + 1]);
+			if (jet->dim == 3)
+				d2 += (v.y[i] - v.y[i + 1]) *
+					  (v.y[i] - v.y[i + 1]) +
+				      (v.z[i] - v.z[i + 1]) *
+					  (v.z[i] - v.z[i + 1]);
+			arc += sqrt(d2);
+			fresh[i] = 0.0;
+			if (i > 0 && arc >= reach) {
+				tag[i] = 1.0;
+				arc = 0.0;
+			}
+		}
+		fresh[n - 1] = 0.0;
+		s->seen = 1;
+		return;
+	}
+	for (size_t i = 0; i + 1 < n; i++) {
+		if (fresh[i] == 0.0)
+			continue;
+		fresh[i] = 0.0;
+		if (s->since < 0.0) {
+			s->since = 0.0;
+			continue;
+		}
+		s->since += s->lstep;
+		if (s->since >= reach) {
+			tag[i] = 1.0;
+			s->since = 0.0;
+		}
+	}
+	fresh[n - 1] = 0.0;
+}
+
 static int ak_before_step(void *self, js_jet *jet, int *changed)
 {
 	ak_self *s = self;
 	double t = jet->t;
+	if (s->anchor > 0.0)
+		tag_anchors(s, jet);
 	/* times are multiples of dt: a relative slack absorbs their rounding */
 	if (t < s->next_due - 1e-12 * fmax(fabs(t), fabs(s->next_due)) ||
 	    jet->nstep < s->retry)
@@ -1082,6 +1176,11 @@ static int ak_save(void *self, js_ckpt *ck)
 		rc = s->host->ckpt_write(ck, &s->retry, sizeof s->retry);
 	if (rc == JS_OK)
 		rc = s->host->ckpt_write(ck, &warned, sizeof warned);
+	if (rc == JS_OK && s->anchor > 0.0) {
+		/* the tag counter, with anchors only */
+		double a[2] = {s->since, (double)s->seen};
+		rc = s->host->ckpt_write(ck, a, sizeof a);
+	}
 	return rc;
 }
 
@@ -1095,30 +1194,38 @@ static int ak_load(void *self, js_ckpt *ck)
 	if (rc == JS_OK)
 		rc = s->host->ckpt_read(ck, &warned, sizeof warned);
 	s->warned = warned != 0;
+	if (rc == JS_OK && s->anchor > 0.0) {
+		double a[2];
+		rc = s->host->ckpt_read(ck, a, sizeof a);
+		s->since = a[0];
+		s->seen = a[1] != 0.0;
+	}
 	return rc;
 }
 
 static const js_remesher_ops ak_ops = {
-	.create = ak_create,
-	.before_step = ak_before_step,
-	.destroy = ak_destroy,
-	.save = ak_save,
-	.load = ak_load,
+    .create = ak_create,
+    .before_step = ak_before_step,
+    .destroy = ak_destroy,
+    .save = ak_save,
+    .load = ak_load,
 };
 
 static const js_plugin ak_plugin = {
-	.abi_major = JS_ABI_MAJOR,
-	.abi_minor = JS_ABI_MINOR,
-	.abi_flags = JS_ABI_FLAGS,
-	.kind = JS_PLUGIN_REMESHER,
-	.name = "akima",
-	.version = "1.0",
-	.summary = "dynamic refinement: resample the stretched jet uniformly "
-		   "with Akima splines in arc length, conserving mass, charge "
-		   "and volume",
-	.params = ak_params,
-	.nparams = JS_NPARAMS(ak_params),
-	.ops = &ak_ops,
+    .abi_major = JS_ABI_MAJOR,
+    .abi_minor = JS_ABI_MINOR,
+    .abi_flags = JS_ABI_FLAGS,
+    .kind = JS_PLUGIN_REMESHER,
+    .name = "akima",
+    .version = "1.1",
+    .summary = "dynamic refinement: resample the stretched jet uniformly "
+	       "with Akima splines in arc length, conserving mass, charge "
+	       "and volume",
+    .params = ak_params,
+    .nparams = JS_NPARAMS(ak_params),
+    .ops = &ak_ops,
+    .beads = ak_beads,
+    .nbeads = sizeof ak_beads / sizeof ak_beads[0],
 };
 
 JS_PLUGIN_MODULE(&ak_plugin)
