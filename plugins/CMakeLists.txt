@@ -18,5 +18,11 @@ foreach(kind forces integrators remeshers nozzles collectors outputs)
     if(base MATCHES "^(gsl_|akima|bem_)")
       target_link_libraries(js_${base} PRIVATE GSL::gsl)
     endif()
+    # evaporation's rate loops: sqrt without errno and selects without
+    # traps let the compiler vectorise them (IEEE operations, same values)
+    if(base STREQUAL "evaporation")
+      target_compile_options(js_${base} PRIVATE -fno-math-errno
+        -fno-trapping-math)
+    endif()
   endforeach()
 endforeach()

@@ -39,6 +39,7 @@ typedef struct evap {
 	double cp0, floor_ratio; /* V/V0 at solidification */
 	double B, m, tev, cp0m;
 	double k;	    /* D 0.495 Sc^(1/2) c_eq (1 - RH) pi */
+	double mu_floor;    /* mu/mu0 at the floor */
 	double two_over_nu; /* 2 / nu_a, internal */
 	js_bead_comp lost, cpf, dry;
 	int id_ratio; /* derived volume_ratio, for accel */
@@ -113,6 +114,13 @@ static double water_saturation(double T)
 	return e / 1013.25;
 }
 
+/* mu/mu0 = 10^(B (cp^m - cp0^m)) at V/V0 = r: with x = ln r,
+ * cp^m - cp0^m = cp0^m (e^(-m x) - 1). */
+static double mu_ratio(const evap *e, double r)
+{
+	return exp(M_LN10 * e->B * e->cp0m * (exp(-e->m * log(r)) - 1.0));
+}
+
 static int create(const js_host *host, js_ctx *ctx, const js_params *p,
 		  void **self)
 {
@@ -150,6 +158,7 @@ static int create(const js_host *host, js_ctx *ctx, const js_params *p,
 	e->cp0m = pow(cp0, e->m);
 	e->k = D * 0.495 * sqrt(air->viscosity / D) * ceq * (1.0 - rh) * M_PI;
 	e->two_over_nu = 2.0 / air->viscosity;
+	e->mu_floor = mu_ratio(e, e->floor_ratio);
 	e->L0 = u->L0;
 	if (host->bead_find(ctx, "solvent_lost", &e->lost) != JS_OK ||
 	    host->bead_find(ctx, "polymer_fraction", &e->cpf) != JS_OK ||
@@ -175,18 +184,20 @@ static inline double volume_ratio(const evap *e, double L, double V0)
 	return fmax(r, e->floor_ratio);
 }
 
-/* The ratios of rows [0, n): with x = ln(V/V0), cp^m - cp0^m =
- * cp0^m (e^(-m x) - 1) and theta/theta0 = e^(-tev x), which is V0/V for
- * Yarin's tev = 1 (one exponential less a bead). */
+/* The ratios of rows [0, n): mu/mu0 by mu_ratio and theta/theta0 =
+ * e^(-tev x), which is V0/V for Yarin's tev = 1 (one exponential less a
+ * bead). A bead that has lost nothing (mu/mu0 = 1) or sits at the floor
+ * (the value create computed) needs no library call: the same values,
+ * bit for bit. */
 static void ratios(const evap *e, const double *L, const double *V0,
 		   js_derive_out *out)
 {
 	double *vr = out->own[0], *mu = out->own[1], *th = out->own[2];
-	const double kmu = M_LN10 * e->B * e->cp0m;
+	const double fl = e->floor_ratio;
 	for (size_t i = 0; i < out->n; i++) {
 		double r = volume_ratio(e, L[i], V0[i]);
 		vr[i] = r;
-		mu[i] = exp(kmu * (exp(-e->m * log(r)) - 1.0));
+		mu[i] = r == 1.0 ? 1.0 : r == fl ? e->mu_floor : mu_ratio(e, r);
 		out->mass_factor[i] *= r;
 		out->vol_factor[i] *= r;
 	}
@@ -205,44 +216,70 @@ static int derive(void *self, const js_eval *ev, js_derive_out *out)
 	return JS_OK;
 }
 
-/* x^(1/3) for x >= 0 without a library call, so that the rate loop
- * vectorises: Kahan's exponent-third first guess (within 6 %), then three
- * Halley steps y <- y (y^3 + 2x) / (2y^3 + x), each cubing the relative
- * error (6e-2 -> 2e-4 -> 1e-11 -> rounding); 0 for x = 0. */
-static inline double cube_root(double x)
+/* Kahan's exponent-third first guess of x^(1/3), within 6 % (scalar: a
+ * 64-bit division by 3, which SSE2 cannot vectorise). */
+static inline double cbrt_guess(double x)
 {
 	union {
 		double d;
 		unsigned long long u;
 	} b = {x};
 	b.u = b.u / 3u + 0x2a9f7893782da1ceull;
-	double y = b.d;
-	for (int k = 0; k < 3; k++) {
-		double y3 = y * y * y;
-		y *= (y3 + 2.0 * x) / (2.0 * y3 + x);
-	}
-	return x > 0.0 ? y : 0.0;
+	return b.d;
 }
 
+#define EV_CHUNK 256
+
+/* The rate of rows [lo, hi), dL/dt = k Re^(1/3) l with Re = (2/nu)
+ * sqrt(V v^2 / (pi l)), in chunks of three passes so that the two with
+ * the divisions and the square root vectorise (plugins/CMakeLists.txt
+ * compiles this file without errno and traps for that; no value
+ * changes): Re, then the first guess of Re^(1/3) (scalar), then three
+ * Halley steps y <- y (y^3 + 2x) / (2y^3 + x), each cubing the relative
+ * error (6e-2 -> 2e-4 -> 1e-11 -> rounding), 0 for Re = 0; solid beads
+ * stop (a select, not a branch on the rate). */
 static int accel(void *self, const js_eval *ev, js_state_view *d, size_t lo,
 		 size_t hi)
 {
 	const evap *e = self;
-	const js_geometry *g = ev->g;
-	const double *vr = ev->derived[e->id_ratio], *V = ev->vol;
-	const double *vx = ev->s.vx, *vy = ev->s.vy, *vz = ev->s.vz;
-	double *rate = js_bead_rate(d, e->lost);
-	const int three = ev->dim == 3;
-	for (size_t i = lo; i < hi; i++) {
-		double l = g->len[i];
-		double v2 = vx[i] * vx[i];
-		if (three)
-			v2 += vy[i] * vy[i] + vz[i] * vz[i];
-		/* Re = (2/nu) sqrt(V v^2 / (pi l)) */
-		double re = e->two_over_nu * sqrt(V[i] * v2 / (M_PI * l));
-		/* solid beads stop: a select, not a branch on the rate */
-		double on = vr[i] > e->floor_ratio ? 1.0 : 0.0;
-		rate[i] += on * (e->k * cube_root(re) * l);
+	const double *restrict len = ev->g->len;
+	const double *restrict vr = ev->derived[e->id_ratio];
+	const double *restrict V = ev->vol;
+	const double *restrict vx = ev->s.vx, *restrict vy = ev->s.vy,
+			       *restrict vz = ev->s.vz;
+	double *restrict rate = js_bead_rate(d, e->lost);
+	const double c = e->two_over_nu, k = e->k, fl = e->floor_ratio;
+	double re[EV_CHUNK], y[EV_CHUNK];
+	for (size_t c0 = lo; c0 < hi; c0 += EV_CHUNK) {
+		const size_t m = hi - c0 < EV_CHUNK ? hi - c0 : EV_CHUNK;
+		if (ev->dim == 3)
+			for (size_t j = 0; j < m; j++) {
+				size_t i = c0 + j;
+				double v2 = vx[i] * vx[i];
+				v2 += vy[i] * vy[i] + vz[i] * vz[i];
+				re[j] = c * sqrt(V[i] * v2 / (M_PI * len[i]));
+			}
+		else
+			for (size_t j = 0; j < m; j++) {
+				size_t i = c0 + j;
+				double v2 = vx[i] * vx[i];
+				re[j] = c * sqrt(V[i] * v2 / (M_PI * len[i]));
+			}
+		for (size_t j = 0; j < m; j++)
+			y[j] = cbrt_guess(re[j]);
+		for (size_t j = 0; j < m; j++) {
+			size_t i = c0 + j;
+			double x = re[j], t = y[j], t3;
+			t3 = t * t * t;
+			t *= (t3 + 2.0 * x) / (2.0 * t3 + x);
+			t3 = t * t * t;
+			t *= (t3 + 2.0 * x) / (2.0 * t3 + x);
+			t3 = t * t * t;
+			t *= (t3 + 2.0 * x) / (2.0 * t3 + x);
+			t = x > 0.0 ? t : 0.0;
+			double r = k * t * len[i];
+			rate[i] += vr[i] > fl ? r : 0.0;
+		}
 	}
 	return JS_OK;
 }
