@@ -12,11 +12,15 @@
 #include "run.h"
 #include "sections.h"
 
+/* conditions of a choice */
+enum { WITH_AIRDRAG = 1, WITH_INSERTION = 2 };
+
 typedef struct profile_choice {
 	const char *plugins; /* space-separated plugin names */
 	const char *key;
 	const char *v120, *v121; /* NULL: the version leaves it alone */
-	int with_airdrag;	 /* only in a run with the airdrag plugin */
+	int when; /* WITH_AIRDRAG: only in a run with the airdrag plugin;
+		     WITH_INSERTION: only where the nozzle inserts beads */
 } profile_choice;
 
 static const profile_choice choices[] = {
@@ -27,9 +31,12 @@ static const profile_choice choices[] = {
     /* Coulomb 1/r^2 (1.20) or 1/(r + a_j)^2 (1.21), both dividing the
      * pair's forces by the mass of its collector-side bead */
     {"coulomb_direct coulomb_mts", "softening", "none", "radius", 0},
+    /* 1.21 gives the element joined to an inserting nozzle its radius */
+    {"coulomb_direct coulomb_mts", "nozzle_element", NULL, "a0",
+     WITH_INSERTION},
     {"coulomb_direct coulomb_mts", "pair_mass", "downstream", "downstream", 0},
     /* system 4: signed stress (1.20) or tension only (1.21) */
-    {"viscoelastic", "tension_only", "no", "yes", 1},
+    {"viscoelastic", "tension_only", "no", "yes", WITH_AIRDRAG},
     /* 1.21's Kelvin-Voigt law without -eps^2 (1.20 has none) */
     {"viscoelastic", "kv_form", NULL, "original", 0},
     {"lift", "form", "v120", "v121", 0},
@@ -56,6 +63,14 @@ static const char *plugin_of(const js_config *c, const char *section)
 	if (!sk || sk->mandatory_plugin)
 		return NULL;
 	return sk->def ? sk->def : section + strlen(sk->name);
+}
+
+/* Does the run's nozzle insert beads ([nozzle] insert = yes)? */
+static int inserts(const js_config *c)
+{
+	const js_cfg_entry *e = js_config_find(c, "nozzle", "insert");
+	int yes = 0;
+	return e && js_parse_bool(e->value, &yes) && yes;
 }
 
 static int uses_plugin(const js_config *c, const char *name)
@@ -101,6 +116,7 @@ int js_profile_apply(js_run *r)
 	if (!file)
 		return js_diag_set(r->d, JS_ERR_NOMEM, "out of memory");
 	int airdrag = uses_plugin(&r->cfg, "airdrag");
+	int insertion = inserts(&r->cfg);
 	size_t nsec = r->cfg.nsec; /* sections do not change below */
 	for (size_t s = 0; s < nsec; s++) {
 		const char *sec = r->cfg.sec[s].name;
@@ -110,7 +126,8 @@ int js_profile_apply(js_run *r)
 			const profile_choice *ch = &choices[k];
 			const char *v = v121 ? ch->v121 : ch->v120;
 			if (!v || !has_word(ch->plugins, plugin) ||
-			    (ch->with_airdrag && !airdrag))
+			    ((ch->when & WITH_AIRDRAG) && !airdrag) ||
+			    ((ch->when & WITH_INSERTION) && !insertion))
 				continue;
 			if (apply_one(r, sec, plugin, ch, v, file) != JS_OK)
 				return r->d->status;

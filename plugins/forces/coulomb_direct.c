@@ -6,7 +6,9 @@
  *
  * Frozen beads carry qc = 0; the blocked bead's qc is faded by the nozzle.
  * softening = radius is version 1.21's 1/(R + a)^2, with a the radius of
- * the nozzle-side (higher-index) bead of the pair. In 1-D the direction is
+ * the nozzle-side (higher-index) bead of the pair (nozzle_element = a0: the
+ * element joined to the nozzle has the nozzle's radius, as in version 1.21
+ * while the nozzle inserts beads). In 1-D the direction is
  * sign(x_i - x_j), and coincident beads (R = 0) pull on nothing in 1-D and
  * 3-D alike. pair_mass = downstream is version 1.21's division of both
  * forces of a pair (i < j) by m_i, the collector-side bead's mass (spec
@@ -72,6 +74,7 @@ typedef struct coulomb {
 	long window; /* index half-width, or -1 for all pairs */
 	int soften;
 	int downstream_mass; /* pair_mass = downstream (version 1.21) */
+	coulomb_options opt;
 	const js_host *host;
 	js_ctx *ctx;
 	/* workspace, W-aligned and padded: positions, charges, radii */
@@ -184,6 +187,7 @@ static int create(const js_host *host, js_ctx *ctx, const js_params *p,
 	c->window = o.window;
 	c->soften = o.soften;
 	c->downstream_mass = o.downstream_mass;
+	c->opt = o;
 	int v = JS_SIMD_SSE2;
 	int rc = js_simd_choose(host, ctx, "pair kernel", ", 8 lanes", &v);
 	if (rc != JS_OK) {
@@ -200,12 +204,13 @@ static int create(const js_host *host, js_ctx *ctx, const js_params *p,
  * vector kernel. The term of j on row i is divided by m_min(i, j); each row
  * is summed in ascending j, so the result does not depend on [lo, hi). */
 static void accel_downstream(const coulomb *c, const js_eval *ev,
-			     js_state_view *d, size_t lo, size_t hi)
+			     const double *rad, js_state_view *d, size_t lo,
+			     size_t hi)
 {
 	const size_t n = ev->n;
 	const int dim3 = ev->dim != 1;
 	const double *x = ev->s.x, *y = ev->s.y, *z = ev->s.z, *qc = ev->qc;
-	const double *m = ev->m, *rad = ev->g->radius;
+	const double *m = ev->m;
 	const size_t w = c->window >= 0 ? (size_t)c->window : n;
 	for (size_t i = lo; i < hi; i++) {
 		size_t ja = i > w ? i - w : 0;
@@ -303,8 +308,13 @@ static int accel(void *self, const js_eval *ev, js_state_view *d, size_t lo,
 		hi = n;
 	/* no tiles: every rank of the run takes this branch alike */
 	if (c->downstream_mass) {
-		if (lo < hi)
-			accel_downstream(c, ev, d, lo, hi);
+		if (lo >= hi)
+			return JS_OK;
+		if (reserve(c, n) != 0)
+			return c->host->error(c->ctx, JS_ERR_NOMEM,
+					      "out of memory");
+		const double *rad = coulomb_soft_radius(&c->opt, ev, c->rad);
+		accel_downstream(c, ev, rad, d, lo, hi);
 		return JS_OK;
 	}
 	const size_t w =
@@ -348,8 +358,11 @@ static int accel(void *self, const js_eval *ev, js_state_view *d, size_t lo,
 		memcpy(c->y, ev->s.y, n * sizeof(double));
 		memcpy(c->z, ev->s.z, n * sizeof(double));
 	}
-	if (c->soften)
-		memcpy(c->rad, ev->g->radius, n * sizeof(double));
+	if (c->soften) {
+		const double *rad = coulomb_soft_radius(&c->opt, ev, c->rad);
+		if (rad != c->rad)
+			memcpy(c->rad, rad, n * sizeof(double));
+	}
 	for (size_t j = n; j < np; j++) {
 		c->x[j] = c->y[j] = c->z[j] = 1e10;
 		c->qc[j] = 0.0;

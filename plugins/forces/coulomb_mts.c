@@ -87,6 +87,10 @@ typedef struct mts {
 	double Q, q0, L0;
 	long window; /* index half-width, or -1 for all pairs */
 	int soften;
+	coulomb_options opt;
+	/* this evaluation's softening radii: the geometry's or radbuf */
+	const double *rad;
+	double *radbuf;
 	int dmass; /* pair_mass = downstream */
 	double *qm; /* qc / m of every bead, with dmass */
 	double rcut2; /* primary cutoff squared (internal length) */
@@ -154,6 +158,7 @@ static int create(const js_host *host, js_ctx *ctx, const js_params *p,
 	coulomb_options o = coulomb_options_read(host, p, u);
 	c->window = o.window;
 	c->soften = o.soften;
+	c->opt = o;
 	c->dmass = o.downstream_mass;
 	double pc = host->param(p, "primary_cutoff")->s;
 	c->rcut2 = pc * pc;
@@ -184,6 +189,7 @@ static void destroy(void *self)
 	free(c->w2);
 	free(c->err);
 	free(c->qm);
+	free(c->radbuf);
 	for (int a = 0; a < 2; a++)
 		for (int k = 0; k < 3; k++)
 			free(c->fe[a][k]);
@@ -208,7 +214,7 @@ static int reserve(mts *c, size_t n, size_t r)
 		    grow(&c->bz, cap) || grow(&c->wx, cap) ||
 		    grow(&c->wy, cap) || grow(&c->wz, cap) ||
 		    grow(&c->w2, cap) || grow(&c->err, cap) ||
-		    grow(&c->qm, cap))
+		    grow(&c->qm, cap) || grow(&c->radbuf, cap))
 			return -1;
 		c->bcap = c->wcap = cap;
 	}
@@ -244,7 +250,7 @@ static void row_terms(mts *c, const js_eval *ev, size_t i, size_t ja, size_t jb)
 	const double *x = ev->s.x, *qc = ev->qc;
 	const int dim3 = ev->dim != 1;
 	const double *y = dim3 ? ev->s.y : x, *z = dim3 ? ev->s.z : x;
-	const double *rad = ev->g->radius;
+	const double *rad = c->rad;
 	const double xi = x[i], yi = dim3 ? y[i] : 0.0, zi = dim3 ? z[i] : 0.0;
 	const double g3 = dim3 ? 1.0 : 0.0;
 	/* pair_mass = downstream: the term of j < i is divided by m_j, not
@@ -317,7 +323,7 @@ static void row_inner(const mts *c, const js_eval *ev, size_t i, double in[3])
 {
 	const double *x = ev->s.x, *qc = ev->qc;
 	const int dim3 = ev->dim != 1;
-	const double *rad = ev->g->radius;
+	const double *rad = c->rad;
 	const double *qs = c->dmass ? c->qm : qc;
 	const double sm = c->dmass ? ev->m[i] : 1.0;
 	double ix = 0.0, iy = 0.0, iz = 0.0;
@@ -534,6 +540,7 @@ static int accel(void *self, const js_eval *ev, js_state_view *d, size_t lo,
 	if (c->dmass)
 		for (size_t j = 0; j < n; j++)
 			c->qm[j] = ev->qc[j] / ev->m[j];
+	c->rad = coulomb_soft_radius(&c->opt, ev, c->radbuf);
 	if (c->want_erms < 0)
 		c->want_erms =
 		    c->host->obs_wanted && c->host->obs_wanted(c->ctx, "erms");

@@ -18,13 +18,19 @@
   gnuplot is a configuration error before anything is written;
 - 1-D: extxyz and vtk have y = z = 0.
 
-JS_REGEN_GOLDEN=1 rewrites the golden files from this build instead (check
-them by hand against the format specs before committing them).
+The golden files are committed files, made once and checked by hand against
+the format specs (and the readers' tests); a test run never writes them.
+Rewriting them is a deliberate manual step: JS_REGEN_GOLDEN=1 makes this
+script write them from the build it runs instead of comparing, and then end
+as skipped (exit 77), never as passed, so that a run with the variable set
+(an exported shell variable reaching ctest) cannot pass by comparing a build
+with itself. Review the diff of tests/golden/ before committing it.
 """
 import glob
 import os
 import re
 import struct
+import sys
 import xml.etree.ElementTree as ET
 import zlib
 
@@ -589,4 +595,9 @@ t.check(code == 0 and len(warns) == 1 and
         re.search(r"warning: \[output\.xyz\] t = 0\.0004 s: the jet has 8 beads \(nozzle included\), "
                   r"more than maxnum = 5: traj\.xyz keeps the 5 from the leading bead", warns[0]),
         "traj.xyz past maxnum: one warning with the count: %r" % warns)
+if REGEN:
+    # nothing was compared: report the run as skipped, not passed
+    print("JS_REGEN_GOLDEN=1: golden files rewritten from this build, not compared; "
+          "review 'git diff tests/golden' before committing")
+    sys.exit(77)
 t.finish()

@@ -37,8 +37,8 @@ def rows(text):
 
 # case 6 to 3 ms (the original's log prints every 1 ms)
 d = tmpdir("profile")
-text = open(inp6).read().replace("final time 0.1d0", "final time 3.d-3")
-text = text.replace("print time 1.d-4", "print time 1.d-3").replace("print pdb", "!print pdb")
+src = open(inp6).read().replace("print pdb", "!print pdb")
+text = src.replace("final time 0.1d0", "final time 3.d-3").replace("print time 1.d-4", "print time 1.d-3")
 case6 = os.path.join(d, "input.dat")
 with open(case6, "w") as f:
     f.write(text)
@@ -46,24 +46,75 @@ code, so, err = run(["--legacy", "1.21", case6], cwd=d)
 t.check(code == 0, "case 6 under 1.21: %d %s" % (code, err[-500:]))
 listed = re.search(r"profile 1\.21: .*\n((?:  .*\n)+)", so)
 t.check(listed and "force.coulomb.softening = radius (coulomb_mts)" in listed.group(1) and
+        "force.coulomb.nozzle_element = a0 (coulomb_mts)" in listed.group(1) and
         "nozzle.drag_velocity = no (rotating)" in listed.group(1) and
         "force.viscoelastic.kv_form = original" in listed.group(1),
         "the log names the profile and lists its choices: %r" % (listed and listed.group(1)))
 mine, ref = rows(so), rows(open(REF6).read())
-# Relative differences achieved at 1, 2, 3 ms (build of 2026-12-16): x 3.1e-3,
-# st 7.1e-3, yz 1.0e-2, angl 6.9e-3, n equal but 16 against 17 at 1 ms. With the
-# manual's choices (no profile) they are 0.86, 1.0, 1.45, 0.32 and 10 beads: the
-# tolerances (2x the achieved) tell the two apart. The remaining difference is
-# the one docs/legacy-directives.md describes (from the first release, 5.5e-5 s).
-tol = {1: 7e-3, 2: 1.5e-2, 4: 2e-2, 6: 1.4e-2}
-names = {1: "x", 2: "st", 4: "yz", 6: "angl"}
-for tm in (1e-3, 2e-3, 3e-3):
-    a, b = mine.get(round(tm, 9)), ref.get(round(tm, 9))
-    if not t.check(a and b, "row t = %g s in both logs" % tm):
-        continue
-    for k, tl in tol.items():
-        rel = abs(a[k] - b[k]) / abs(b[k])
-        t.check(rel <= tl, "t = %g s: %s %.10g against %.10g (rel %.2e > %.1e)" %
-                (tm, names[k], a[k], b[k], rel, tl))
-    t.check(abs(a[5] - b[5]) <= 1, "t = %g s: n %g against %g" % (tm, a[5], b[5]))
+
+
+def compare(mine, ref, tols, what):
+    names = {1: "x", 2: "st", 4: "yz", 6: "angl"}
+    for tm, tol in tols.items():
+        a, b = mine.get(round(tm, 9)), ref.get(round(tm, 9))
+        if not t.check(a and b, "%s: row t = %g s in both logs" % (what, tm)):
+            continue
+        for k, tl in zip((1, 2, 4, 6), tol):
+            rel = abs(a[k] - b[k]) / abs(b[k])
+            t.check(rel <= tl, "%s, t = %g s: %s %.10g against %.10g (rel %.2e > %.1e)" %
+                    (what, tm, names[k], a[k], b[k], rel, tl))
+        t.check(abs(a[5] - b[5]) <= 1, "%s, t = %g s: n %g against %g" % (what, tm, a[5], b[5]))
+
+
+# Against the version-1.21 log (multiple-step Coulomb on, 24 ranks). Relative
+# differences achieved (x, st, yz, angl; build of 2026-12-21): 1 ms 1.9e-6,
+# 9.5e-6, 2.2e-6, 3.5e-7 (n 16 against 17); 2 ms 5.0e-4, 4.1e-5, 1.2e-3,
+# 7.1e-4; 3 ms 1.2e-3, 2.7e-4, 4.3e-3, 3.0e-3. Tolerances about 3x those.
+# What is left after 1 ms is the original's multiple step: its own run with
+# multiple step off leaves it at the first insertion after the jet outgrows
+# the primary cutoff (9.5e-4 s), by as much (docs/legacy-directives.md).
+# Without nozzle_element = a0 (before it was found) 1 ms gave 1.5e-3,
+# 6.4e-3, 2.1e-3, 5.7e-4; with the manual's choices (no profile) 0.86, 1.0,
+# 1.45, 0.32 and 10 beads.
+compare(mine, ref, {1e-3: (1e-5, 5e-5, 1e-5, 2e-6), 2e-3: (1.5e-3, 2e-4, 4e-3, 2e-3),
+                    3e-3: (4e-3, 1e-3, 1.3e-2, 9e-3)}, "against the 1.21 log")
+
+# Against the original 1.21 itself with multiple step off, where it is not
+# in the way: rows of its serial run (a111d48, gfortran 12 -O2, `make
+# gfortran`) of this input with the four 'multiple step', 'maximum displ'
+# and 'primary cutoff' lines commented out, final time 1 ms. Achieved (x,
+# st, yz, angl): 0.5 ms 6.7e-8, 1.5e-7, 1.5e-7, 2.2e-7; 1 ms 5.6e-8, 1.3e-7,
+# 5.4e-8, 2.2e-9, n equal. What is left is the original's curvature of
+# three points that are collinear to rounding (a released bead, placed on
+# the line nozzle - bead n-3), which jetspin treats as straight
+# (docs/legacy-directives.md); before nozzle_element = a0, 1 ms gave 1.5e-3,
+# 6.4e-3, 2.1e-3, 5.7e-4.
+ORIG121_NO_MTS = {
+    5e-4: [5e-4, 0.6325284129, 136608.0328, 0.0, 0.2877073861e-01, 9.0, 5.208640258, 0.0, 0.0],
+    1e-3: [1e-3, 1.493353424, 130593.6288, 0.0, 0.7101997826e-01, 16.0, 5.445571520, 0.0, 0.0],
+}
+text = src.replace("final time 0.1d0", "final time 1.d-3").replace("print time 1.d-4", "print time 5.d-4")
+for key in ("multiple step", "maximum displ", "primary cutoff"):
+    text = text.replace(" " + key, " !" + key)
+with open(case6, "w") as f:
+    f.write(text)
+code, so, err = run(["--legacy", "1.21", case6], cwd=d)
+t.check(code == 0 and "coulomb_direct" in so, "case 6 under 1.21, multiple step off: %d %s" % (code, err[-500:]))
+compare(rows(so), {round(k, 9): v for k, v in ORIG121_NO_MTS.items()},
+        {5e-4: (5e-7, 1e-6, 1e-6, 1e-6), 1e-3: (5e-7, 1e-6, 1e-6, 1e-6)},
+        "against the original 1.21 without multiple step")
+
+# nozzle_element = a0 only where the nozzle inserts (1.21 computes the last
+# element's radius when it does not): case 1 for a few steps
+text = open(os.path.join(SRC, "examples", "input-1", "input.dat")).read()
+text = re.sub(r"final time .*", "final time 1.d-6", text)
+text = re.sub(r"print time .*", "print time 1.d-6", text)
+case1 = os.path.join(d, "input.dat")
+with open(case1, "w") as f:
+    f.write(text)
+code, so, err = run(["--legacy", "1.21", case1], cwd=d)
+listed = re.search(r"profile 1\.21: .*\n((?:  .*\n)+)", so)
+t.check(code == 0 and listed and "force.coulomb.softening = radius" in listed.group(1) and
+        "nozzle_element" not in listed.group(1),
+        "no nozzle_element without insertion: %d %r" % (code, listed and listed.group(1)))
 t.finish()
