@@ -282,6 +282,87 @@ static void test_direct_downstream_mass(void)
 	       worst);
 }
 
+/* nozzle_element = a0: the oracle with row n-2's radius replaced by the
+ * nozzle's (row n-1), in the vector kernel (pair_mass = own) and in the plain
+ * loop (downstream); the run without the key must differ from that oracle
+ * (the random radii differ) once n >= 3, so the comparison can fail (with
+ * n = 2 the one pair takes the nozzle's radius either way). */
+static void test_direct_nozzle_element(void)
+{
+	static const size_t sizes[] = {2, 3, 17, 100};
+	double worst = 0.0, least_moved = INFINITY;
+	for (int dim = 1; dim <= 3; dim += 2)
+		for (size_t si = 0; si < sizeof sizes / sizeof *sizes; si++)
+			for (int down = 0; down < 2; down++) {
+				size_t n = sizes[si];
+				ch_jet j;
+				if (ch_jet_init(&j, dim, n) != 0)
+					continue;
+				ch_jet_random(
+				    &j, units.Lstep,
+				    (unsigned long long)(7 * n + dim + down));
+				ch_jet_eval(&j, &units, -1, 1);
+				j.in.downstream_mass = down;
+				double *rad = calloc(n + 1, sizeof(double));
+				for (size_t i = 0; i < n; i++)
+					rad[i] = j.rad[i];
+				rad[n - 2] = rad[n - 1];
+				ch_force f, g;
+				if (ch_load(&f, bindir, "coulomb_direct", units,
+					    dim) != 0 ||
+				    ch_load(&g, bindir, "coulomb_direct", units,
+					    dim) != 0) {
+					CHECK(0, "load coulomb_direct");
+					free(rad);
+					ch_jet_free(&j);
+					continue;
+				}
+				ch_set(&f, "softening", "radius");
+				ch_set(&f, "nozzle_element", "a0");
+				ch_set(&g, "softening", "radius");
+				if (down) {
+					ch_set(&f, "pair_mass", "downstream");
+					ch_set(&g, "pair_mass", "downstream");
+				}
+				/* the SSE2 kernel (IEEE sqrt and division, as
+				 * the plain loop): achieved 1.0e-15 */
+				setenv("JETSPIN_SIMD", "sse2", 1);
+				int rc = ch_create(&f);
+				rc = rc == JS_OK ? ch_create(&g) : rc;
+				rc = rc == JS_OK ? ch_accel(&f, &j, 0, n) : rc;
+				const double *own_rad = j.in.rad;
+				j.in.rad = rad;
+				accs b = oracle(&j);
+				double rms, mx;
+				error_scaled(&j, &b, &rms, &mx);
+				CHECK(rc == JS_OK && mx <= 1e-14,
+				      "nozzle_element = a0 %dD n %zu down %d: "
+				      "rms %.3g max %.3g",
+				      dim, n, down, rms, mx);
+				worst = mx > worst ? mx : worst;
+				/* the geometry's radii: away from that oracle
+				 */
+				rc = ch_accel(&g, &j, 0, n);
+				double m_rms, m_mx;
+				error_scaled(&j, &b, &m_rms, &m_mx);
+				CHECK(rc == JS_OK && (n < 3 || m_mx > 1e-9),
+				      "nozzle_element = own %dD n %zu down %d "
+				      "differs from a0: max %.3g",
+				      dim, n, down, m_mx);
+				if (n >= 3 && m_mx < least_moved)
+					least_moved = m_mx;
+				j.in.rad = own_rad;
+				accs_free(&b);
+				ch_free(&f);
+				ch_free(&g);
+				free(rad);
+				ch_jet_free(&j);
+			}
+	printf("direct, nozzle_element = a0 vs oracle: worst max %.3g; own "
+	       "differs by at least %.3g\n",
+	       worst, least_moved);
+}
+
 /* jets of the kind the tree is tested on, against the oracle */
 static void test_direct_jets(void)
 {
@@ -969,6 +1050,7 @@ int main(int argc, char **argv)
 	variant = "auto";
 	test_variants();
 	test_direct_downstream_mass();
+	test_direct_nozzle_element();
 	/* the tree's tests likewise, once per variant of its kernel */
 	for (size_t v = 0; v < 3; v++) {
 		if (only[0] && strcmp(only, "auto") != 0
