@@ -459,6 +459,12 @@ static int h_ckpt_read(js_ckpt *ck, void *data, size_t bytes)
 	return js_ckpt_get(ck, data, bytes);
 }
 
+/* ABI 2.2: the array site of a nozzle instance. */
+static const js_nozzle_site *h_nozzle_site(js_ctx *ctx)
+{
+	return &ctx->run->sites[ctx->site];
+}
+
 const js_host js_host_table = {
 	.abi_major = JS_ABI_MAJOR,
 	.abi_minor = JS_ABI_MINOR,
@@ -509,6 +515,7 @@ const js_host js_host_table = {
 	.ckpt_read = h_ckpt_read,
 	.derived_find = h_derived_find,
 	.landings = h_landings,
+	.nozzle_site = h_nozzle_site,
 };
 
 /* ---- one table per plugin kind ------------------------------------------- */
@@ -712,6 +719,12 @@ static const js_landing_log *x_landings(js_ctx *ctx)
 	return NULL;
 }
 
+static const js_nozzle_site *x_nozzle_site(js_ctx *ctx)
+{
+	refuse(ctx, "nozzle_site");
+	return NULL;
+}
+
 /* The matrix of plugin.h ("what each kind may call"): everything not named
  * here is for every kind. */
 static void restrict_table(js_host *h, js_plugin_kind k)
@@ -750,6 +763,8 @@ static void restrict_table(js_host *h, js_plugin_kind k)
 	}
 	if (!force && !output)
 		h->obs_wanted = x_obs_wanted;
+	if (k != JS_PLUGIN_NOZZLE)
+		h->nozzle_site = x_nozzle_site;
 	if (!force) {
 		h->gather_rows = x_gather_rows;
 		h->tiles = x_tiles;

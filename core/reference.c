@@ -134,7 +134,9 @@ int js_print_describe(const js_registry *r, const char *name, FILE *out,
 			const size_t *n;
 		} core[] = {{"run", js_run_decl, &js_run_ndecl},
 			    {"jet", js_jet_decl, &js_jet_ndecl},
-			    {"air", js_air_decl, &js_air_ndecl}};
+			    {"air", js_air_decl, &js_air_ndecl},
+			    {"nozzle_array", js_nozzle_array_decl,
+			     &js_nozzle_array_ndecl}};
 		for (size_t k = 0; k < sizeof core / sizeof core[0]; k++)
 			if (!strcmp(name, core[k].name)) {
 				fprintf(out, "[%s] (core section)\n", name);
@@ -180,6 +182,8 @@ int js_print_config_reference(const js_registry *r, FILE *out)
 	table(js_jet_decl, js_jet_ndecl, out, 1);
 	fprintf(out, "## [air] (core)\n\n");
 	table(js_air_decl, js_air_ndecl, out, 1);
+	fprintf(out, "## [nozzle_array] (core)\n\n");
+	table(js_nozzle_array_decl, js_nozzle_array_ndecl, out, 1);
 	int kind = 0;
 	for (size_t i = 0; i < r->nent; i++) {
 		const js_plugin *p = e[i].plugin;

@@ -348,8 +348,8 @@ int js_run_setup_model(js_run *r)
 static int setup_core_sections(js_run *r)
 {
 	if (js_run_setup_model(r) != JS_OK || setup_time(r) != JS_OK ||
-	    setup_job_limit(r) != JS_OK ||
-	    js_run_setup_air(r) != JS_OK)
+	    setup_job_limit(r) != JS_OK || js_run_setup_air(r) != JS_OK ||
+	    js_nozzle_array_setup(r) != JS_OK)
 		return r->d->status;
 	js_plausible_jet(r);
 	return JS_OK;
@@ -416,7 +416,8 @@ static int load_plugins(js_run *r, const char *argv0)
 static int check_section_names(js_run *r)
 {
 	js_diag *d = r->d;
-	static const char *const core[] = {"run", "jet", "air", "sweep"};
+	static const char *const core[] = {"run", "jet", "air", "sweep",
+					   "nozzle_array"};
 	for (size_t s = 0; s < r->cfg.nsec; s++) {
 		const char *name = r->cfg.sec[s].name;
 		int known_core = 0;
@@ -425,9 +426,9 @@ static int check_section_names(js_run *r)
 		if (known_core || js_section_kind(name))
 			continue;
 		static const char *const known[] = {
-			"run",	      "jet",	   "air",	"field",
-			"force.NAME", "integrator", "nozzle",	"collector",
-			"remesh",     "output.NAME"};
+		    "run",	  "jet",	 "air",		"field",
+		    "force.NAME", "integrator",	 "nozzle",	"collector",
+		    "remesh",	  "output.NAME", "nozzle_array"};
 		size_t best = (size_t)-1, bi = 0;
 		for (size_t k = 0; k < sizeof known / sizeof known[0]; k++) {
 			size_t dist = js_edit_distance(name, known[k]);
@@ -439,8 +440,8 @@ static int check_section_names(js_run *r)
 		js_diag_set(d, JS_ERR_CONFIG,
 			    "%s:%d: [%s]: unknown section; expected [run], "
 			    "[jet], [air], [field], [force.NAME], "
-			    "[integrator], [nozzle], [collector], [remesh] or "
-			    "[output.NAME]",
+			    "[integrator], [nozzle], [nozzle_array], "
+			    "[collector], [remesh] or [output.NAME]",
 			    r->cfg.sec[s].file, r->cfg.sec[s].line, name);
 		if (best <= 3)
 			js_diag_append(d, "; did you mean [%s]?", known[bi]);
@@ -534,6 +535,7 @@ static int setup_jet(js_run *r)
 {
 	if (js_initial_jet(r, r->d) != JS_OK || interrupted(r))
 		return r->d->status;
+	js_nozzle_array_place(r, &r->jet, r->nozzle->site);
 	const js_nozzle_ops *no = r->nozzle->plugin->ops;
 	if (no->init && no->init(r->nozzle->self, &r->jet) != JS_OK)
 		return r->d->status ? r->d->status : JS_ERR;
@@ -647,6 +649,8 @@ void js_run_free(js_run *r)
 	js_params_free(r->run_p);
 	js_params_free(r->jet_p);
 	js_params_free(r->air_p);
+	js_params_free(r->array_p);
+	free(r->sites);
 	free(r->output_dir);
 	js_registry_free(&r->reg);
 	js_config_free(&r->cfg);

@@ -33,6 +33,7 @@ struct js_ctx {
 	double seconds;    /* wall time measured in this instance */
 	unsigned long long calls;
 	js_tile_plan *tiles; /* host->tiles of this instance, or NULL */
+	size_t site;	     /* nozzles: index into run->sites */
 	/* forces are timed on a sample of their calls (system.c): ntimed of
 	 * the calls are in `seconds`, nlate of them after the first
 	 * JS_PROFILE_EVERY evaluations (in `late`); 0: every call is timed */
@@ -112,6 +113,9 @@ struct js_run {
 	int after_accel; /* some force has an after_accel op */
 	double air_vx;
 	js_params *air_p;     /* [air] */
+	js_params *array_p;   /* [nozzle_array] (nozzles.c) */
+	js_nozzle_site *sites; /* the nozzles' positions, nsites >= 1 */
+	size_t nsites;
 	int host_misuse;      /* a plugin called a function not for its kind */
 
 	js_obs obs;
@@ -180,6 +184,11 @@ void js_run_free(js_run *r);
 /* [jet] to scales and groups; the initial straight jet (units.c). */
 int js_units_from_jet(js_run *r, js_diag *d);
 int js_initial_jet(js_run *r, js_diag *d);
+
+/* [nozzle_array] into r->sites (needs the units), and the initial jet of
+ * a site moved to its position (nozzles.c). */
+int js_nozzle_array_setup(js_run *r);
+void js_nozzle_array_place(js_run *r, js_jet *j, size_t site);
 
 /* Prints the units, groups and run header to r->log. */
 void js_run_print_header(js_run *r);

@@ -10,6 +10,8 @@ extern const js_param_decl js_jet_decl[];
 extern const size_t js_jet_ndecl;
 extern const js_param_decl js_air_decl[];
 extern const size_t js_air_ndecl;
+extern const js_param_decl js_nozzle_array_decl[]; /* nozzles.c */
+extern const size_t js_nozzle_array_ndecl;
 
 /* The sections that bind a plugin: an exact name, or a prefix ending in
  * '.' (force.NAME, output.NAME); def is the default plugin (NULL: the part

@@ -87,7 +87,8 @@ static int setup_core(js_tk *tk, const char *ini)
 				   "%s: no [jet] section; give one (e.g. "
 				   "JS_TK_DEMO_JET)",
 				   kit_file);
-	if (js_run_setup_model(r) != JS_OK || js_run_setup_air(r) != JS_OK)
+	if (js_run_setup_model(r) != JS_OK || js_run_setup_air(r) != JS_OK ||
+	    js_nozzle_array_setup(r) != JS_OK)
 		return d->status;
 	const char *dir = js_params_get(r->run_p, "output_dir")->str;
 	r->output_dir = strdup(dir ? dir : ".");

@@ -352,6 +352,20 @@ typedef struct js_landing_log {
 	const js_landing *rows;
 } js_landing_log;
 
+/* ABI 2.2: one nozzle of the run's array ([nozzle_array], docs/model.md
+ * "Several jets"). The initial jet of a nozzle starts at its position
+ * (the core moves it there before the nozzle's init); a nozzle that
+ * perturbs its bead perturbs it about (y, z) and uses `phase` when
+ * has_phase is set (else its own). A run without [nozzle_array] has one
+ * site at (0, 0) without a phase. */
+typedef struct js_nozzle_site {
+	size_t size;	     /* sizeof(js_nozzle_site) of the core */
+	size_t index, count; /* this nozzle, 0 .. count-1, of count */
+	double y, z;	     /* centre of the needle, internal length */
+	double phase;	     /* rad, when has_phase */
+	int has_phase;
+} js_nozzle_site;
+
 typedef struct js_collector_ops {
 	int (*create)(const js_host *host, js_ctx *ctx, const js_params *p,
 		      void **self);
@@ -543,7 +557,6 @@ typedef struct js_plugin {
  *   integrator's cached stages are dropped by reset(), called at restart).
  */
 
-
 /* ---- the host: every core service a plugin may use ------------------------ *
  *
  * Each kind gets its own table (the same struct) in which the functions it
@@ -562,6 +575,7 @@ typedef struct js_plugin {
  *   nozzle, collector, remesher
  *                   + jet_insert, jet_remove_leading, jet_resize,
  *                     note_release, note_refinement
+ *   nozzle          + nozzle_site (ABI 2.2)
  *   output          + open_output, close_output, write_checkpoint,
  *                     obs_find, obs_value, obs_label, obs_wanted,
  *                     landings
@@ -726,6 +740,10 @@ struct js_host {
 	 * NULL when the run's collector keeps none. Owned by the collector,
 	 * valid until the next step; the same on every rank. */
 	const js_landing_log *(*landings)(js_ctx *ctx);
+	/* ABI 2.2, nozzles: where this nozzle instance stands in the run's
+	 * nozzle array ([nozzle_array]; js_nozzle_site). Never NULL for a
+	 * nozzle; other kinds are refused. */
+	const js_nozzle_site *(*nozzle_site)(js_ctx *ctx);
 };
 
 /* Every module exports this. */

@@ -23,6 +23,7 @@ typedef struct rotating {
 	js_ctx *ctx;
 	js_insertion ins;
 	double Ks, A, phase;
+	double yc, zc; /* the needle's centre (host->nozzle_site) */
 	int original_velocity;
 } rotating;
 
@@ -88,6 +89,12 @@ static int create(const js_host *host, js_ctx *ctx, const js_params *p,
 			    : 2.0 * M_PI *
 				      gfortran_first_uniform(
 					      (long)host->seed(ctx));
+	/* ABI 2.2: the needle of a nozzle array, its own phase if given */
+	const js_nozzle_site *site = host->nozzle_site(ctx);
+	ro->yc = site->y;
+	ro->zc = site->z;
+	if (site->has_phase)
+		ro->phase = site->phase;
 	ro->original_velocity =
 		strcmp(host->param(p, "velocity")->str, "original") == 0;
 	host->report_group(ctx, "Ks", ro->Ks, NAN);
@@ -100,11 +107,11 @@ static int init(void *self, js_jet *jet)
 	rotating *ro = self;
 	js_state_view v = js_jet_view(jet);
 	size_t z = jet->n - 1;
-	v.y[z] = ro->A * cos(ro->phase);
-	v.z[z] = ro->A * sin(ro->phase);
+	v.y[z] = ro->yc + ro->A * cos(ro->phase);
+	v.z[z] = ro->zc + ro->A * sin(ro->phase);
 	if (!ro->original_velocity) {
-		v.vy[z] = -ro->Ks * v.z[z];
-		v.vz[z] = ro->Ks * v.y[z];
+		v.vy[z] = -ro->Ks * (v.z[z] - ro->zc);
+		v.vz[z] = ro->Ks * (v.y[z] - ro->yc);
 	}
 	return JS_OK;
 }
@@ -113,10 +120,13 @@ static void motion(void *self, const js_eval *ev, js_state_view *d)
 {
 	const rotating *ro = self;
 	size_t z = ev->n - 1;
-	d->y[z] = -ro->Ks * ev->s.z[z];
-	d->z[z] = ro->Ks * ev->s.y[z];
-	d->vy[z] = -ro->Ks * ro->Ks * ev->s.y[z];
-	d->vz[z] = -ro->Ks * ro->Ks * ev->s.z[z];
+	/* about the needle's centre; x - 0.0 is x, so a nozzle on the axis
+	 * moves bit for bit as before */
+	double y = ev->s.y[z] - ro->yc, zz = ev->s.z[z] - ro->zc;
+	d->y[z] = -ro->Ks * zz;
+	d->z[z] = ro->Ks * y;
+	d->vy[z] = -ro->Ks * ro->Ks * y;
+	d->vz[z] = -ro->Ks * ro->Ks * zz;
 }
 
 static void constrain(void *self, const js_jet *jet, js_state_view *y)

@@ -236,7 +236,8 @@ static int setup(js_run *r)
 		return d->status;
 	js_params_rescale(r->run_p, &r->units);
 	js_params_rescale(r->jet_p, &r->units);
-	if (setup_time(r) != JS_OK || js_run_setup_air(r) != JS_OK)
+	if (setup_time(r) != JS_OK || js_run_setup_air(r) != JS_OK ||
+	    js_nozzle_array_setup(r) != JS_OK)
 		return d->status;
 	/* run.output_dir: a name only; nothing is created */
 	const char *dir = js_params_get(r->run_p, "output_dir")->str;
@@ -250,7 +251,7 @@ static int setup(js_run *r)
 		const char *name = r->cfg.sec[s].name;
 		if (!strcmp(name, "run") || !strcmp(name, "jet") ||
 		    !strcmp(name, "air") || !strcmp(name, "sweep") ||
-		    js_section_kind(name))
+		    !strcmp(name, "nozzle_array") || js_section_kind(name))
 			continue;
 		(void)js_edit_distance(name, "output.NAME");
 		return js_diag_set(d, JS_ERR_CONFIG,
@@ -340,6 +341,7 @@ static int setup(js_run *r)
 	if (r->n0 <= JSF_MAX_BEADS) {
 		if (js_initial_jet(r, d) != JS_OK)
 			return d->status;
+		js_nozzle_array_place(r, &r->jet, r->nozzle->site);
 		const js_nozzle_ops *no = r->nozzle->plugin->ops;
 		if (no->init && no->init(r->nozzle->self, &r->jet) != JS_OK)
 			return d->status ? d->status : JS_ERR;
