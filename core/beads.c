@@ -203,9 +203,8 @@ int js_beads_lookup(const js_run *r, const char *name)
 	return -1;
 }
 
-void js_beads_init_row(js_run *r, size_t at)
+void js_beads_init_row(js_run *r, js_jet *j, size_t at)
 {
-	js_jet *j = &r->jet;
 	for (size_t k = 0; k < r->nbeads; k++)
 		j->state[(size_t)r->beads[k].column * j->n + at] =
 		    r->beads[k].initial;

@@ -49,7 +49,7 @@ void js_beads_drop_instance(js_run *r, const js_ctx *c);
 int js_beads_lookup(const js_run *r, const char *name);
 
 /* Sets the plugins' components of bead `at` to their initial values. */
-void js_beads_init_row(js_run *r, size_t at);
+void js_beads_init_row(js_run *r, js_jet *j, size_t at);
 
 /* The print key of component k: the sum over the jet's beads (extensive)
  * or their mean (intensive), nozzle excluded, CGS. */

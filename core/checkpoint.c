@@ -146,6 +146,13 @@ static int stream_hash_to(js_run *r, js_stream *s, long size);
 
 int js_checkpoint_write(js_run *r, const char *name)
 {
+	if (r->multi)
+		return js_diag_set(r->d, JS_ERR_CONFIG,
+				   "%s: a run of %zu jets ([nozzle_array]) "
+				   "cannot write a checkpoint in this build; "
+				   "expected one jet for checkpoints and "
+				   "restarts",
+				   name ? name : "checkpoint", r->multi->K);
 	/* every rank saves its plugins' state (a save may be collective);
 	 * only the root rank's records go into the file */
 	buf recs = {0};

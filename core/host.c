@@ -146,7 +146,7 @@ static int h_jet_insert(js_ctx *ctx, js_jet *jet, size_t at)
 	jet->m[at] = 1.0;
 	jet->q[at] = 1.0;
 	jet->vol[at] = r->units.V0s;
-	js_beads_init_row(r, at);
+	js_beads_init_row(r, jet, at);
 	r->obs.ins_m += 1.0;
 	r->obs.ins_q += 1.0;
 	r->obs.mass_in += 1.0;
@@ -217,11 +217,15 @@ static size_t h_sys_size(js_system *s)
 
 static double *h_sys_state(js_system *s)
 {
+	if (s->run->multi && s == &s->run->sys)
+		return s->run->multi->y;
 	return s->run->jet.state;
 }
 
 static const unsigned char *h_sys_kinds(js_system *s)
 {
+	if (s->run->multi && s == &s->run->sys)
+		return s->run->multi->kinds;
 	return s->kinds;
 }
 
@@ -410,6 +414,8 @@ static int h_bead_set_initial(js_ctx *ctx, js_bead_comp b, double value)
 
 static size_t h_sys_beads(js_system *s)
 {
+	if (s->run->multi && s == &s->run->sys)
+		return s->run->multi->boff[s->run->multi->K];
 	return s->run->jet.n;
 }
 

@@ -11,7 +11,8 @@
 
 static int after_change(js_run *r)
 {
-	if (js_system_resize(&r->sys) != JS_OK)
+	if ((r->multi ? js_multi_resize(r) : js_system_resize(&r->sys)) !=
+	    JS_OK)
 		return js_diag_set(r->d, JS_ERR_NOMEM, "out of memory");
 	((const js_integrator_ops *)r->integrator->plugin->ops)
 		->reset(r->integrator->self);
@@ -30,10 +31,10 @@ static const char *comp_name(const js_run *r, size_t c)
 	return r->jet.dim == 1 ? n1[c] : n3[c];
 }
 
-/* A run that went unstable stops here with where, when and what to do. */
-static int check_stable(js_run *r)
+/* A run that went unstable stops here with where, when and what to do
+ * (one chain; bead numbers count that chain's beads). */
+static int check_stable_chain(js_run *r, const js_jet *j)
 {
-	const js_jet *j = &r->jet;
 	size_t n = j->n, nc = (size_t)j->ncomp;
 	const double *y = j->state;
 	double t_s = j->t * r->units.t0;
@@ -76,11 +77,29 @@ static int check_stable(js_run *r)
 	return JS_OK;
 }
 
+static int check_stable(js_run *r)
+{
+	int rc = JS_OK;
+	for (size_t k = 0; rc == JS_OK && k < js_run_nchains(r); k++)
+		rc = check_stable_chain(r, js_run_chain(r, k));
+	return rc;
+}
+
+/* What outputs see: the jet, or with several jets all of them in one
+ * (chain after chain, multijet.c). */
+static const js_jet *output_jet(js_run *r)
+{
+	return r->multi ? js_multi_all(r) : &r->jet;
+}
+
 static int write_output(js_run *r, js_ctx *c)
 {
 	const js_output_ops *o = c->plugin->ops;
 	double w0 = js_wall_seconds();
-	int rc = o->write(c->self, &r->jet);
+	const js_jet *j = output_jet(r);
+	if (!j)
+		return js_diag_set(r->d, JS_ERR_NOMEM, "out of memory");
+	int rc = o->write(c->self, j);
 	c->seconds += js_wall_seconds() - w0;
 	c->calls++;
 	return rc;
@@ -119,7 +138,9 @@ static int close_outputs(js_run *r)
 	int rc = JS_OK;
 	for (size_t k = 0; k < r->noutputs; k++) {
 		const js_output_ops *o = r->outputs[k]->plugin->ops;
-		if (o->close && o->close(r->outputs[k]->self, &r->jet) != JS_OK &&
+		const js_jet *j = output_jet(r);
+		if (o->close &&
+		    (!j || o->close(r->outputs[k]->self, j) != JS_OK) &&
 		    rc == JS_OK)
 			rc = r->d->status ? r->d->status : JS_ERR_IO;
 	}
@@ -156,9 +177,17 @@ static void summary(js_run *r, double wall)
 	if (r->h_max > 0)
 		fprintf(out, "  step size            %.6g .. %.6g s\n",
 			r->h_min * r->units.t0, r->h_max * r->units.t0);
-	fprintf(out, "  beads at the end     %zu (nozzle included), %llu "
-		     "removed\n",
-		r->jet.n, r->obs.removed_total);
+	if (r->multi)
+		fprintf(out,
+			"  beads at the end     %zu in %zu jets (nozzles "
+			"included), %llu removed\n",
+			r->multi->boff[r->multi->K], r->multi->K,
+			r->obs.removed_total);
+	else
+		fprintf(out,
+			"  beads at the end     %zu (nozzle included), %llu "
+			"removed\n",
+			r->jet.n, r->obs.removed_total);
 	fprintf(out, "  %-28s %10s %12s %7s\n", "plugin [section]", "calls",
 		"seconds", "share");
 	double total = 0.0;
@@ -331,9 +360,11 @@ static int remesh_before_step(js_run *r)
 {
 	if (!r->remesher)
 		return JS_OK;
-	int changed = 0;
-	int rc = ((const js_remesher_ops *)r->remesher->plugin->ops)
-			 ->before_step(r->remesher->self, &r->jet, &changed);
+	int changed = 0, rc = JS_OK;
+	for (size_t k = 0; rc == JS_OK && k < js_run_nchains(r); k++)
+		rc = ((const js_remesher_ops *)r->remesher->plugin->ops)
+			 ->before_step(r->remesher->self, js_run_chain(r, k),
+				       &changed);
 	return rc == JS_OK && changed ? after_change(r) : rc;
 }
 
@@ -361,6 +392,8 @@ static int advance(js_run *r, loop_state *ls, double *h_done, int *at_print)
 	double h = ls->adaptive ? fmin(r->h_next, t_target - j->t)
 				: t_target - j->t;
 	*h_done = h;
+	if (r->multi)
+		js_multi_pack(r);
 	int rc = ls->adaptive
 			 ? js_step_located(r, j->t, h, h_done, &r->h_next)
 			 : io->step(r->integrator->self, &r->sys, j->t, h, h_done,
@@ -374,6 +407,10 @@ static int advance(js_run *r, loop_state *ls, double *h_done, int *at_print)
 		return rc;
 	}
 	j->nstep++;
+	if (r->multi) {
+		j->t = t_target; /* fixed steps only (js_multi_setup) */
+		js_multi_unpack(r);
+	}
 	if (ls->adaptive) {
 		/* a full clipped step lands on the print time */
 		int landed = *h_done >= h && t_target - j->t == h;
@@ -399,8 +436,14 @@ static int check_step(js_run *r)
 	int rc = check_stable(r);
 	if (rc != JS_OK || !r->check_ranks || j->nstep % r->check_ranks)
 		return rc;
-	if (js_comm_same_everywhere(&r->comm, j->state,
-				    (size_t)j->ncomp * j->n * sizeof(double)))
+	int same = 1;
+	for (size_t k = 0; k < js_run_nchains(r); k++) {
+		const js_jet *c = js_run_chain(r, k);
+		same &= js_comm_same_everywhere(&r->comm, c->state,
+						(size_t)c->ncomp * c->n *
+						    sizeof(double));
+	}
+	if (same)
 		return JS_OK;
 	return js_diag_set(r->d, JS_ERR,
 			   "ranks disagree at step %llu (t = %g s): the "
@@ -417,9 +460,11 @@ static int force_updates(js_run *r)
 		const js_force_ops *o = c->plugin->ops;
 		if (c->plugin->abi_minor < 1 || !o->update)
 			continue;
-		int rc = o->update(c->self, &r->jet);
-		if (rc != JS_OK)
-			return rc;
+		for (size_t ch = 0; ch < js_run_nchains(r); ch++) {
+			int rc = o->update(c->self, js_run_chain(r, ch));
+			if (rc != JS_OK)
+				return rc;
+		}
 	}
 	return JS_OK;
 }
@@ -428,14 +473,19 @@ static int force_updates(js_run *r)
 static int chain_events(js_run *r)
 {
 	int rc = JS_OK, changed = 0;
-	if (r->nozzle) {
-		const js_nozzle_ops *no = r->nozzle->plugin->ops;
-		if (no->after_step)
-			rc = no->after_step(r->nozzle->self, &r->jet, &changed);
+	for (size_t k = 0; rc == JS_OK && k < js_run_nchains(r); k++) {
+		js_ctx *nz = r->multi ? r->multi->noz[k] : r->nozzle;
+		js_jet *j = js_run_chain(r, k);
+		if (nz) {
+			const js_nozzle_ops *no = nz->plugin->ops;
+			if (no->after_step)
+				rc = no->after_step(nz->self, j, &changed);
+		}
+		if (rc == JS_OK && r->collector)
+			rc = ((const js_collector_ops *)
+				  r->collector->plugin->ops)
+				 ->after_step(r->collector->self, j, &changed);
 	}
-	if (rc == JS_OK && r->collector)
-		rc = ((const js_collector_ops *)r->collector->plugin->ops)
-			     ->after_step(r->collector->self, &r->jet, &changed);
 	return rc == JS_OK && changed ? after_change(r) : rc;
 }
 

@@ -247,14 +247,6 @@ int js_nozzle_array_setup(js_run *r)
 				   !strcmp(l, "list") ? "positions" : "spacing",
 				   msg);
 		}
-	if (r->nsites > 1) {
-		snprintf(msg, sizeof msg,
-			 "%zu nozzles: several jets in one run are not in "
-			 "this build yet (docs/model.md, \"Several jets\"); "
-			 "expected one nozzle",
-			 r->nsites);
-		return bad(r, lay, "layout", msg);
-	}
 	if (r->dim == 1) {
 		for (size_t i = 0; i < r->nsites; i++)
 			if (r->sites[i].y != 0.0 || r->sites[i].z != 0.0 ||

@@ -535,13 +535,20 @@ static int setup_jet(js_run *r)
 {
 	if (js_initial_jet(r, r->d) != JS_OK || interrupted(r))
 		return r->d->status;
-	js_nozzle_array_place(r, &r->jet, r->nozzle->site);
-	const js_nozzle_ops *no = r->nozzle->plugin->ops;
-	if (no->init && no->init(r->nozzle->self, &r->jet) != JS_OK)
-		return r->d->status ? r->d->status : JS_ERR;
+	if (r->nsites > 1) {
+		/* several jets: every chain placed and given to its nozzle */
+		if (js_multi_setup(r) != JS_OK)
+			return r->d->status ? r->d->status : JS_ERR;
+	} else {
+		js_nozzle_array_place(r, &r->jet, r->nozzle->site);
+		const js_nozzle_ops *no = r->nozzle->plugin->ops;
+		if (no->init && no->init(r->nozzle->self, &r->jet) != JS_OK)
+			return r->d->status ? r->d->status : JS_ERR;
+	}
 	if (r->host_misuse)
 		return r->d->status;
-	if (js_system_init(&r->sys, r) != JS_OK)
+	if (js_system_init(&r->sys, r) != JS_OK ||
+	    (r->multi && js_multi_start(r) != JS_OK))
 		return js_diag_set(r->d, JS_ERR_NOMEM, "out of memory");
 	return JS_OK;
 }
@@ -649,6 +656,7 @@ void js_run_free(js_run *r)
 	js_params_free(r->run_p);
 	js_params_free(r->jet_p);
 	js_params_free(r->air_p);
+	js_multi_free(r);
 	js_params_free(r->array_p);
 	free(r->sites);
 	free(r->output_dir);

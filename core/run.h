@@ -17,6 +17,7 @@
 #include "registry.h"
 
 typedef struct js_run js_run;
+typedef struct js_multi js_multi;
 
 #define JS_PROFILE_EVERY 64
 
@@ -49,6 +50,9 @@ typedef struct js_group {
 /* The integrator's view of the jet: the packed state plus what rhs needs. */
 struct js_system {
 	js_run *run;
+	js_jet *jet;		/* the chain it evaluates: the run's jet, or one
+				   chain of several (multijet.c) */
+	js_ctx *nozzle;		/* that chain's nozzle */
 	size_t size;            /* ncomp * n */
 	unsigned char *kinds;   /* js_comp_kind per state entry */
 	size_t kinds_cap;
@@ -103,6 +107,7 @@ struct js_run {
 
 	js_jet jet;
 	js_system sys;
+	js_multi *multi; /* several jets (multijet.c), NULL for one */
 
 	js_ctx **forces;
 	size_t nforces;
@@ -189,6 +194,47 @@ int js_initial_jet(js_run *r, js_diag *d);
  * a site moved to its position (nozzles.c). */
 int js_nozzle_array_setup(js_run *r);
 void js_nozzle_array_place(js_run *r, js_jet *j, size_t site);
+
+/* Several jets (multijet.c). Chain 0 is r->jet; the integrator's state
+ * (r->sys) is the chains' packed states one after the other in y. */
+struct js_multi {
+	size_t K;
+	js_jet *jets;	/* K chains, jets[0] unused (it is r->jet) */
+	js_system *sub; /* per chain: roles, charges, geometry */
+	js_ctx **noz;	/* per chain nozzle, noz[0] = r->nozzle */
+	size_t *off;	/* K + 1 offsets of the chains in y (values) */
+	size_t *boff;	/* K + 1 offsets in beads */
+	double *y;	/* the integrator's state */
+	unsigned char *kinds;
+	size_t ycap;
+	/* the merged evaluation of the all-jets forces (N = boff[K]) */
+	double *ms, *md, *mm, *mq, *mvol, *mqc, *mfree, *mg;
+	unsigned char *mrole;
+	size_t mcap;
+	js_eval *ev; /* K per-chain evaluations of one rhs */
+	js_geometry *g;
+	js_jet all;  /* every chain in one jet, for the outputs */
+	int any_all; /* some force has JS_SCOPE_ALL_JETS */
+};
+
+/* chain k of the run (0 .. js_run_nchains - 1) */
+static inline js_jet *js_run_chain(js_run *r, size_t k)
+{
+	return k == 0 || !r->multi ? &r->jet : &r->multi->jets[k];
+}
+static inline size_t js_run_nchains(const js_run *r)
+{
+	return r->multi ? r->multi->K : 1;
+}
+int js_multi_setup(js_run *r);	 /* after the nozzle of chain 0 exists */
+int js_multi_start(js_run *r);	 /* after js_system_init of r->sys */
+int js_multi_resize(js_run *r);	 /* after a chain changed */
+void js_multi_pack(js_run *r);	 /* chains -> y before a step */
+void js_multi_unpack(js_run *r); /* y -> chains after a step */
+int js_multi_rhs(js_system *top, double t, const double *y, double *f);
+void js_multi_constrain(js_run *r, double *y);
+const js_jet *js_multi_all(js_run *r); /* the merged jet, refreshed */
+void js_multi_free(js_run *r);
 
 /* Prints the units, groups and run header to r->log. */
 void js_run_print_header(js_run *r);

@@ -32,6 +32,8 @@ int js_system_init(js_system *s, js_run *r)
 {
 	memset(s, 0, sizeof *s);
 	s->run = r;
+	s->jet = &r->jet;
+	s->nozzle = r->nozzle;
 	s->clock_cost = clock_overhead();
 	return js_system_resize(s);
 }
@@ -112,7 +114,7 @@ static int stuck_stress(const js_run *r)
 int js_system_resize(js_system *s)
 {
 	js_run *r = s->run;
-	js_jet *j = &r->jet;
+	js_jet *j = s->jet;
 	size_t n = j->n, nc = (size_t)j->ncomp;
 	if (js_geom_reserve(&s->geom, n) != JS_OK)
 		return JS_ERR_NOMEM;
@@ -173,7 +175,7 @@ int js_system_resize(js_system *s)
 static int derive_stage(js_system *s, js_eval *ev)
 {
 	js_run *r = s->run;
-	const js_jet *j = &r->jet;
+	const js_jet *j = s->jet;
 	const size_t n = j->n;
 	for (size_t i = 0; i < n; i++) {
 		s->d_mfac[i] = 1.0;
@@ -208,7 +210,7 @@ static int make_eval(js_system *s, double t, const double *y, js_eval *ev,
 		     js_geometry *g)
 {
 	js_run *r = s->run;
-	const js_jet *j = &r->jet;
+	const js_jet *j = s->jet;
 	ev->size = sizeof *ev;
 	ev->t = t;
 	ev->dim = j->dim;
@@ -239,10 +241,11 @@ static int make_eval(js_system *s, double t, const double *y, js_eval *ev,
 	/* Frozen beads neither feel nor exert Coulomb forces. */
 	for (size_t i = 0; i < j->n; i++)
 		s->qc[i] = (s->role[i] & JS_ROLE_FROZEN) ? 0.0 : j->q[i];
-	if (j->blocked != JS_NONE && r->nozzle) {
-		const js_nozzle_ops *no = r->nozzle->plugin->ops;
+	if (j->blocked != JS_NONE && s->nozzle) {
+		const js_nozzle_ops *no = s->nozzle->plugin->ops;
 		if (no->blocked_charge)
-			s->qc[j->blocked] *= no->blocked_charge(r->nozzle->self, ev);
+			s->qc[j->blocked] *=
+			    no->blocked_charge(s->nozzle->self, ev);
 	}
 	return JS_OK;
 }
@@ -252,11 +255,11 @@ static int make_eval(js_system *s, double t, const double *y, js_eval *ev,
 static int gather_rates(js_system *s, double *f)
 {
 	js_run *r = s->run;
-	const js_jet *j = &r->jet;
+	const js_jet *j = s->jet;
 	size_t n = j->n, d = (size_t)j->dim, nc = (size_t)j->ncomp;
-	double *stack[16], **rows = stack;
+	double *stack[16] = {NULL}, **rows = stack;
 	if (nc - d > sizeof stack / sizeof stack[0] &&
-	    !(rows = malloc((nc - d) * sizeof *rows)))
+	    !(rows = calloc(nc - d, sizeof *rows)))
 		return JS_ERR_NOMEM;
 	size_t na = 0;
 	for (size_t c = d; c < nc; c++)
@@ -269,10 +272,53 @@ static int gather_rates(js_system *s, double *f)
 	return rc;
 }
 
+/* Frozen, blocked and nozzle beads take no force and do not move by
+ * themselves; the nozzle plugin prescribes the nozzle's motion. */
+static void mask_rates(js_system *s, double *f, const double *st)
+{
+	const js_jet *j = s->jet;
+	size_t n = j->n;
+	const double *fm = s->free_mask;
+	for (size_t c = 0; c < (size_t)j->ncomp; c++) {
+		double *fc = f + c * n;
+		const double *m = fc == st ? s->st_mask : fm;
+		if (s->kinds[c * n] == JS_KIND_CARRIED && n) {
+			memset(fc, 0, n * sizeof *fc);
+			continue;
+		}
+		/* a select, not a product: 0 * inf would be NaN */
+		for (size_t i = 0; i < n; i++)
+			fc[i] = m[i] != 0.0 ? fc[i] : 0.0;
+	}
+}
+
+/* One force's accel, timed on the sample of evaluations. */
+static int timed_accel(js_system *s, js_ctx *c, const js_eval *ev,
+		       js_state_view *d, size_t lo, size_t hi, int early,
+		       int timed)
+{
+	const js_force_ops *o = c->plugin->ops;
+	double w0 = timed ? js_wall_seconds() : 0.0;
+	int rc = o->accel(c->self, ev, d, lo, hi);
+	if (timed) {
+		double dt = fmax(js_wall_seconds() - w0 - s->clock_cost, 0.0);
+		c->seconds += dt;
+		c->ntimed++;
+		if (!early) {
+			c->late += dt;
+			c->nlate++;
+		}
+	}
+	c->calls++;
+	return rc;
+}
+
 int js_system_rhs(js_system *s, double t, const double *y, double *f)
 {
 	js_run *r = s->run;
-	const js_jet *j = &r->jet;
+	if (r->multi && s == &r->sys)
+		return js_multi_rhs(s, t, y, f);
+	const js_jet *j = s->jet;
 	size_t n = j->n;
 	js_eval ev;
 	js_geometry g;
@@ -298,41 +344,15 @@ int js_system_rhs(js_system *s, double t, const double *y, double *f)
 	int early = s->nrhs < JS_PROFILE_EVERY;
 	int timed = early || (s->nrhs % JS_PROFILE_EVERY) == 0;
 	for (size_t k = 0; k < r->nforces; k++) {
-		js_ctx *c = r->forces[k];
-		const js_force_ops *o = c->plugin->ops;
-		double w0 = timed ? js_wall_seconds() : 0.0;
-		int rc = o->accel(c->self, &ev, &d, lo, hi);
-		if (timed) {
-			double dt = fmax(js_wall_seconds() - w0 - s->clock_cost,
-					 0.0);
-			c->seconds += dt;
-			c->ntimed++;
-			if (!early) {
-				c->late += dt;
-				c->nlate++;
-			}
-		}
-		c->calls++;
+		int rc =
+		    timed_accel(s, r->forces[k], &ev, &d, lo, hi, early, timed);
 		if (rc != JS_OK)
 			return rc;
 	}
-	/* Frozen, blocked and nozzle beads take no force and do not move by
-	 * themselves; the nozzle plugin prescribes the nozzle's motion. */
-	const double *fm = s->free_mask;
-	for (size_t c = 0; c < (size_t)j->ncomp; c++) {
-		double *fc = f + c * n;
-		const double *m = fc == d.st ? s->st_mask : fm;
-		if (s->kinds[c * n] == JS_KIND_CARRIED && n) {
-			memset(fc, 0, n * sizeof *fc);
-			continue;
-		}
-		/* a select, not a product: 0 * inf would be NaN */
-		for (size_t i = 0; i < n; i++)
-			fc[i] = m[i] != 0.0 ? fc[i] : 0.0;
-	}
-	if (r->nozzle)
-		((const js_nozzle_ops *)r->nozzle->plugin->ops)
-			->motion(r->nozzle->self, &ev, &d);
+	mask_rates(s, f, d.st);
+	if (s->nozzle)
+		((const js_nozzle_ops *)s->nozzle->plugin->ops)
+		    ->motion(s->nozzle->self, &ev, &d);
 	if (r->comm.size > 1 && gather_rates(s, f) != JS_OK)
 		return JS_ERR;
 	if (r->after_accel) {
@@ -358,7 +378,7 @@ int js_system_rhs(js_system *s, double t, const double *y, double *f)
 int js_system_noise(js_system *s, double t, const double *y, double *b)
 {
 	js_run *r = s->run;
-	const js_jet *j = &r->jet;
+	const js_jet *j = s->jet;
 	size_t n = j->n;
 	js_eval ev;
 	js_geometry g;
@@ -401,14 +421,17 @@ int js_system_noise(js_system *s, double t, const double *y, double *b)
 
 void js_system_constrain(js_system *s, double *y)
 {
-	js_run *r = s->run;
-	if (!r->nozzle)
+	if (s->run->multi && s == &s->run->sys) {
+		js_multi_constrain(s->run, y);
 		return;
-	const js_nozzle_ops *o = r->nozzle->plugin->ops;
+	}
+	if (!s->nozzle)
+		return;
+	const js_nozzle_ops *o = s->nozzle->plugin->ops;
 	if (!o->constrain)
 		return;
-	js_state_view v = js_view_of(y, r->jet.n, r->jet.dim);
-	o->constrain(r->nozzle->self, &r->jet, &v);
+	js_state_view v = js_view_of(y, s->jet->n, s->jet->dim);
+	o->constrain(s->nozzle->self, s->jet, &v);
 }
 
 /* Counter-based normals: the value for (seed, step, bead, draw) does not
@@ -447,6 +470,172 @@ void js_system_normals(js_system *s, unsigned long long draw, double *out,
 					rad * sin(2.0 * M_PI * u2);
 		}
 	}
+}
+
+/* ---- several jets (docs/model.md, "Several jets") ------------------------ */
+
+static int scope_all(const js_ctx *c)
+{
+	const js_force_ops *o = c->plugin->ops;
+	return c->plugin->abi_minor >= 2 && o->scope == JS_SCOPE_ALL_JETS;
+}
+
+/* Chain k's evaluations into the merged one of the all-jets forces: the
+ * chains one after the other, in every column and per-bead array. */
+static void merge_eval(js_multi *M, size_t nc, int dim, js_eval *mev,
+		       js_geometry *mg, const double *y)
+{
+	size_t N = M->boff[M->K];
+	for (size_t k = 0; k < M->K; k++) {
+		size_t nk = M->sub[k].jet->n, b = M->boff[k];
+		const double *yk = y + M->off[k];
+		for (size_t c = 0; c < nc; c++)
+			memcpy(M->ms + c * N + b, yk + c * nk, nk * sizeof *yk);
+		const js_eval *e = &M->ev[k];
+		memcpy(M->mm + b, e->m, nk * sizeof(double));
+		memcpy(M->mq + b, e->q, nk * sizeof(double));
+		memcpy(M->mvol + b, e->vol, nk * sizeof(double));
+		memcpy(M->mqc + b, e->qc, nk * sizeof(double));
+		memcpy(M->mfree + b, e->free, nk * sizeof(double));
+		memcpy(M->mrole + b, e->role, nk);
+		const js_geometry *g = &M->g[k];
+		const double *src[11] = {g->len, g->tx,	    g->ty, g->tz,
+					 g->dv,	 g->radius, g->k,  g->cx,
+					 g->cy,	 g->cz,	    g->ut};
+		for (size_t a = 0; a < 11; a++)
+			if (src[a])
+				memcpy(M->mg + a * N + b, src[a],
+				       nk * sizeof(double));
+	}
+	const js_geometry *g0 = &M->g[0];
+	const double **dst[11] = {&mg->len, &mg->tx,	 &mg->ty, &mg->tz,
+				  &mg->dv,  &mg->radius, &mg->k,  &mg->cx,
+				  &mg->cy,  &mg->cz,	 &mg->ut};
+	const double *src0[11] = {g0->len, g0->tx,     g0->ty, g0->tz,
+				  g0->dv,  g0->radius, g0->k,  g0->cx,
+				  g0->cy,  g0->cz,     g0->ut};
+	for (size_t a = 0; a < 11; a++)
+		*dst[a] = src0[a] ? M->mg + a * N : NULL;
+	*mev = M->ev[0];
+	mev->n = N;
+	js_state_view sv = js_view_of(M->ms, N, dim);
+	mev->s = js_const_view(&sv);
+	mev->m = M->mm;
+	mev->q = M->mq;
+	mev->vol = M->mvol;
+	mev->qc = M->mqc;
+	mev->free = M->mfree;
+	mev->role = M->mrole;
+	mev->g = mg;
+	mev->blocked = JS_NONE; /* each chain's held bead is in role[] */
+	mev->derived = NULL;
+}
+
+/* The right-hand side of several jets: every chain's forces on that
+ * chain as if it were alone, the all-jets forces once over the merged
+ * beads (their rows spread over the ranks like one jet's), then each
+ * chain's masks and nozzle. Each row is summed by one rank in a fixed
+ * order, so the result does not depend on the number of ranks. */
+int js_multi_rhs(js_system *top, double t, const double *y, double *f)
+{
+	js_run *r = top->run;
+	js_multi *M = r->multi;
+	const size_t K = M->K, N = M->boff[K];
+	const size_t nc = (size_t)r->jet.ncomp, dim = (size_t)r->jet.dim;
+	int early = top->nrhs < JS_PROFILE_EVERY;
+	int timed = early || (top->nrhs % JS_PROFILE_EVERY) == 0;
+	memset(f, 0, top->size * sizeof *f);
+	for (size_t k = 0; k < K; k++) {
+		js_system *s = &M->sub[k];
+		size_t nk = s->jet->n;
+		const double *yk = y + M->off[k];
+		double *fk = f + M->off[k];
+		int rc = make_eval(s, t, yk, &M->ev[k], &M->g[k]);
+		if (rc != JS_OK)
+			return rc;
+		M->ev[k].chain = top->chain;
+		js_state_view d = js_view_of(fk, nk, (int)dim);
+		memcpy(d.x, M->ev[k].s.vx, nk * sizeof *f);
+		memcpy(d.y, M->ev[k].s.vy, nk * sizeof *f);
+		memcpy(d.z, M->ev[k].s.vz, nk * sizeof *f);
+		size_t lo, hi;
+		js_comm_rows(&r->comm, nk, &lo, &hi);
+		for (size_t c = 0; c < r->nforces; c++) {
+			if (scope_all(r->forces[c]))
+				continue;
+			rc = timed_accel(top, r->forces[c], &M->ev[k], &d, lo,
+					 hi, early, timed);
+			if (rc != JS_OK)
+				return rc;
+		}
+		if (r->comm.size > 1 && gather_rates(s, fk) != JS_OK)
+			return JS_ERR;
+	}
+	if (M->any_all) {
+		js_eval mev;
+		js_geometry mg;
+		merge_eval(M, nc, (int)dim, &mev, &mg, y);
+		memset(M->md, 0, nc * N * sizeof *M->md);
+		js_state_view dm = js_view_of(M->md, N, (int)dim);
+		size_t lo, hi;
+		js_comm_rows(&r->comm, N, &lo, &hi);
+		for (size_t c = 0; c < r->nforces; c++) {
+			if (!scope_all(r->forces[c]))
+				continue;
+			int rc = timed_accel(top, r->forces[c], &mev, &dm, lo,
+					     hi, early, timed);
+			if (rc != JS_OK)
+				return rc;
+		}
+		if (r->comm.size > 1) {
+			double *rows[3] = {dm.vx, dm.vy, dm.vz};
+			double *cols[64];
+			size_t na = 0;
+			for (size_t a = 0; a < 3; a++)
+				cols[na++] = rows[a];
+			for (size_t c = 2 * dim; c < nc && na < 64; c++)
+				cols[na++] = M->md + c * N;
+			if (js_comm_gather_rows(&r->comm, cols, na, N) != 0)
+				return JS_ERR;
+		}
+		for (size_t k = 0; k < K; k++) {
+			size_t nk = M->sub[k].jet->n, b = M->boff[k];
+			double *fk = f + M->off[k];
+			for (size_t c = dim; c < nc; c++)
+				for (size_t i = 0; i < nk; i++)
+					fk[c * nk + i] += M->md[c * N + b + i];
+		}
+	}
+	for (size_t k = 0; k < K; k++) {
+		js_system *s = &M->sub[k];
+		size_t nk = s->jet->n;
+		double *fk = f + M->off[k];
+		js_state_view d = js_view_of(fk, nk, (int)dim);
+		mask_rates(s, fk, d.st);
+		if (s->nozzle)
+			((const js_nozzle_ops *)s->nozzle->plugin->ops)
+			    ->motion(s->nozzle->self, &M->ev[k], &d);
+		if (!r->after_accel)
+			continue;
+		size_t lo, hi;
+		js_comm_rows(&r->comm, nk, &lo, &hi);
+		for (size_t c = 0; c < r->nforces; c++) {
+			const js_force_ops *o = r->forces[c]->plugin->ops;
+			if (!o->after_accel)
+				continue;
+			int rc = o->after_accel(r->forces[c]->self, &M->ev[k],
+						&d, lo, hi);
+			if (rc != JS_OK)
+				return rc;
+		}
+		for (size_t i = 0; i < nk; i++)
+			d.st[i] = s->st_mask[i] != 0.0 ? d.st[i] : 0.0;
+		if (r->comm.size > 1 &&
+		    js_comm_gather_rows(&r->comm, &d.st, 1, nk) != 0)
+			return JS_ERR;
+	}
+	top->nrhs++;
+	return JS_OK;
 }
 
 /* The evaluation rhs and noise hand to the forces, for the plugin test kit

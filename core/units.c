@@ -146,7 +146,7 @@ int js_initial_jet(js_run *r, js_diag *d)
 		j->q[i] = 1.0;
 		j->vol[i] = u->V0s;
 		j->frozen[i] = 0;
-		js_beads_init_row(r, i);
+		js_beads_init_row(r, j, i);
 	}
 	j->t = 0.0;
 	j->nstep = 0;

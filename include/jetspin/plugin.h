@@ -247,7 +247,18 @@ typedef struct js_force_ops {
 	 * state, e.g. a quantity for the per-bead outputs. It changes nothing
 	 * else of the jet. */
 	int (*update)(void *self, js_jet *jet);
+	/* ABI 2.2 (read only from plugins built for minor >= 2): JS_SCOPE_*,
+	 * what one accel call sees in a run of several jets ([nozzle_array],
+	 * docs/model.md "Several jets"). 0, JS_SCOPE_CHAIN: one chain at a
+	 * time, as if it were the run's only jet (the forces along a chain);
+	 * JS_SCOPE_ALL_JETS: every bead of every jet in one evaluation, the
+	 * chains one after the other (bead 0 of chain k+1 follows chain k's
+	 * nozzle), rows [lo, hi) of all of them (the Coulomb sums). In a run
+	 * of one jet both are the same call. */
+	unsigned scope;
 } js_force_ops;
+
+enum { JS_SCOPE_CHAIN = 0u, JS_SCOPE_ALL_JETS = 1u };
 
 /* ---- integrators --------------------------------------------------------- */
 

@@ -75,6 +75,8 @@ static const js_force_ops ops = {
     .create = create,
     .accel = accel,
     .destroy = destroy,
+    /* ABI 2.2: the sum runs over every bead of every jet */
+    .scope = JS_SCOPE_ALL_JETS,
 };
 
 static const js_plugin plugin = {

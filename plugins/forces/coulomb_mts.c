@@ -753,6 +753,8 @@ static const js_force_ops ops = {
     .interval_end = interval_end,
     .save = save,
     .load = load,
+    /* ABI 2.2: the sum runs over every bead of every jet */
+    .scope = JS_SCOPE_ALL_JETS,
 };
 
 static const js_plugin plugin = {
