@@ -146,7 +146,7 @@ static int h_jet_insert(js_ctx *ctx, js_jet *jet, size_t at)
 	jet->m[at] = 1.0;
 	jet->q[at] = 1.0;
 	jet->vol[at] = r->units.V0s;
-	js_beads_init_row(r, at);
+	js_beads_init_row(r, jet, at);
 	r->obs.ins_m += 1.0;
 	r->obs.ins_q += 1.0;
 	r->obs.mass_in += 1.0;
@@ -217,11 +217,15 @@ static size_t h_sys_size(js_system *s)
 
 static double *h_sys_state(js_system *s)
 {
+	if (s->run->multi && s == &s->run->sys)
+		return s->run->multi->y;
 	return s->run->jet.state;
 }
 
 static const unsigned char *h_sys_kinds(js_system *s)
 {
+	if (s->run->multi && s == &s->run->sys)
+		return s->run->multi->kinds;
 	return s->kinds;
 }
 
@@ -410,6 +414,8 @@ static int h_bead_set_initial(js_ctx *ctx, js_bead_comp b, double value)
 
 static size_t h_sys_beads(js_system *s)
 {
+	if (s->run->multi && s == &s->run->sys)
+		return s->run->multi->boff[s->run->multi->K];
 	return s->run->jet.n;
 }
 
@@ -457,6 +463,12 @@ static int h_ckpt_write(js_ckpt *ck, const void *data, size_t bytes)
 static int h_ckpt_read(js_ckpt *ck, void *data, size_t bytes)
 {
 	return js_ckpt_get(ck, data, bytes);
+}
+
+/* ABI 2.2: the array site of a nozzle instance. */
+static const js_nozzle_site *h_nozzle_site(js_ctx *ctx)
+{
+	return &ctx->run->sites[ctx->site];
 }
 
 const js_host js_host_table = {
@@ -509,6 +521,7 @@ const js_host js_host_table = {
 	.ckpt_read = h_ckpt_read,
 	.derived_find = h_derived_find,
 	.landings = h_landings,
+	.nozzle_site = h_nozzle_site,
 };
 
 /* ---- one table per plugin kind ------------------------------------------- */
@@ -712,6 +725,12 @@ static const js_landing_log *x_landings(js_ctx *ctx)
 	return NULL;
 }
 
+static const js_nozzle_site *x_nozzle_site(js_ctx *ctx)
+{
+	refuse(ctx, "nozzle_site");
+	return NULL;
+}
+
 /* The matrix of plugin.h ("what each kind may call"): everything not named
  * here is for every kind. */
 static void restrict_table(js_host *h, js_plugin_kind k)
@@ -750,6 +769,8 @@ static void restrict_table(js_host *h, js_plugin_kind k)
 	}
 	if (!force && !output)
 		h->obs_wanted = x_obs_wanted;
+	if (k != JS_PLUGIN_NOZZLE)
+		h->nozzle_site = x_nozzle_site;
 	if (!force) {
 		h->gather_rows = x_gather_rows;
 		h->tiles = x_tiles;
