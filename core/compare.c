@@ -28,7 +28,7 @@
 
 #include "jetspin/plugin.h"
 
-#define MAX_KEYS 64
+#define MAX_KEYS 256
 
 typedef struct table {
 	char path[4096];
@@ -148,6 +148,44 @@ static double se_of(const double *v, size_t n)
 	return sqrt(ss / (double)(n - 1) / (double)n);
 }
 
+/* Mean of n values v[0], v[stride], ... and its batch-means standard
+ * error: nb consecutive batches, sd(batch means)/sqrt(nb); NAN when n < nb.
+ * A constant column gives its value and no error (rounded sums of batches
+ * of unequal length would differ in the last bit). */
+static void batch_means(const double *v, size_t stride, size_t n, int nb,
+			double *mean, double *se)
+{
+	*mean = *se = NAN;
+	if (!n)
+		return;
+	size_t r = 0;
+	while (r < n && v[r * stride] == v[0])
+		r++;
+	if (r == n) {
+		*mean = v[0];
+		*se = n >= (size_t)nb ? 0.0 : NAN;
+		return;
+	}
+	double sum = 0.0, bmean[1000];
+	if (n < (size_t)nb) {
+		for (r = 0; r < n; r++)
+			sum += v[r * stride];
+		*mean = sum / (double)n;
+		return;
+	}
+	for (int b = 0; b < nb; b++) {
+		size_t r0 = n * (size_t)b / (size_t)nb;
+		size_t r1 = n * (size_t)(b + 1) / (size_t)nb;
+		double bs = 0.0;
+		for (r = r0; r < r1; r++)
+			bs += v[r * stride];
+		sum += bs;
+		bmean[b] = bs / (double)(r1 - r0);
+	}
+	*mean = sum / (double)n;
+	*se = se_of(bmean, (size_t)nb);
+}
+
 /* Mean and batch-means standard error of column k over rows with t in
  * [w0, w1]. */
 static stats window_stats(const table *t, int k, int kt, double w0, double w1,
@@ -164,31 +202,40 @@ static stats window_stats(const table *t, int k, int kt, double w0, double w1,
 		}
 	}
 	stats s = {NAN, NAN, lo < hi ? hi - lo : 0};
-	if (s.n < (size_t)nb)
-		return s;
-	double sum = 0.0, bmean[1000];
-	for (int b = 0; b < nb; b++) {
-		size_t r0 = lo + s.n * (size_t)b / (size_t)nb;
-		size_t r1 = lo + s.n * (size_t)(b + 1) / (size_t)nb;
-		double bs = 0.0;
-		for (size_t r = r0; r < r1; r++)
-			bs += t->v[r * (size_t)t->nkeys + (size_t)k];
-		sum += bs;
-		bmean[b] = bs / (double)(r1 - r0);
-	}
-	s.mean = sum / (double)s.n;
-	s.se = se_of(bmean, (size_t)nb);
-	/* a constant column: its value and no error (rounded sums of
-	 * batches of unequal length would differ in the last bit) */
-	double v0 = t->v[lo * (size_t)t->nkeys + (size_t)k];
-	size_t r = lo;
-	while (r < hi && t->v[r * (size_t)t->nkeys + (size_t)k] == v0)
-		r++;
-	if (r == hi) {
-		s.mean = v0;
-		s.se = 0.0;
-	}
+	if (s.n)
+		batch_means(t->v + lo * (size_t)t->nkeys + (size_t)k,
+			    (size_t)t->nkeys, s.n, nb, &s.mean, &s.se);
 	return s;
+}
+
+int js_window_means(const char *path, const char *const *keys, size_t nk,
+		    double w0, double w1, int nb, double *mean, double *se,
+		    size_t *nrows, js_diag *d)
+{
+	table *t = calloc(1, sizeof *t);
+	if (!t)
+		return js_diag_set(d, JS_ERR_NOMEM, "out of memory");
+	int rc = read_table(t, path, d);
+	int kt = rc == JS_OK ? column(t, "t") : -1;
+	if (rc == JS_OK && kt < 0)
+		rc = js_diag_set(d, JS_ERR_CONFIG,
+				 "%s has no column t (s): the statistics must "
+				 "print the key t",
+				 t->path);
+	*nrows = 0;
+	for (size_t i = 0; i < nk; i++) {
+		mean[i] = se[i] = NAN;
+		int k = rc == JS_OK ? column(t, keys[i]) : -1;
+		if (k < 0)
+			continue;
+		stats st = window_stats(t, k, kt, w0, w1, nb);
+		mean[i] = st.mean;
+		se[i] = st.se;
+		*nrows = st.n;
+	}
+	free(t->v);
+	free(t);
+	return rc;
 }
 
 typedef struct opts {
@@ -274,19 +321,185 @@ static double span_end(const table *t, int kt, int last)
 /* One side of the comparison: a run, or an ensemble of K runs given as a
  * comma-separated list (realizations of one setting). */
 #define MAX_RUNS 256
+
+/* An ensemble summary: one point of a sweep's ensemble.csv, its window,
+ * realizations and, per key, the ensemble mean and its error. */
+typedef struct summ {
+	char path[4096];
+	long point, K;
+	double w0, w1;
+	int nkeys;
+	char keys[MAX_KEYS][32];
+	double mean[MAX_KEYS], se[MAX_KEYS];
+} summ;
+
 typedef struct group {
 	table *t[MAX_RUNS];
 	size_t k;
+	summ *s; /* or an ensemble summary */
 	const char *arg;
 } group;
 
+/* Is arg an ensemble summary: a sweep folder with ensemble.csv (and no
+ * statistics of a run), or a file whose header starts with "point,", either
+ * with an optional ":POINT"? Sets the file and the point (-1: none). */
+static int is_summary(const char *arg, char *path, size_t n, long *point)
+{
+	struct stat sb;
+	char base[3800];
+	snprintf(base, sizeof base, "%s", arg);
+	*point = -1;
+	if (stat(base, &sb) != 0) {
+		char *colon = strrchr(base, ':'), *end;
+		if (!colon || colon == base)
+			return 0;
+		long p = strtol(colon + 1, &end, 10);
+		if (end == colon + 1 || *end || p < 0)
+			return 0;
+		*colon = '\0';
+		if (stat(base, &sb) != 0)
+			return 0;
+		*point = p;
+	}
+	if (S_ISDIR(sb.st_mode)) {
+		char probe[4200];
+		snprintf(probe, sizeof probe, "%s/statout.dat", base);
+		if (stat(probe, &sb) == 0)
+			return 0;
+		snprintf(probe, sizeof probe, "%s/sweep_samples.csv", base);
+		if (stat(probe, &sb) == 0)
+			return 0;
+		snprintf(path, n, "%s/ensemble.csv", base);
+		return stat(path, &sb) == 0;
+	}
+	snprintf(path, n, "%s", base);
+	FILE *f = fopen(path, "r");
+	char head[8];
+	int yes =
+	    f && fgets(head, sizeof head, f) && !strncmp(head, "point,", 6);
+	if (f)
+		fclose(f);
+	return yes;
+}
+
+static int split_csv(char *line, char **field, int max)
+{
+	int n = 0;
+	line[strcspn(line, "\r\n")] = '\0';
+	for (char *p = line; n < max;) {
+		field[n++] = p;
+		p = strchr(p, ',');
+		if (!p)
+			break;
+		*p++ = '\0';
+	}
+	return n;
+}
+
+static int read_summary(summ *s, js_diag *d)
+{
+	FILE *f = fopen(s->path, "r");
+	if (!f)
+		return js_diag_set(d, JS_ERR_CONFIG, "compare: cannot read %s",
+				   s->path);
+	enum { MAXF = 3 * MAX_KEYS + 64 };
+	static char head[65536], line[65536], rest[65536];
+	char *hf[MAXF], *rf[MAXF];
+	int nh = fgets(head, sizeof head, f) ? split_csv(head, hf, MAXF) : 0;
+	int kk = -1, k0 = -1, k1 = -1, lineno = 1, rows = 0, nr = 0;
+	for (int i = 0; i < nh; i++) {
+		kk = strcmp(hf[i], "realizations") ? kk : i;
+		k0 = strcmp(hf[i], "window_start_s") ? k0 : i;
+		k1 = strcmp(hf[i], "window_end_s") ? k1 : i;
+	}
+	if (kk < 0 || k0 < 0 || k1 < 0) {
+		fclose(f);
+		return js_diag_set(d, JS_ERR_CONFIG,
+				   "compare: %s:1: expected the header of a "
+				   "sweep's ensemble.csv (point, realizations, "
+				   "window_start_s, window_end_s, KEY_mean, "
+				   "KEY_se, KEY_batch_se)",
+				   s->path);
+	}
+	int found = 0;
+	while (fgets(line, sizeof line, f)) {
+		lineno++;
+		if (strspn(line, " \t\r\n") == strlen(line))
+			continue;
+		rows++;
+		nr = split_csv(line, rf, MAXF);
+		long p = strtol(rf[0], NULL, 10);
+		if (s->point < 0 ? rows == 1 : p == s->point) {
+			found = lineno;
+			break;
+		}
+	}
+	/* a summary of several points needs one named */
+	while (s->point < 0 && found && fgets(rest, sizeof rest, f))
+		rows += strspn(rest, " \t\r\n") < strlen(rest);
+	fclose(f);
+	if (!found && s->point >= 0)
+		return js_diag_set(d, JS_ERR_CONFIG,
+				   "compare: %s: no point %ld", s->path,
+				   s->point);
+	if (!found || (s->point < 0 && rows > 1))
+		return js_diag_set(d, JS_ERR_CONFIG,
+				   "compare: %s holds %d points; name one as "
+				   "%s:POINT (the column point)",
+				   s->path, rows, s->path);
+	if (nr != nh)
+		return js_diag_set(
+		    d, JS_ERR_CONFIG,
+		    "compare: %s:%d: %d fields, the header has %d", s->path,
+		    found, nr, nh);
+	char *end;
+	s->K = strtol(rf[kk], &end, 10);
+	s->w0 = strtod(rf[k0], NULL);
+	s->w1 = strtod(rf[k1], NULL);
+	if (s->K < 1 || !(s->w1 > s->w0))
+		return js_diag_set(d, JS_ERR_CONFIG,
+				   "compare: %s:%d: expected realizations >= 1 "
+				   "and window_start_s < window_end_s",
+				   s->path, found);
+	for (int i = 0; i < nh && s->nkeys < MAX_KEYS; i++) {
+		size_t len = strlen(hf[i]);
+		if (len < 6 || strcmp(hf[i] + len - 5, "_mean") ||
+		    len - 5 >= sizeof s->keys[0] || i + 2 >= nh)
+			continue;
+		/* KEY_mean, KEY_se, KEY_batch_se */
+		char *key = s->keys[s->nkeys], want[48];
+		memcpy(key, hf[i], len - 5);
+		key[len - 5] = '\0';
+		snprintf(want, sizeof want, "%s_se", key);
+		if (strcmp(hf[i + 1], want))
+			continue;
+		s->mean[s->nkeys] = strtod(rf[i], NULL);
+		/* one realization: its own batch-means error */
+		s->se[s->nkeys] = strtod(rf[s->K > 1 ? i + 1 : i + 2], NULL);
+		s->nkeys++;
+	}
+	return JS_OK;
+}
+
 static int read_group(group *g, const char *arg, js_diag *d)
 {
+	g->arg = arg;
+	if (!strchr(arg, ',')) {
+		summ sm;
+		memset(&sm, 0, sizeof sm);
+		if (is_summary(arg, sm.path, sizeof sm.path, &sm.point)) {
+			g->s = malloc(sizeof *g->s);
+			if (!g->s)
+				return js_diag_set(d, JS_ERR_NOMEM,
+						   "out of memory");
+			*g->s = sm;
+			return read_summary(g->s, d);
+		}
+	}
 	char *copy = malloc(strlen(arg) + 1), *save = NULL;
 	if (!copy)
 		return js_diag_set(d, JS_ERR_NOMEM, "out of memory");
 	strcpy(copy, arg);
-	g->arg = arg;
 	int rc = JS_OK;
 	for (char *w = strtok_r(copy, ",", &save); w && rc == JS_OK;
 	     w = strtok_r(NULL, ",", &save)) {
@@ -318,6 +531,7 @@ static int read_group(group *g, const char *arg, js_diag *d)
 
 static void free_group(group *g)
 {
+	free(g->s);
 	for (size_t i = 0; i < g->k; i++) {
 		free(g->t[i]->v);
 		free(g->t[i]);
@@ -348,6 +562,15 @@ static int group_stats(const group *g, const char *key, double w0, double w1,
 {
 	double means[MAX_RUNS], sum = 0.0;
 	out->n = (size_t)-1;
+	if (g->s) {
+		for (int k = 0; k < g->s->nkeys; k++)
+			if (!strcmp(g->s->keys[k], key)) {
+				out->mean = g->s->mean[k];
+				out->se = g->s->se[k];
+				return 0;
+			}
+		return -1;
+	}
 	for (size_t i = 0; i < g->k; i++) {
 		const table *t = g->t[i];
 		int k = column(t, key);
@@ -363,8 +586,9 @@ static int group_stats(const group *g, const char *key, double w0, double w1,
 		means[i] = s.mean;
 		sum += s.mean;
 	}
-	out->mean = sum / (double)g->k;
 	out->se = se_of(means, g->k);
+	/* equal means: that value (their rounded mean need not equal it) */
+	out->mean = out->se == 0.0 ? means[0] : sum / (double)g->k;
 	return 0;
 }
 
@@ -389,6 +613,16 @@ static int compare_key(FILE *out, const char *key, stats a, stats b,
 
 static const char *side(const group *g, char *buf, size_t n)
 {
+	if (g->s) {
+		char pt[32] = "";
+		if (g->s->point >= 0)
+			snprintf(pt, sizeof pt, ":%ld", g->s->point);
+		snprintf(buf, n,
+			 "ensemble summary %s%s (%ld realizations, %.6g .. "
+			 "%.6g s)",
+			 g->s->path, pt, g->s->K, g->s->w0, g->s->w1);
+		return buf;
+	}
 	if (g->k == 1)
 		return g->t[0]->path;
 	snprintf(buf, n, "ensemble of %zu runs (%s, ...)", g->k, g->t[0]->path);
@@ -399,7 +633,23 @@ static int compare(const opts *o, const group *a, const group *b, FILE *out,
 		   int *ndiff, js_diag *d)
 {
 	double w0 = o->w0, w1 = o->w1;
-	if (!o->window) {
+	const group *sg = a->s ? a : b->s ? b : NULL;
+	for (int j = 0; o->window && j < 2; j++) {
+		const summ *sm = (j ? b : a)->s;
+		if (sm && (fabs(sm->w0 - w0) > 1e-9 * fabs(w0) + 1e-300 ||
+			   fabs(sm->w1 - w1) > 1e-9 * fabs(w1)))
+			return js_diag_set(d, JS_ERR_CONFIG,
+					   "compare: --window %.6g %.6g s: %s "
+					   "is an ensemble summary over %.6g "
+					   ".. %.6g s; leave --window out (the "
+					   "runs then use the summary's) or "
+					   "give that window",
+					   w0, w1, sm->path, sm->w0, sm->w1);
+	}
+	if (!o->window && sg) {
+		w0 = sg->s->w0;
+		w1 = sg->s->w1;
+	} else if (!o->window) {
 		double s0, s1;
 		common_span(a, b, &s0, &s1);
 		w0 = s0 + 0.5 * (s1 - s0);
@@ -410,25 +660,27 @@ static int compare(const opts *o, const group *a, const group *b, FILE *out,
 		"compare: A = %s, B = %s; window %.6g .. %.6g s; errors: %s; "
 		"z = (B - A) / se, a key differs at |z| > 3\n",
 		side(a, ba, sizeof ba), side(b, bb, sizeof bb), w0, w1,
-		a->k > 1 || b->k > 1 ? "across the runs of an ensemble, "
-				       "batch means of a single run"
-				     : "batch means");
+		a->k > 1 || b->k > 1 || sg ? "across the runs of an ensemble, "
+					     "batch means of a single run"
+					   : "batch means");
 	fprintf(out, "%-6s %17s %11s %17s %11s %13s %11s %9s  verdict\n", "key",
 		"mean A", "se A", "mean B", "se B", "B - A", "se", "z");
 	int nkeys = 0;
 	double zmax = 0.0;
 	const char *kmax = NULL;
 	*ndiff = 0;
-	const table *t0 = a->t[0];
-	for (int k = 0; k < t0->nkeys; k++) {
-		const char *key = t0->keys[k];
+	const table *t0 = a->s ? NULL : a->t[0];
+	int nk = a->s ? a->s->nkeys : t0->nkeys;
+	for (int k = 0; k < nk; k++) {
+		const char *key = a->s ? a->s->keys[k] : t0->keys[k];
 		if (o->keys ? !in_list(o->keys, key) : skipped(key))
 			continue;
 		stats sa, sb;
 		if (group_stats(a, key, w0, w1, o->nb, &sa) < 0 ||
 		    group_stats(b, key, w0, w1, o->nb, &sb) < 0)
 			continue; /* not a key of every run */
-		if (sa.n < (size_t)o->nb || sb.n < (size_t)o->nb)
+		if ((!a->s && sa.n < (size_t)o->nb) ||
+		    (!b->s && sb.n < (size_t)o->nb))
 			return js_diag_set(
 			    d, JS_ERR_CONFIG,
 			    "compare: the window %.6g .. %.6g s "

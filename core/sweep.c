@@ -18,33 +18,50 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "compare.h"
+#include "observables.h"
 #include "params.h"
 #include "run.h"
 
 static const js_param_decl sweep_decl[] = {
-	{"mode", JS_PT_CHOICE, "grid", JS_DIM_NONE, 0, 0, 0, "grid|oaat",
-	 "grid: every combination; oaat: one parameter at a time around the "
-	 "base config's values"},
-	{"seeds", JS_PT_LIST, "", JS_DIM_NONE, 0, 0, 0, NULL,
-	 "run.seed values: every case runs once per seed"},
-	{"ranks_per_case", JS_PT_INT, "1", JS_DIM_NONE, JS_PF_MIN, 1, 0, NULL,
-	 "MPI ranks that run one case together"},
-	{"keys", JS_PT_LIST, NULL, JS_DIM_NONE, 0, 0, 0, NULL,
-	 "print keys whose steady-state means go into the summary"},
-	{"window", JS_PT_LIST, NULL, JS_DIM_NONE, 0, 0, 0, NULL,
-	 "start and end (s) of the averaging window"},
-	{"output_dir", JS_PT_STRING, "sweep", JS_DIM_NONE, 0, 0, 0, NULL,
-	 "folder of the sweep: case_NNNN/ folders, summary.csv, plots"},
-	{"plot", JS_PT_BOOL, "yes", JS_DIM_NONE, 0, 0, 0, NULL,
-	 "draw each key against each swept parameter with gnuplot"},
+    {"mode", JS_PT_CHOICE, "grid", JS_DIM_NONE, 0, 0, 0, "grid|oaat",
+     "grid: every combination; oaat: one parameter at a time around the "
+     "base config's values"},
+    {"seeds", JS_PT_LIST, "", JS_DIM_NONE, 0, 0, 0, NULL,
+     "run.seed values: every case runs once per seed (an ensemble of "
+     "realizations at every point)"},
+    {"realizations", JS_PT_INT, "0", JS_DIM_NONE, JS_PF_MIN, 0, 0, NULL,
+     "K: every case runs K times, the realizations differing in what "
+     "vary names (0: once, or once per seed of seeds)"},
+    {"vary", JS_PT_CHOICE, "seed", JS_DIM_NONE, 0, 0, 0, "seed|phase|initial",
+     "what the realizations k = 0..K-1 differ in: seed: run.seed + k; "
+     "phase: the nozzle's perturbation phase shifted by 2 pi k / K "
+     "(nozzle.phase_shift); initial: the initial beads displaced by up "
+     "to perturbation (jet.perturbation, jet.perturbation_seed = k). "
+     "Realization 0 is the plain run"},
+    {"perturbation", JS_PT_DOUBLE, "1e-9", JS_DIM_LENGTH, JS_PF_MIN, 0, 0, NULL,
+     "vary = initial: the largest displacement of each coordinate"},
+    {"batches", JS_PT_INT, "10", JS_DIM_NONE, JS_PF_MIN | JS_PF_MAX, 2, 1000,
+     NULL, "batches of a run's window for its batch-means standard error"},
+    {"ranks_per_case", JS_PT_INT, "1", JS_DIM_NONE, JS_PF_MIN, 1, 0, NULL,
+     "MPI ranks that run one case together"},
+    {"keys", JS_PT_LIST, "", JS_DIM_NONE, 0, 0, 0, NULL,
+     "print keys whose steady-state means go into the summary (default: "
+     "the keys of [output.log] but t)"},
+    {"window", JS_PT_LIST, NULL, JS_DIM_NONE, 0, 0, 0, NULL,
+     "start and end (s) of the averaging window"},
+    {"output_dir", JS_PT_STRING, "sweep", JS_DIM_NONE, 0, 0, 0, NULL,
+     "folder of the sweep: case_NNNN/ folders, summary.csv, plots"},
+    {"plot", JS_PT_BOOL, "yes", JS_DIM_NONE, 0, 0, 0, NULL,
+     "draw each key against each swept parameter with gnuplot"},
 };
 #define NDECL (sizeof sweep_decl / sizeof sweep_decl[0])
 
 typedef struct swept {
-	char *key;      /* section.key */
-	char **values;  /* as text */
+	char *key;     /* section.key */
+	char **values; /* as text */
 	size_t nvalues;
-	int base;       /* oaat: index of the base value, or -1 */
+	int base; /* oaat: index of the base value, or -1 */
 } swept;
 
 typedef struct sweep {
@@ -52,10 +69,17 @@ typedef struct sweep {
 	js_params *p;
 	swept *par;
 	size_t npar;
-	size_t ncases, nseeds;
-	int *choice;   /* ncases x npar value indices, -1: base config value */
-	const js_value *keys, *seeds;
+	size_t ncases, nseeds; /* nseeds: realizations per case */
+	int *choice; /* ncases x npar value indices, -1: base config value */
+	const js_value *seeds;
+	char **keys; /* the summarised print keys */
+	size_t nk;
+	enum { VARY_SEED, VARY_PHASE, VARY_INITIAL } vary;
+	long seed0;  /* the base config's run.seed */
+	double pert; /* vary = initial: cm */
+	int nb, ensemble;
 	double w0, w1;
+	double *emean, *ese; /* no swept parameter: the ensemble, per key */
 	const char *dir;
 } sweep;
 
@@ -78,6 +102,11 @@ static void free_sweep(sweep *s)
 	}
 	free(s->par);
 	free(s->choice);
+	for (size_t k = 0; k < s->nk; k++)
+		free(s->keys[k]);
+	free(s->keys);
+	free(s->emean);
+	free(s->ese);
 	js_params_free(s->p);
 }
 
@@ -87,22 +116,25 @@ static int parse_values(swept *w, const js_cfg_entry *e, js_diag *d)
 	char kind[8];
 	double a, b;
 	int n, used = 0;
-	if (sscanf(e->value, "%7s %lf %lf %d %n", kind, &a, &b, &n, &used) >= 4 &&
+	if (sscanf(e->value, "%7s %lf %lf %d %n", kind, &a, &b, &n, &used) >=
+		4 &&
 	    (!strcmp(kind, "lin") || !strcmp(kind, "log"))) {
 		if (e->value[used] != '\0' || n < 2 || n > 100000 ||
 		    (!strcmp(kind, "log") && (a <= 0 || b <= 0)))
-			return js_diag_set(d, JS_ERR_CONFIG,
-					   "%s:%d: sweep.%s: expected '%s A B N' "
-					   "with N >= 2%s",
-					   e->file, e->line, e->key, kind,
-					   kind[1] == 'o' ? " and A, B > 0" : "");
+			return js_diag_set(
+			    d, JS_ERR_CONFIG,
+			    "%s:%d: sweep.%s: expected '%s A B N' "
+			    "with N >= 2%s",
+			    e->file, e->line, e->key, kind,
+			    kind[1] == 'o' ? " and A, B > 0" : "");
 		w->values = calloc((size_t)n, sizeof *w->values);
 		if (!w->values)
 			return js_diag_set(d, JS_ERR_NOMEM, "out of memory");
 		for (int k = 0; k < n; k++) {
 			double f = (double)k / (n - 1), v;
-			v = kind[1] == 'i' ? a + (b - a) * f
-					   : exp(log(a) + (log(b) - log(a)) * f);
+			v = kind[1] == 'i'
+				? a + (b - a) * f
+				: exp(log(a) + (log(b) - log(a)) * f);
 			char txt[64];
 			snprintf(txt, sizeof txt, "%.12g", v);
 			w->values[k] = dup_str(txt);
@@ -137,6 +169,133 @@ static int parse_values(swept *w, const js_cfg_entry *e, js_diag *d)
 	return JS_OK;
 }
 
+static int is_clock(const char *key)
+{
+	static const char *const skip[] = {"t",	  "step", "ts",
+					   "cpu", "cpur", "cpue"};
+	for (size_t i = 0; i < sizeof skip / sizeof skip[0]; i++)
+		if (!strcmp(key, skip[i]))
+			return 1;
+	return 0;
+}
+
+/* sweep.keys, or the keys of [output.log] but the clock and wall times. */
+static int summary_keys(sweep *s, const js_config *cfg, js_diag *d)
+{
+	const js_value *k = js_params_get(s->p, "keys");
+	const js_cfg_entry *log = js_config_find(cfg, "output.log", "keys");
+	const char *text = NULL;
+	char *buf = NULL;
+	if (!k->nitems && !log)
+		return js_diag_set(d, JS_ERR_CONFIG,
+				   "[sweep]: no keys to summarise: give "
+				   "sweep.keys = print keys (e.g. n yz lp vn), "
+				   "or an [output.log] with keys");
+	if (!k->nitems) {
+		buf = dup_str(log->value);
+		if (!buf)
+			return js_diag_set(d, JS_ERR_NOMEM, "out of memory");
+		text = buf;
+	}
+	size_t n = k->nitems;
+	char *save = NULL, *w = buf ? strtok_r(buf, " \t,", &save) : NULL;
+	for (size_t i = 0; buf ? w != NULL : i < n; i++) {
+		const char *key = buf ? w : k->items[i];
+		if (!buf || !is_clock(key)) {
+			char **nk = realloc(s->keys, (s->nk + 1) * sizeof *nk);
+			if (!nk || !(nk[s->nk] = dup_str(key))) {
+				if (nk)
+					s->keys = nk;
+				free(buf);
+				return js_diag_set(d, JS_ERR_NOMEM,
+						   "out of memory");
+			}
+			s->keys = nk;
+			s->nk++;
+		}
+		if (buf)
+			w = strtok_r(NULL, " \t,", &save);
+	}
+	free(buf);
+	if (!s->nk)
+		return js_diag_set(d, JS_ERR_CONFIG,
+				   "%s:%d: [output.log] keys = %s: no key but "
+				   "the clock to summarise; give sweep.keys",
+				   log->file, log->line, text ? text : "");
+	return JS_OK;
+}
+
+/* A key written in the config, not its default. */
+static int given(const js_value *v)
+{
+	return v->file && strcmp(v->file, "(default)") != 0;
+}
+
+/* seeds, or realizations with vary: how many runs per case and what they
+ * differ in. */
+static int realizations(sweep *s, const js_config *cfg, js_diag *d)
+{
+	const js_value *K = js_params_get(s->p, "realizations");
+	const js_value *vary = js_params_get(s->p, "vary");
+	s->vary = !strcmp(vary->str, "phase")	  ? VARY_PHASE
+		  : !strcmp(vary->str, "initial") ? VARY_INITIAL
+						  : VARY_SEED;
+	s->pert = js_params_get(s->p, "perturbation")->d;
+	s->nb = (int)js_params_get(s->p, "batches")->i;
+	const js_cfg_entry *seed = js_config_find(cfg, "run", "seed");
+	char *end = NULL;
+	s->seed0 = seed ? strtol(seed->value, &end, 10) : 1;
+	if (seed && (*end || s->seed0 < 0))
+		return js_diag_set(d, JS_ERR_CONFIG,
+				   "%s:%d: run.seed: '%s' is not a seed (an "
+				   "integer >= 0)",
+				   seed->file, seed->line, seed->value);
+	if (s->seeds->nitems && K->i > 0)
+		return js_diag_set(d, JS_ERR_CONFIG,
+				   "%s:%d: sweep.realizations: give it or "
+				   "seeds, not both (seeds lists the seeds of "
+				   "the realizations)",
+				   K->file, K->line);
+	if (s->seeds->nitems && given(vary) && s->vary != VARY_SEED)
+		return js_diag_set(
+		    d, JS_ERR_CONFIG,
+		    "%s:%d: sweep.vary = %s: seeds lists seeds; "
+		    "for realizations that differ in the %s give "
+		    "realizations = K instead",
+		    vary->file, vary->line, vary->str,
+		    s->vary == VARY_PHASE ? "phase" : "initial state");
+	if (K->i == 0 && given(vary))
+		return js_diag_set(d, JS_ERR_CONFIG,
+				   "%s:%d: sweep.vary: expected realizations = "
+				   "K with it (the number of realizations)",
+				   vary->file, vary->line);
+	if (s->vary == VARY_INITIAL && !(s->pert > 0.0)) {
+		const js_value *e = js_params_get(s->p, "perturbation");
+		return js_diag_set(d, JS_ERR_CONFIG,
+				   "%s:%d: sweep.perturbation: expected a "
+				   "length > 0 (cm) for vary = initial",
+				   e->file, e->line);
+	}
+	if (s->vary == VARY_PHASE) {
+		const js_cfg_entry *nz =
+		    js_config_find(cfg, "nozzle", "plugin");
+		if (!nz || strcmp(nz->value, "rotating"))
+			return js_diag_set(
+			    d, JS_ERR_CONFIG,
+			    "%s:%d: sweep.vary = phase: the realizations "
+			    "shift the phase of the perturbed nozzle; "
+			    "expected [nozzle] plugin = rotating, the "
+			    "config has %s",
+			    vary->file, vary->line,
+			    nz ? nz->value : "no rotating nozzle");
+	}
+	s->nseeds = s->seeds->nitems ? s->seeds->nitems
+		    : K->i > 0	     ? (size_t)K->i
+				     : 1;
+	s->ensemble = s->seeds->nitems >= 2 || K->i >= 1;
+	return JS_OK;
+}
+
 static int build(sweep *s, js_config *cfg, js_diag *d)
 {
 	memset(s, 0, sizeof *s);
@@ -156,8 +315,9 @@ static int build(sweep *s, js_config *cfg, js_diag *d)
 	free(skip);
 	if (rc != JS_OK)
 		return rc;
-	s->keys = js_params_get(s->p, "keys");
 	s->seeds = js_params_get(s->p, "seeds");
+	if ((rc = summary_keys(s, cfg, d)) != JS_OK)
+		return rc;
 	s->dir = js_params_get(s->p, "output_dir")->str;
 	const js_value *w = js_params_get(s->p, "window");
 	if (w->nitems != 2 || !js_parse_double(w->items[0], &s->w0) ||
@@ -199,20 +359,22 @@ static int build(sweep *s, js_config *cfg, js_diag *d)
 					   "section [%s] to sweep",
 					   e->file, e->line, e->key, sec);
 	}
-	/* no swept parameter but seeds: one setting, an ensemble of
-	 * realizations */
-	if (!s->npar && s->seeds->nitems < 2)
-		return js_diag_set(d, JS_ERR_CONFIG,
-				   "[sweep]: no swept parameter; write "
-				   "section.key = values (e.g. field.potential "
-				   "= 20 25 30), or seeds = two or more seeds "
-				   "for an ensemble of one setting");
+	if ((rc = realizations(s, cfg, d)) != JS_OK)
+		return rc;
+	/* no swept parameter but realizations: one setting, an ensemble */
+	if (!s->npar && !s->ensemble)
+		return js_diag_set(
+		    d, JS_ERR_CONFIG,
+		    "[sweep]: no swept parameter; write "
+		    "section.key = values (e.g. field.potential "
+		    "= 20 25 30), or realizations = K (or seeds "
+		    "= two or more seeds) for an ensemble of one "
+		    "setting");
 	int oaat = !strcmp(js_params_get(s->p, "mode")->str, "oaat");
 	size_t n = 1; /* oaat: the base case, then one case per value */
 	for (size_t i = 0; i < s->npar; i++)
 		n = oaat ? n + s->par[i].nvalues : n * s->par[i].nvalues;
 	s->ncases = n;
-	s->nseeds = s->seeds->nitems ? s->seeds->nitems : 1;
 	s->choice = malloc((n * s->npar + 1) * sizeof *s->choice);
 	if (!s->choice)
 		return js_diag_set(d, JS_ERR_NOMEM, "out of memory");
@@ -263,45 +425,6 @@ static int mkdir_one(const char *path)
 	return mkdir(path, 0777) == 0 || errno == EEXIST ? 0 : -1;
 }
 
-/* Mean and standard error over the print rows inside the window. */
-static void window_stats(const char *csv, const sweep *s, double *mean,
-			 double *se, int *nrows)
-{
-	size_t nk = s->keys->nitems;
-	double *sum = calloc(nk, sizeof *sum), *sq = calloc(nk, sizeof *sq);
-	int n = 0;
-	FILE *f = fopen(csv, "r");
-	char line[8192];
-	if (f && sum && sq && fgets(line, sizeof line, f)) { /* header */
-		while (fgets(line, sizeof line, f)) {
-			char *p = line, *end;
-			strtod(p, &end); /* step */
-			p = end + (*end == ',');
-			double t = strtod(p, &end);
-			p = end + (*end == ',');
-			if (t < s->w0 - 1e-12 || t > s->w1 + 1e-12)
-				continue;
-			for (size_t k = 0; k < nk; k++) {
-				double v = strtod(p, &end);
-				p = end + (*end == ',');
-				sum[k] += v;
-				sq[k] += v * v;
-			}
-			n++;
-		}
-	}
-	if (f)
-		fclose(f);
-	for (size_t k = 0; k < nk; k++) {
-		mean[k] = n ? sum[k] / n : NAN;
-		double var = n > 1 ? (sq[k] - n * mean[k] * mean[k]) / (n - 1) : NAN;
-		se[k] = n > 1 ? sqrt(fmax(var, 0.0) / n) : NAN;
-	}
-	*nrows = n;
-	free(sum);
-	free(sq);
-}
-
 static void csv_text(FILE *f, const char *msg)
 {
 	fputc('"', f);
@@ -315,22 +438,98 @@ static void csv_text(FILE *f, const char *msg)
 
 static void header(FILE *f, const sweep *s)
 {
-	fprintf(f, "case,seed,status");
+	fprintf(f, "case,realization,seed,status");
 	for (size_t i = 0; i < s->npar; i++)
 		fprintf(f, ",%s", s->par[i].key);
-	for (size_t k = 0; k < s->keys->nitems; k++)
-		fprintf(f, ",%s_mean,%s_se", s->keys->items[k],
-			s->keys->items[k]);
+	for (size_t k = 0; k < s->nk; k++)
+		fprintf(f, ",%s_mean,%s_se", s->keys[k], s->keys[k]);
 	fprintf(f, ",samples,wall_s,message\n");
 }
 
-/* Runs case c with seed index si on comm; writes case/result.csv. */
+/* The run.seed of realization si. */
+static long seed_of(const sweep *s, size_t si)
+{
+	if (s->seeds->nitems)
+		return strtol(s->seeds->items[si], NULL, 10);
+	return s->vary == VARY_SEED ? s->seed0 + (long)si : s->seed0;
+}
+
+/* What realization si changes in the case's config; realization 0 of
+ * realizations = K changes nothing: it is the plain run. */
+static int realize(const sweep *s, size_t si, js_config *cfg, js_diag *d)
+{
+	char txt[64];
+	if (s->seeds->nitems)
+		return js_config_override(cfg, "run", "seed",
+					  s->seeds->items[si], d);
+	if (si == 0)
+		return JS_OK;
+	switch (s->vary) {
+	case VARY_SEED:
+		snprintf(txt, sizeof txt, "%ld", seed_of(s, si));
+		return js_config_override(cfg, "run", "seed", txt, d);
+	case VARY_PHASE:
+		snprintf(txt, sizeof txt, "%.17g",
+			 2.0 * M_PI * (double)si / (double)s->nseeds);
+		return js_config_override(cfg, "nozzle", "phase_shift", txt, d);
+	case VARY_INITIAL:
+		snprintf(txt, sizeof txt, "%.17g", s->pert);
+		int rc = js_config_override(cfg, "jet", "perturbation", txt, d);
+		snprintf(txt, sizeof txt, "%zu", si);
+		return rc == JS_OK
+			   ? js_config_override(cfg, "jet", "perturbation_seed",
+						txt, d)
+			   : rc;
+	}
+	return JS_OK;
+}
+
+/* A finished case's window means and batch-means errors, from its samples.
+ * Returns the rows in the window, or -1 when the samples cannot be read. */
+static long case_stats(const sweep *s, size_t idx, double *mean, double *se)
+{
+	char path[4200];
+	snprintf(path, sizeof path, "%s/case_%04zu/sweep_samples.csv", s->dir,
+		 idx);
+	js_diag d;
+	js_diag_clear(&d);
+	size_t nrows = 0;
+	if (js_window_means(path, (const char *const *)s->keys, s->nk, s->w0,
+			    s->w1, s->nb, mean, se, &nrows, &d) != JS_OK) {
+		for (size_t k = 0; k < s->nk; k++)
+			mean[k] = se[k] = NAN;
+		return -1;
+	}
+	return (long)nrows;
+}
+
+/* The summary line of case idx (c * nseeds + si). */
+static void case_line(FILE *f, const sweep *s, size_t idx, int ok, double wall,
+		      const char *msg)
+{
+	size_t c = idx / s->nseeds, si = idx % s->nseeds, nk = s->nk;
+	double *mean = calloc(2 * nk + 1, sizeof *mean), *se = mean + nk;
+	long nrows = ok && mean ? case_stats(s, idx, mean, se) : 0;
+	fprintf(f, "%zu,%zu,%ld,%s", idx, si, seed_of(s, si),
+		ok ? "ok" : "failed");
+	for (size_t i = 0; i < s->npar; i++)
+		fprintf(f, ",%s", value_of(s, c, i));
+	for (size_t k = 0; k < nk; k++)
+		fprintf(f, ",%.10g,%.6g", ok && mean ? mean[k] : NAN,
+			ok && mean ? se[k] : NAN);
+	fprintf(f, ",%ld,%.3f,", nrows < 0 ? 0 : nrows, wall);
+	csv_text(f, msg);
+	fputc('\n', f);
+	free(mean);
+}
+
+/* Runs case c with realization si on comm; writes case/result.csv. */
 static void run_case(const sweep *s, size_t c, size_t si, js_comm *comm,
 		     const char *argv0)
 {
 	char dir[4096], path[4200];
-	snprintf(dir, sizeof dir, "%s/case_%04zu", s->dir, c * s->nseeds + si);
-	snprintf(path, sizeof path, "%s/result.csv", dir);
+	size_t idx = c * s->nseeds + si;
+	snprintf(dir, sizeof dir, "%s/case_%04zu", s->dir, idx);
 	int root = comm->rank == 0;
 	js_run run;
 	memset(&run, 0, sizeof run);
@@ -339,10 +538,11 @@ static void run_case(const sweep *s, size_t c, size_t si, js_comm *comm,
 	run.comm = *comm;
 	js_config_init(&run.cfg);
 	int rc = js_config_copy(&run.cfg, s->cfg, "sweep", &d);
-	char sample_keys[2048] = "t";
-	for (size_t k = 0; k < s->keys->nitems; k++) {
-		strncat(sample_keys, " ", sizeof sample_keys - strlen(sample_keys) - 1);
-		strncat(sample_keys, s->keys->items[k],
+	char sample_keys[4096] = "t";
+	for (size_t k = 0; k < s->nk; k++) {
+		strncat(sample_keys, " ",
+			sizeof sample_keys - strlen(sample_keys) - 1);
+		strncat(sample_keys, s->keys[k],
 			sizeof sample_keys - strlen(sample_keys) - 1);
 	}
 	for (size_t i = 0; rc == JS_OK && i < s->npar; i++) {
@@ -354,9 +554,8 @@ static void run_case(const sweep *s, size_t c, size_t si, js_comm *comm,
 			rc = js_config_override(&run.cfg, sec, dot + 1,
 						value_of(s, c, i), &d);
 	}
-	if (rc == JS_OK && s->seeds->nitems)
-		rc = js_config_override(&run.cfg, "run", "seed",
-					s->seeds->items[si], &d);
+	if (rc == JS_OK)
+		rc = realize(s, si, &run.cfg, &d);
 	if (rc == JS_OK)
 		rc = js_config_override(&run.cfg, "run", "output_dir", dir, &d);
 	/* the sampler of the summary: every print row of the chosen keys */
@@ -400,36 +599,46 @@ static void run_case(const sweep *s, size_t c, size_t si, js_comm *comm,
 		fclose(log);
 	if (!root)
 		return;
-	size_t nk = s->keys->nitems;
-	double *mean = calloc(nk + 1, sizeof *mean);
-	double *se = calloc(nk + 1, sizeof *se);
-	int nrows = 0;
-	snprintf(path, sizeof path, "%s/sweep_samples.csv", dir);
-	if (rc == JS_OK && mean && se)
-		window_stats(path, s, mean, se, &nrows);
 	snprintf(path, sizeof path, "%s/result.csv", dir);
 	char tmp[4300];
 	snprintf(tmp, sizeof tmp, "%s.tmp", path);
 	FILE *f = fopen(tmp, "w");
 	if (f) {
-		fprintf(f, "%zu,%s,%s", c * s->nseeds + si,
-			s->seeds->nitems ? s->seeds->items[si] : "-",
-			rc == JS_OK ? "ok" : "failed");
-		for (size_t i = 0; i < s->npar; i++)
-			fprintf(f, ",%s", value_of(s, c, i));
-		for (size_t k = 0; k < nk; k++)
-			fprintf(f, ",%.10g,%.4g", rc == JS_OK ? mean[k] : NAN,
-				rc == JS_OK ? se[k] : NAN);
-		fprintf(f, ",%d,%.3f,", nrows, wall);
-		csv_text(f, rc == JS_OK ? "" : d.msg);
-		fputc('\n', f);
+		case_line(f, s, idx, rc == JS_OK, wall,
+			  rc == JS_OK ? "" : d.msg);
 		fclose(f);
 		rename(tmp, path); /* a case counts as finished once whole */
 	}
-	free(mean);
-	free(se);
 }
 
+/* A case's result.csv: 1 ok (and its wall time), 0 failed (its line in
+ * line), -1 not finished. */
+static int read_result(const sweep *s, size_t idx, char *line, size_t n,
+		       double *wall)
+{
+	char rp[4200];
+	snprintf(rp, sizeof rp, "%s/case_%04zu/result.csv", s->dir, idx);
+	FILE *r = fopen(rp, "r");
+	int got = r && fgets(line, (int)n, r);
+	if (r)
+		fclose(r);
+	if (!got)
+		return -1;
+	if (!strstr(line, ",ok,"))
+		return 0;
+	/* an ok line ends with ",WALL,\"\"" */
+	char *end = line + strcspn(line, "\r\n"), *q = end;
+	int commas = 0;
+	while (q > line && commas < 2)
+		commas += *--q == ',';
+	*wall = strtod(q + 1, NULL);
+	(void)end;
+	return 1;
+}
+
+/* summary.csv: a line per case, the statistics of the finished ones
+ * computed again from their samples (so that a resumed sweep, or one
+ * with other keys' batches, summarises every case alike). */
 static void write_summary(const sweep *s, FILE *out_log)
 {
 	char path[4200];
@@ -439,63 +648,41 @@ static void write_summary(const sweep *s, FILE *out_log)
 		return;
 	header(f, s);
 	size_t total = s->ncases * s->nseeds, failed = 0;
+	static char line[16384];
 	for (size_t c = 0; c < total; c++) {
-		char rp[4200], line[16384];
-		snprintf(rp, sizeof rp, "%s/case_%04zu/result.csv", s->dir, c);
-		FILE *r = fopen(rp, "r");
-		if (r && fgets(line, sizeof line, r)) {
+		double wall = 0.0;
+		int st = read_result(s, c, line, sizeof line, &wall);
+		if (st == 1)
+			case_line(f, s, c, 1, wall, "");
+		else if (st == 0)
 			fputs(line, f);
-			failed += strstr(line, ",failed,") != NULL;
-		}
-		if (r)
-			fclose(r);
+		failed += st == 0;
 	}
 	fclose(f);
 	if (out_log)
-		fprintf(out_log, "sweep: %zu cases, %zu failed; summary in %s\n",
-			total, failed, path);
+		fprintf(out_log,
+			"sweep: %zu cases, %zu failed; summary in %s\n", total,
+			failed, path);
 }
 
-/* The numeric fields of a case's result.csv: its status and, per key, the
- * window mean and that run's own error. Returns 1 for a finished case. */
-static int read_result(const sweep *s, size_t idx, double *mean, double *se)
+/* With an ensemble at every parameter point, ensemble.csv gives per point
+ * and key the mean over the finished realizations of their window means,
+ * its standard error across them, sd/sqrt(K), and, for comparison, the
+ * error the runs' own batch-means errors give the same mean,
+ * sqrt(sum se_k^2)/K (the two agree when one run's error is honest). */
+static void write_ensemble(sweep *s, FILE *out_log)
 {
-	char rp[4200], line[16384];
-	snprintf(rp, sizeof rp, "%s/case_%04zu/result.csv", s->dir, idx);
-	FILE *r = fopen(rp, "r");
-	int ok = r && fgets(line, sizeof line, r) && strstr(line, ",ok,");
-	if (r)
-		fclose(r);
-	if (!ok)
-		return 0;
-	char *p = line;
-	for (size_t f = 0; f < 3 + s->npar && p; f++) {
-		p = strchr(p, ',');
-		p = p ? p + 1 : NULL;
-	}
-	for (size_t k = 0; k < s->keys->nitems && p; k++) {
-		char *end;
-		mean[k] = strtod(p, &end);
-		p = *end == ',' ? end + 1 : NULL;
-		se[k] = p ? strtod(p, &end) : NAN;
-		p = p && *end == ',' ? end + 1 : NULL;
-	}
-	return p != NULL;
-}
-
-/* With two seeds or more, every parameter point is an ensemble of
- * realizations: ensemble.csv gives, per point and key, the mean over the
- * finished realizations, its standard error across them (sd/sqrt(K)) and,
- * for comparison, the mean of the runs' own errors (from one run's rows). */
-static void write_ensemble(const sweep *s, FILE *out_log)
-{
-	size_t nk = s->keys->nitems;
-	if (s->nseeds < 2)
+	size_t nk = s->nk, R = s->nseeds;
+	if (!s->ensemble)
 		return;
 	char path[4200];
 	snprintf(path, sizeof path, "%s/ensemble.csv", s->dir);
 	FILE *f = fopen(path, "w");
-	double *m = calloc(2 * nk * s->nseeds + 1, sizeof *m);
+	double *m = calloc(2 * nk * R + 1, sizeof *m);
+	if (!s->npar && !s->emean) {
+		s->emean = calloc(nk + 1, sizeof *s->emean);
+		s->ese = calloc(nk + 1, sizeof *s->ese);
+	}
 	if (!f || !m) {
 		if (f)
 			fclose(f);
@@ -505,26 +692,33 @@ static void write_ensemble(const sweep *s, FILE *out_log)
 	fprintf(f, "point");
 	for (size_t i = 0; i < s->npar; i++)
 		fprintf(f, ",%s", s->par[i].key);
-	fprintf(f, ",realizations");
+	fprintf(f, ",realizations,window_start_s,window_end_s");
 	for (size_t k = 0; k < nk; k++)
-		fprintf(f, ",%s_mean,%s_se,%s_run_se", s->keys->items[k],
-			s->keys->items[k], s->keys->items[k]);
+		fprintf(f, ",%s_mean,%s_se,%s_batch_se", s->keys[k], s->keys[k],
+			s->keys[k]);
 	fputc('\n', f);
+	static char line[16384];
 	for (size_t c = 0; c < s->ncases; c++) {
 		size_t K = 0;
-		for (size_t si = 0; si < s->nseeds; si++)
-			K += (size_t)read_result(s, c * s->nseeds + si,
-						 m + 2 * nk * K,
-						 m + 2 * nk * K + nk);
+		for (size_t si = 0; si < R; si++) {
+			double wall;
+			size_t idx = c * R + si;
+			if (read_result(s, idx, line, sizeof line, &wall) ==
+				1 &&
+			    case_stats(s, idx, m + 2 * nk * K,
+				       m + 2 * nk * K + nk) >= 0)
+				K++;
+		}
 		fprintf(f, "%zu", c);
 		for (size_t i = 0; i < s->npar; i++)
 			fprintf(f, ",%s", value_of(s, c, i));
-		fprintf(f, ",%zu", K);
+		fprintf(f, ",%zu,%.10g,%.10g", K, s->w0, s->w1);
 		for (size_t k = 0; k < nk; k++) {
-			double sum = 0.0, ss = 0.0, run_se = 0.0;
+			double sum = 0.0, ss = 0.0, bs = 0.0;
 			for (size_t j = 0; j < K; j++) {
 				sum += m[2 * nk * j + k];
-				run_se += m[2 * nk * j + nk + k];
+				bs += m[2 * nk * j + nk + k] *
+				      m[2 * nk * j + nk + k];
 			}
 			double mean = K ? sum / (double)K : NAN;
 			for (size_t j = 0; j < K; j++) /* two passes */
@@ -533,24 +727,43 @@ static void write_ensemble(const sweep *s, FILE *out_log)
 			size_t same = 1; /* equal values: exactly 0 */
 			for (size_t j = 1; j < K; j++)
 				same += m[2 * nk * j + k] == m[k];
-			if (same == K)
+			if (same == K) {
 				ss = 0.0;
-			double var = K > 1 ? ss / (double)(K - 1) : NAN;
-			fprintf(f, ",%.10g,%.4g,%.4g", mean,
-				K > 1 ? sqrt(var / (double)K) : NAN,
-				K ? run_se / (double)K : NAN);
+				mean = K ? m[k] : NAN;
+			}
+			double se = K > 1
+					? sqrt(ss / (double)(K - 1) / (double)K)
+					: NAN;
+			double bse = K ? sqrt(bs) / (double)K : NAN;
+			/* every digit: compare reads it back */
+			fprintf(f, ",%.17g,%.6g,%.6g", mean, se, bse);
+			if (s->emean && c == 0) {
+				s->emean[k] = mean;
+				s->ese[k] = se;
+			}
 		}
 		fputc('\n', f);
 	}
 	fclose(f);
 	free(m);
 	if (out_log)
-		fprintf(out_log, "sweep: %zu points of %zu realizations; "
-				 "ensemble means and errors in %s\n",
-			s->ncases, s->nseeds, path);
+		fprintf(out_log,
+			"sweep: %zu points of %zu realizations; ensemble "
+			"means and errors in %s\n",
+			s->ncases, R, path);
 }
 
-/* One PNG per key and swept parameter: mean +- standard error. */
+static const char *label_of(const char *key)
+{
+	int id = js_obs_lookup(key);
+	return id >= 0 ? js_obs_table[id].label : key;
+}
+
+/* The PNGs, with error bars: each key against each swept parameter (the
+ * ensemble's mean and its standard error at every point, the realizations
+ * beside; or each run's mean and batch-means error), or, for an ensemble
+ * of one setting, each key's realizations with the ensemble's mean and
+ * band. */
 static void plots(const sweep *s)
 {
 	char path[4200];
@@ -559,25 +772,68 @@ static void plots(const sweep *s)
 	if (!g)
 		return;
 	fprintf(g, "set datafile separator ','\nset terminal pngcairo size "
-		   "800,600 noenhanced\nset grid\nset key off\n");
-	size_t col0 = 4 + s->npar; /* first _mean column, 1-based */
+		   "800,600 noenhanced\nset grid\n");
+	size_t sum0 = 5 + s->npar; /* summary.csv: first _mean, 1-based */
+	size_t ens0 = 5 + s->npar; /* ensemble.csv: first _mean */
+	for (size_t k = 0; k < s->nk && !s->npar && s->emean; k++) {
+		const char *key = s->keys[k];
+		double m = s->emean[k], e = isfinite(s->ese[k]) ? s->ese[k] : 0;
+		fprintf(g,
+			"set output '%s/ensemble_%s.png'\nset key below\n"
+			"set xtics 1\nset xlabel 'realization'\nset ylabel "
+			"'%s'\nset xrange [-0.5:%zu.5]\nset title '%s: %zu "
+			"realizations (vary = %s), window %g..%g s'\n",
+			s->dir, key, label_of(key), s->nseeds - 1, key,
+			s->nseeds,
+			s->seeds->nitems	  ? "seed"
+			: s->vary == VARY_PHASE	  ? "phase"
+			: s->vary == VARY_INITIAL ? "initial"
+						  : "seed",
+			s->w0, s->w1);
+		fprintf(g,
+			"plot '%s/summary.csv' every ::1 using 2:%zu:%zu with "
+			"yerrorbars pt 7 ps 1.2 lw 2 title 'window mean, "
+			"batch-means error', %.17g with lines lw 2 lc rgb "
+			"'black' title 'ensemble mean %.6g', %.17g with lines "
+			"dt 2 lc rgb 'black' title '+- standard error across "
+			"realizations %.3g', %.17g with lines dt 2 lc rgb "
+			"'black' notitle\n",
+			s->dir, sum0 + 2 * k, sum0 + 2 * k + 1, m, m, m + e, e,
+			m - e);
+	}
+	fprintf(g, "set autoscale x\nset xtics autofreq\nset key below\n");
 	for (size_t i = 0; i < s->npar; i++)
-		for (size_t k = 0; k < s->keys->nitems; k++) {
-			int id = js_obs_lookup(s->keys->items[k]);
+		for (size_t k = 0; k < s->nk; k++) {
+			const char *key = s->keys[k];
 			fprintf(g,
 				"set output '%s/%s_vs_%s.png'\nset xlabel "
 				"'%s (CGS)'\nset ylabel '%s'\nset title '%s "
 				"against %s (mean and standard error over "
 				"%g..%g s)'\n",
-				s->dir, s->keys->items[k], s->par[i].key,
-				s->par[i].key,
-				id >= 0 ? js_obs_table[id].label
-					: s->keys->items[k],
-				s->keys->items[k], s->par[i].key, s->w0, s->w1);
-			fprintf(g,
-				"plot '%s/summary.csv' every ::1 using %zu:%zu:%zu "
-				"with yerrorbars pt 7 ps 1.2 lw 2\n",
-				s->dir, 4 + i, col0 + 2 * k, col0 + 2 * k + 1);
+				s->dir, key, s->par[i].key, s->par[i].key,
+				label_of(key), key, s->par[i].key, s->w0,
+				s->w1);
+			if (s->ensemble)
+				fprintf(g,
+					"plot '%s/summary.csv' every ::1 using "
+					"%zu:%zu with points pt 6 ps 0.8 lc "
+					"rgb 'gray50' title 'realizations', "
+					"'%s/ensemble.csv' every ::1 using "
+					"%zu:%zu:%zu with yerrorlines pt 7 ps "
+					"1.2 lw 2 title 'ensemble of %zu: "
+					"mean, standard error across "
+					"realizations'\n",
+					s->dir, 5 + i, sum0 + 2 * k, s->dir,
+					2 + i, ens0 + 3 * k, ens0 + 3 * k + 1,
+					s->nseeds);
+			else
+				fprintf(g,
+					"plot '%s/summary.csv' every ::1 using "
+					"%zu:%zu:%zu with yerrorbars pt 7 ps "
+					"1.2 lw 2 title 'window mean, "
+					"batch-means error'\n",
+					s->dir, 5 + i, sum0 + 2 * k,
+					sum0 + 2 * k + 1);
 		}
 	fclose(g);
 	char cmd[4400];
@@ -586,8 +842,7 @@ static void plots(const sweep *s)
 		fprintf(stderr, "sweep: gnuplot failed; no plots drawn\n");
 }
 
-int js_sweep_run(js_config *cfg, js_comm *world, const char *argv0,
-		 js_diag *d)
+int js_sweep_run(js_config *cfg, js_comm *world, const char *argv0, js_diag *d)
 {
 	sweep s;
 	int rc = build(&s, cfg, d);
@@ -634,8 +889,8 @@ int js_sweep_run(js_config *cfg, js_comm *world, const char *argv0,
 		run_case(&s, (size_t)idx / s.nseeds, (size_t)idx % s.nseeds,
 			 &group, argv0);
 		if (world->rank == 0 || group.rank == 0)
-			fprintf(stdout, "sweep: case %ld of %ld done\n", idx + 1,
-				total);
+			fprintf(stdout, "sweep: case %ld of %ld done\n",
+				idx + 1, total);
 	}
 	js_comm_barrier(world);
 	js_counter_free(next);

@@ -6,6 +6,7 @@
  * with its logs to the last printed digit).
  */
 #include <math.h>
+#include <stdint.h>
 #include <string.h>
 
 #include "jetcore.h"
@@ -36,19 +37,21 @@ int js_units_from_jet(js_run *r, js_diag *d)
 				   res->set ? res->line : len->line);
 	if (pts->set) {
 		if (pts->i > 100000000)
-			return js_diag_set(d, JS_ERR_CONFIG,
-					   "%s:%d: jet.points: %ld elements; too "
-					   "many beads (at most 1e8)",
-					   pts->file, pts->line, pts->i);
+			return js_diag_set(
+			    d, JS_ERR_CONFIG,
+			    "%s:%d: jet.points: %ld elements; too "
+			    "many beads (at most 1e8)",
+			    pts->file, pts->line, pts->i);
 		npoints = pts->i;
 		u->lstep = L / (double)npoints;
 	} else {
 		if (L / res->d > 1e8)
-			return js_diag_set(d, JS_ERR_CONFIG,
-					   "%s:%d: jet.resolution: %g cm makes "
-					   "more than 1e8 elements of "
-					   "initial_length %g cm; too many beads",
-					   res->file, res->line, res->d, L);
+			return js_diag_set(
+			    d, JS_ERR_CONFIG,
+			    "%s:%d: jet.resolution: %g cm makes "
+			    "more than 1e8 elements of "
+			    "initial_length %g cm; too many beads",
+			    res->file, res->line, res->d, L);
 		npoints = lround(L / res->d);
 		if (npoints < 1)
 			return js_diag_set(d, JS_ERR_CONFIG,
@@ -105,25 +108,55 @@ int js_units_from_jet(js_run *r, js_diag *d)
 	const double s = u->q0 * mu;
 	gr->Q = (s * s) / ((pow(u->L0, 3.0) * u->m0) * (G * G));
 	gr->Fve = (u->L0 * (mu * mu)) / (u->m0 * G);
-	const double scales[] = {u->V0, u->m0, u->q0, u->L0, u->t0, u->H,
+	const double scales[] = {u->V0,	   u->m0,  u->q0,  u->L0, u->t0,  u->H,
 				 u->Lstep, u->a0s, u->V0s, gr->Q, gr->Fve};
 	for (size_t k = 0; k < sizeof scales / sizeof scales[0]; k++)
 		if (!isfinite(scales[k]) || !(scales[k] > 0.0))
 			return js_diag_set(
-				d, JS_ERR_CONFIG,
-				"%s: jet: the inputs give scales that double "
-				"precision cannot represent (V0 = %g cm^3, m0 = "
-				"%g g, q0 = %g statC, L0 = %g cm, t0 = %g s, Q = "
-				"%g); check the orders of magnitude of "
-				"nozzle_radius, densities, viscosity and modulus",
-				len->file, u->V0, u->m0, u->q0, u->L0, u->t0,
-				gr->Q);
+			    d, JS_ERR_CONFIG,
+			    "%s: jet: the inputs give scales that double "
+			    "precision cannot represent (V0 = %g cm^3, m0 = "
+			    "%g g, q0 = %g statC, L0 = %g cm, t0 = %g s, Q = "
+			    "%g); check the orders of magnitude of "
+			    "nozzle_radius, densities, viscosity and modulus",
+			    len->file, u->V0, u->m0, u->q0, u->L0, u->t0,
+			    gr->Q);
 	r->n0 = (size_t)npoints + 1;
 	r->v_s = get(p, "nozzle_velocity") / js_units_scale(u, JS_DIM_VELOCITY);
 	r->sigma_s = get(p, "nozzle_stress") / u->G;
 	gr->vs = r->v_s;
 	gr->sts = r->sigma_s;
 	return JS_OK;
+}
+
+/* splitmix64: a uniform double in [-1, 1) for each (seed, bead,
+ * coordinate), the same on every rank and for every number of ranks. */
+static double perturb_uniform(uint64_t seed, uint64_t bead, uint64_t comp)
+{
+	uint64_t z = seed * 0x9e3779b97f4a7c15ULL + bead * 3 + comp +
+		     0x632be59bd9b4e5d5ULL;
+	z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+	z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+	z ^= z >> 31;
+	return (double)(z >> 11) * 0x1.0p-52 - 1.0;
+}
+
+/* jet.perturbation: every coordinate of the initial beads but the
+ * nozzle's (the last) moves by up to that length, the realizations of an
+ * ensemble that differ in the initial state only. */
+static void perturb(js_run *r, js_jet *j)
+{
+	double eps = js_params_get(r->jet_p, "perturbation")->d;
+	if (!(eps > 0.0))
+		return;
+	uint64_t seed =
+	    (uint64_t)js_params_get(r->jet_p, "perturbation_seed")->i;
+	js_state_view v = js_jet_view(j);
+	double *c[3] = {v.x, v.y, v.z};
+	double a = eps / r->units.L0;
+	for (size_t i = 0; i + 1 < j->n; i++)
+		for (int k = 0; k < (j->dim == 3 ? 3 : 1); k++)
+			c[k][i] += a * perturb_uniform(seed, i, (uint64_t)k);
 }
 
 int js_initial_jet(js_run *r, js_diag *d)
@@ -148,6 +181,7 @@ int js_initial_jet(js_run *r, js_diag *d)
 		j->frozen[i] = 0;
 		js_beads_init_row(r, i);
 	}
+	perturb(r, j);
 	j->t = 0.0;
 	j->nstep = 0;
 	return JS_OK;
