@@ -23,7 +23,7 @@
 #include "params.h"
 #include "run.h"
 
-static const js_param_decl sweep_decl[] = {
+const js_param_decl js_sweep_decl[] = {
     {"mode", JS_PT_CHOICE, "grid", JS_DIM_NONE, 0, 0, 0, "grid|oaat",
      "grid: every combination; oaat: one parameter at a time around the "
      "base config's values"},
@@ -53,9 +53,10 @@ static const js_param_decl sweep_decl[] = {
     {"output_dir", JS_PT_STRING, "sweep", JS_DIM_NONE, 0, 0, 0, NULL,
      "folder of the sweep: case_NNNN/ folders, summary.csv, plots"},
     {"plot", JS_PT_BOOL, "yes", JS_DIM_NONE, 0, 0, 0, NULL,
-     "draw each key against each swept parameter with gnuplot"},
+     "draw PNGs with error bars (gnuplot): each key against each swept "
+     "parameter, or each key of an ensemble of one setting"},
 };
-#define NDECL (sizeof sweep_decl / sizeof sweep_decl[0])
+const size_t js_sweep_ndecl = sizeof js_sweep_decl / sizeof js_sweep_decl[0];
 
 typedef struct swept {
 	char *key;     /* section.key */
@@ -310,8 +311,8 @@ static int build(sweep *s, js_config *cfg, js_diag *d)
 		if (!strcmp(cfg->e[i].section, "sweep") &&
 		    strchr(cfg->e[i].key, '.'))
 			skip[ns++] = cfg->e[i].key;
-	int rc = js_params_build(&s->p, cfg, "sweep", sweep_decl, NDECL,
-				 ns ? skip : none, NULL, d);
+	int rc = js_params_build(&s->p, cfg, "sweep", js_sweep_decl,
+				 js_sweep_ndecl, ns ? skip : none, NULL, d);
 	free(skip);
 	if (rc != JS_OK)
 		return rc;

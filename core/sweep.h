@@ -6,6 +6,12 @@
 #include "comm.h"
 #include "config.h"
 #include "diag.h"
+#include "jetspin/plugin.h"
+
+/* The keys of [sweep] but the swept section.key ones (for the config
+ * reference). */
+extern const js_param_decl js_sweep_decl[];
+extern const size_t js_sweep_ndecl;
 
 /* Runs every case of the sweep that cfg's [sweep] section describes; a
  * failing case is recorded, not returned. Errors are about the sweep
