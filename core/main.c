@@ -33,7 +33,9 @@ static void usage(FILE *f)
 		"       jetspin compare A B [--window T0 T1] [--batches N] "
 		"[--keys \"k1 k2\"]\n"
 		"                                        steady-state means of "
-		"two runs (a,b,c: an ensemble): differences, errors, z\n"
+		"two runs (a,b,c: an ensemble; ensemble.csv[:POINT]: a\n"
+		"                                        sweep's ensemble "
+		"summary): differences, errors, z\n"
 		"       jetspin --version\n");
 }
 

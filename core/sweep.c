@@ -802,7 +802,8 @@ static void plots(const sweep *s)
 			s->dir, sum0 + 2 * k, sum0 + 2 * k + 1, m, m, m + e, e,
 			m - e);
 	}
-	fprintf(g, "set autoscale x\nset xtics autofreq\nset key below\n");
+	fprintf(g, "set autoscale x\nset xtics autofreq\nset key below\n"
+		   "set offsets graph 0.05, graph 0.05, 0, 0\n");
 	for (size_t i = 0; i < s->npar; i++)
 		for (size_t k = 0; k < s->nk; k++) {
 			const char *key = s->keys[k];
