@@ -14,8 +14,8 @@
 #   dt 2e-7 s, print every 5e-4 s), chaotic: two runs whose nozzle phases
 #   differ by 1e-9 rad part by O(1) in yz within 9 ms (results.txt). 8
 #   realizations differing only in the nozzle's perturbation phase
-#   (realizations = 8, vary = phase: shifts 2 pi k / 8) to 0.05 s, window
-#   0.015..0.05 s; then stats.py: each key's spread across realizations and
+#   (realizations = 8, vary = phase: shifts 2 pi k / 8) to 0.04 s, window
+#   0.015..0.04 s; then stats.py: each key's spread across realizations and
 #   which keys are realization-independent to 1 %.
 # The realizations run as the sweep's cases on RANKS MPI ranks (default 2,
 # one realization per rank), under nice.
@@ -44,11 +44,11 @@ case4)
 	python3 "$here/bench/ensemble/stats.py" case4 "$out/case4" \
 		"$here/tests/data/log-input-4.txt" ;;
 chaos)
-	{ printf '[sweep]\nrealizations = 8\nvary = phase\nwindow = 0.015 0.05\n'
+	{ printf '[sweep]\nrealizations = 8\nvary = phase\nwindow = 0.015 0.04\n'
 	  printf 'output_dir = %s/chaos\n\n' "$out"
 	  sed '/^\[output.xyz\]/,$d' "$here/configs/case3.ini"; } > "$out/chaos.ini"
 	nice -n 10 mpi "$build/jetspin" --config "$out/chaos.ini" --set jet.density_charge=88000 \
-		--set run.timestep=2e-7 --set run.final_time=0.05 --set run.print_time=5e-4
+		--set run.timestep=2e-7 --set run.final_time=0.04 --set run.print_time=5e-4
 	python3 "$here/bench/ensemble/stats.py" chaos "$out/chaos" ;;
 *) echo "run.sh: expected case4 or chaos, not '$what'" >&2; exit 2 ;;
 esac
