@@ -65,8 +65,9 @@ else:
         dev = max(abs(x - m) for x in v) / abs(m)
         ok = dev <= 0.01
         indep += [k] if ok else []
-        print("%-5s %12.6g %9.2e %9.2e %9.2e %9.2e %9.2f  %s"
-              % (k, m, se / abs(m), sd / abs(m), dev, bse / abs(m), sd / st.mean(rse), "yes" if ok else "no"))
+        ratio = "%9.2f" % (sd / st.mean(rse)) if st.mean(rse) > 0 else "%9s" % "-"
+        print("%-5s %12.6g %9.2e %9.2e %9.2e %9.2e %s  %s"
+              % (k, m, se / abs(m), sd / abs(m), dev, bse / abs(m), ratio, "yes" if ok else "no"))
     print("(relative to the ensemble mean: se = sd/sqrt(K); sd the spread of the realizations' window "
           "means; max dev the largest |mean_k - mean|; batch_se = sqrt(sum se_k^2)/K; sd/run se: the "
           "spread over the mean batch-means error of one run, 1 when that error is honest)")
