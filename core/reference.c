@@ -181,10 +181,11 @@ int js_print_config_reference(const js_registry *r, FILE *out)
 	table(js_jet_decl, js_jet_ndecl, out, 1);
 	fprintf(out, "## [air] (core)\n\n");
 	table(js_air_decl, js_air_ndecl, out, 1);
-	fprintf(out, "## [sweep] (core)\n\n"
-		     "Parameter sweeps and ensembles (docs/config.md); besides "
-		     "these keys, every `section.key = values` (a list, or `lin "
-		     "A B N`, `log A B N`) is a swept parameter.\n\n");
+	fprintf(out,
+		"## [sweep] (core)\n\n"
+		"Parameter sweeps and ensembles (docs/config.md); besides "
+		"these keys, every `section.key = values` (a list, or `lin "
+		"A B N`, `log A B N`) is a swept parameter.\n\n");
 	table(js_sweep_decl, js_sweep_ndecl, out, 1);
 	int kind = 0;
 	for (size_t i = 0; i < r->nent; i++) {
