@@ -68,6 +68,16 @@ const js_param_decl js_jet_decl[] = {
 	 "elastic modulus G"},
 	{"collector_distance", JS_PT_DOUBLE, NULL, JS_DIM_LENGTH, POS, 0, 0,
 	 NULL, "distance h of the collector plane from the nozzle along x"},
+	{"perturbation", JS_PT_DOUBLE, "0", JS_DIM_LENGTH, JS_PF_MIN, 0, 0,
+	 NULL,
+	 "largest displacement of each coordinate of every initial bead but "
+	 "the nozzle's, uniform in [-perturbation, perturbation], drawn from "
+	 "perturbation_seed: the realizations of an ensemble ([sweep] vary = "
+	 "initial); 0: the straight jet"},
+	{"perturbation_seed", JS_PT_INT, "1", JS_DIM_NONE, JS_PF_MIN, 0, 0,
+	 NULL,
+	 "seed of the initial perturbation (its own: run.seed drives the "
+	 "random forces)"},
 };
 const size_t js_jet_ndecl = sizeof js_jet_decl / sizeof js_jet_decl[0];
 

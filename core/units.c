@@ -6,6 +6,7 @@
  * with its logs to the last printed digit).
  */
 #include <math.h>
+#include <stdint.h>
 #include <string.h>
 
 #include "jetcore.h"
@@ -126,6 +127,36 @@ int js_units_from_jet(js_run *r, js_diag *d)
 	return JS_OK;
 }
 
+/* splitmix64: a uniform double in [-1, 1) for each (seed, bead,
+ * coordinate), the same on every rank and for every number of ranks. */
+static double perturb_uniform(uint64_t seed, uint64_t bead, uint64_t comp)
+{
+	uint64_t z = seed * 0x9e3779b97f4a7c15ULL + bead * 3 + comp +
+		     0x632be59bd9b4e5d5ULL;
+	z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+	z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+	z ^= z >> 31;
+	return (double)(z >> 11) * 0x1.0p-52 - 1.0;
+}
+
+/* jet.perturbation: every coordinate of the initial beads but the
+ * nozzle's (the last) moves by up to that length, the realizations of an
+ * ensemble that differ in the initial state only. */
+static void perturb(js_run *r, js_jet *j)
+{
+	double eps = js_params_get(r->jet_p, "perturbation")->d;
+	if (!(eps > 0.0))
+		return;
+	uint64_t seed =
+	    (uint64_t)js_params_get(r->jet_p, "perturbation_seed")->i;
+	js_state_view v = js_jet_view(j);
+	double *c[3] = {v.x, v.y, v.z};
+	double a = eps / r->units.L0;
+	for (size_t i = 0; i + 1 < j->n; i++)
+		for (int k = 0; k < (j->dim == 3 ? 3 : 1); k++)
+			c[k][i] += a * perturb_uniform(seed, i, (uint64_t)k);
+}
+
 int js_initial_jet(js_run *r, js_diag *d)
 {
 	const js_units *u = &r->units;
@@ -148,6 +179,7 @@ int js_initial_jet(js_run *r, js_diag *d)
 		j->frozen[i] = 0;
 		js_beads_init_row(r, j, i);
 	}
+	perturb(r, j);
 	j->t = 0.0;
 	j->nstep = 0;
 	return JS_OK;

@@ -7,7 +7,8 @@
  * the constant initial kinematic velocity (`velocity = original`).
  * The initial phase is drawn, as in the original, from gfortran's
  * random_number seeded with run.seed, so that trajectories can be compared
- * bead by bead; `phase` sets it instead.
+ * bead by bead; `phase` sets it instead. `phase_shift` is added to either
+ * (0 adds nothing: the same bits).
  */
 #include <math.h>
 #include <stdint.h>
@@ -36,6 +37,9 @@ static const js_param_decl params[] = {
 	{"phase", JS_PT_DOUBLE, "", JS_DIM_NONE, 0, 0, 0, NULL,
 	 "initial phase (rad); default: drawn from run.seed as the original "
 	 "does"},
+	{"phase_shift", JS_PT_DOUBLE, "0", JS_DIM_NONE, 0, 0, 0, NULL,
+	 "added to the initial phase, set or drawn (rad): the realizations of "
+	 "an ensemble ([sweep] vary = phase)"},
 	{"velocity", JS_PT_CHOICE, "kinematic", JS_DIM_NONE, 0, 0, 0,
 	 "kinematic|original",
 	 "transverse velocity of the nozzle bead: omega x r, or the "
@@ -95,6 +99,9 @@ static int create(const js_host *host, js_ctx *ctx, const js_params *p,
 	ro->zc = site->z;
 	if (site->has_phase)
 		ro->phase = site->phase;
+	double shift = host->param(p, "phase_shift")->d;
+	if (shift != 0.0) /* not even -0 + 0 */
+		ro->phase += shift;
 	ro->original_velocity =
 		strcmp(host->param(p, "velocity")->str, "original") == 0;
 	host->report_group(ctx, "Ks", ro->Ks, NAN);
