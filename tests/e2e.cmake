@@ -40,6 +40,9 @@ set_tests_properties(job_time PROPERTIES RUN_SERIAL TRUE)
 js_script_test(compare check_compare.py)
 js_script_test(ensemble check_ensemble.py)
 set_tests_properties(case3_log PROPERTIES LABELS long)
+# 0.22 s of case 2 (2.2e7 RK4 stages): 207 s in the release build on a Zen 3
+# under light load, over the 600 s limit under ASan; the release pass runs it
+set_tests_properties(case2_log PROPERTIES LABELS long)
 # SIGTERM at a set size of a file, and 2-rank runs waiting on each other:
 # alone, so that a loaded machine does not stretch them (and the sanitizer
 # pass, which skips `long`, keeps the suite inside its time)
