@@ -17,6 +17,7 @@
 #include <jetspin/testkit.h>
 
 #include "check.h"
+#include "tk_check.h"
 
 #define TOL 5e-15
 
@@ -38,25 +39,13 @@ static const char *bindir;
 
 static js_tk *kit_with(const char *module)
 {
-	js_tk *tk = NULL;
-	int rc = js_tk_create(&tk, "[run]\nmodel = 3d\n" JS_TK_DEMO_JET);
-	char path[4096];
-	snprintf(path, sizeof path, "%s/plugins/js_%s.so", bindir, module);
-	if (rc == JS_OK)
-		rc = js_tk_load(tk, path);
-	CHECK(rc == JS_OK, "kit: %s", js_tk_error(tk));
-	if (rc == JS_OK)
-		return tk;
-	js_tk_free(tk);
-	return NULL;
+	const char *const names[] = {module, NULL};
+	return tk_kit(bindir, "[run]\nmodel = 3d\n" JS_TK_DEMO_JET, names);
 }
 
 static js_ctx *collector(js_tk *tk, const char *params)
 {
-	js_ctx *c = NULL;
-	int rc = js_tk_plugin(tk, "collector", params, &c);
-	CHECK(rc == JS_OK && c, "[collector]: %s", js_tk_error(tk));
-	return rc == JS_OK ? c : NULL;
+	return tk_instance(tk, "collector", params);
 }
 
 /* after_step on the kit's jet at time t */

@@ -34,9 +34,9 @@ static js_tk *tk_kit(const char *bindir, const char *ini,
 static js_ctx *tk_instance(js_tk *tk, const char *section, const char *params)
 {
 	js_ctx *c = NULL;
-	CHECK(js_tk_plugin(tk, section, params, &c) == JS_OK && c, "[%s]: %s",
-	      section, js_tk_error(tk));
-	return c;
+	int rc = js_tk_plugin(tk, section, params, &c);
+	CHECK(rc == JS_OK && c, "[%s]: %s", section, js_tk_error(tk));
+	return rc == JS_OK ? c : NULL;
 }
 
 #endif
