@@ -26,6 +26,7 @@ js_script_test(options_drag_direction check_tension_drag.py drag)
 js_script_test(options_insertion_manual check_insertion_manual.py)
 js_script_test(plot_stats check_plot_stats.py)
 js_script_test(case2_log check_case2.py)
+js_script_test(case2_prefix check_case2.py 0.1)
 js_script_test(case3_log check_case3.py)
 js_script_test(restart check_restart.py)
 js_script_test(restart_exact check_restart_exact.py)
@@ -39,14 +40,19 @@ js_script_test(job_time check_job_time.py)
 set_tests_properties(job_time PROPERTIES RUN_SERIAL TRUE)
 js_script_test(compare check_compare.py)
 js_script_test(ensemble check_ensemble.py)
-set_tests_properties(case3_log PROPERTIES LABELS long)
+set_tests_properties(case3_log PROPERTIES LABELS heavy)
 # 0.22 s of case 2 (2.2e7 RK4 stages): 207 s in the release build on a Zen 3
-# under light load, over the 600 s limit under ASan; the release pass runs it
+# under light load, over the 600 s limit under ASan. `long` tests are the
+# long reference runs: bench/reference/run.sh runs them, scripts/test.sh does
+# not (case2_prefix, the same comparison to 0.1 s, is in the default suite).
 set_tests_properties(case2_log PROPERTIES LABELS long)
+# `heavy`: long loops of code the other tests already cover, run by the
+# release pass and skipped by the sanitizer pass (which is 3-5x slower)
+set_tests_properties(case1_reference case2_prefix PROPERTIES LABELS heavy)
 # SIGTERM at a set size of a file, and 2-rank runs waiting on each other:
 # alone, so that a loaded machine does not stretch them (and the sanitizer
-# pass, which skips `long`, keeps the suite inside its time)
-set_tests_properties(restart_exact PROPERTIES LABELS long RUN_SERIAL TRUE)
+# pass, which skips `heavy`, keeps the suite inside its time)
+set_tests_properties(restart_exact PROPERTIES LABELS heavy RUN_SERIAL TRUE)
 if(JS_WITH_MPI)
   js_script_test(mpi_ranks check_mpi.py)
   # MPI ranks that busy-wait starve when another test shares the cores:

@@ -60,11 +60,12 @@ js_script_test(hard_cases check_hard.py)
 js_script_test(run_summary check_summary.py)
 set_tests_properties(bad_inputs hard_cases run_summary PROPERTIES LABELS robust)
 
-# Cases 1 and 3 (short) under valgrind: no memory error, no leak. Long.
+# Cases 1 and 3 (short) under valgrind: no memory error, no leak. Heavy:
+# the sanitizer pass skips it (valgrind does not run under ASan).
 find_program(JS_VALGRIND valgrind)
 if(JS_VALGRIND)
   js_script_test(valgrind check_valgrind.py)
-  set_tests_properties(valgrind PROPERTIES LABELS "long;valgrind" SKIP_RETURN_CODE 77
+  set_tests_properties(valgrind PROPERTIES LABELS "heavy;valgrind" SKIP_RETURN_CODE 77
     ENVIRONMENT "JS_SOURCE_DIR=${PROJECT_SOURCE_DIR};JS_BINARY_DIR=${PROJECT_BINARY_DIR};JS_VALGRIND=${JS_VALGRIND};JS_SANITIZE=${JETSPIN_SANITIZE}")
 endif()
 
