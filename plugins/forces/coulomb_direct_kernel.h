@@ -34,6 +34,45 @@ typedef int64_t KNAME(vm) __attribute__((vector_size(8 * KW)));
 #define VSPLAT(x)     ((vn){0} + (x))
 #define VSEL(m, a, b) ((vn)(((vm)(a) & (m)) | ((vm)(b) & ~(m))))
 
+/* f = 1/R^3, or 1/((R + a)^2 R) with a = rad[max(i, j)] = rad[j]
+ * when softened: by division and sqrt (the same bits in every
+ * variant), or where the variant has them (AVX2) by the estimates
+ * refined in double, which avoid both */
+#ifdef KRSQRT
+#define PAIR_FACTOR(f, d2, j)                                                  \
+	do {                                                                   \
+		if (soften) {                                                  \
+			vn y_ = KRSQRT(d2);                                    \
+			vn z_ = KRCP(d2 * y_ + VLOAD(rad + (j)));              \
+			(f) = y_ * (z_ * z_);                                  \
+		} else {                                                       \
+			(f) = KRINV3(d2);                                      \
+		}                                                              \
+	} while (0)
+#else
+#define PAIR_FACTOR(f, d2, j)                                                  \
+	do {                                                                   \
+		if (soften) {                                                  \
+			vn d_ = KSQRT(d2);                                     \
+			vn s_ = d_ + VLOAD(rad + (j));                         \
+			(f) = VSPLAT(1.0) / (s_ * s_ * d_);                    \
+		} else {                                                       \
+			(f) = VSPLAT(1.0) / ((d2)*KSQRT(d2));                  \
+		}                                                              \
+	} while (0)
+#endif
+
+/* a b + c and c - a b: fused where the variant has FMA (AVX2, whose
+ * bits differ from the others' anyway), else the product rounded and
+ * then the sum, which is what the plain expressions give */
+#ifdef KFMA
+#define MADD(a, b, c)  KFMA(a, b, c)
+#define NMADD(a, b, c) KFNMA(a, b, c)
+#else
+#define MADD(a, b, c)  ((a) * (b) + (c))
+#define NMADD(a, b, c) ((c) - (a) * (b))
+#endif
+
 /* Row i against the beads j in [ja, jb), all j > i. The lanes of row i
  * come in and go out in ax, ay, az (G registers each); the term of each
  * pair is also handed to row j: subtracted from hx, hy, hz at j - h0 (h0
@@ -75,36 +114,10 @@ KNAME(pass)(const coulomb *c, size_t i, size_t ja, size_t jb, int dim3,
 	const vn jav = VSPLAT((double)ja), jbv = VSPLAT((double)jb);
 	const vm none = (vm){0};
 
-	/* f = 1/R^3, or 1/((R + a)^2 R) with a = rad[max(i, j)] = rad[j]
-	 * when softened: by division and sqrt (the same bits in every
-	 * variant), or where the variant has them (AVX2) by the estimates
-	 * refined in double, which avoid both */
-#ifdef KRSQRT
-#define PAIR_FACTOR(f, d2, j)                                                  \
-	do {                                                                   \
-		if (soften) {                                                  \
-			vn y_ = KRSQRT(d2);                                    \
-			vn z_ = KRCP(d2 * y_ + VLOAD(rad + (j)));              \
-			(f) = y_ * (z_ * z_);                                  \
-		} else {                                                       \
-			(f) = KRINV3(d2);                                      \
-		}                                                              \
-	} while (0)
-#else
-#define PAIR_FACTOR(f, d2, j)                                                  \
-	do {                                                                   \
-		if (soften) {                                                  \
-			vn d_ = KSQRT(d2);                                     \
-			vn s_ = d_ + VLOAD(rad + (j));                         \
-			(f) = VSPLAT(1.0) / (s_ * s_ * d_);                    \
-		} else {                                                       \
-			(f) = VSPLAT(1.0) / ((d2)*KSQRT(d2));                  \
-		}                                                              \
-	} while (0)
-#endif
-
 	/* the pair kernel on the register at j, lanes l0 = g KW .. of the
-	 * row; m selects the lanes that count */
+	 * row; m selects the lanes that count. Masked lanes may hold any
+	 * bits (past the last bead): their products are dropped by the
+	 * select, never fused into a sum. */
 #define PAIR(j, g, MASKED, m)                                                  \
 	do {                                                                   \
 		vn dx = xi - VLOAD(x + (j));                                   \
@@ -113,7 +126,7 @@ KNAME(pass)(const coulomb *c, size_t i, size_t ja, size_t jb, int dim3,
 		if (dim3) {                                                    \
 			dy = yi - VLOAD(y + (j));                              \
 			dz = zi - VLOAD(z + (j));                              \
-			d2 = d2 + dy * dy + dz * dz;                           \
+			d2 = MADD(dz, dz, MADD(dy, dy, d2));                   \
 		}                                                              \
 		d2 = d2 + floor2;                                              \
 		vn f;                                                          \
@@ -121,29 +134,34 @@ KNAME(pass)(const coulomb *c, size_t i, size_t ja, size_t jb, int dim3,
 		vn w = VLOAD(qc + (j)) * f;                                    \
 		if (mscale)                                                    \
 			w = w * imi;                                           \
-		vn tx = w * dx, ty = w * dy, tz = w * dz;                      \
-		if (MASKED) {                                                  \
-			tx = VSEL(m, tx, nzero);                               \
-			ty = VSEL(m, ty, nzero);                               \
-			tz = VSEL(m, tz, nzero);                               \
-		}                                                              \
-		sx[g] += tx;                                                   \
-		if (dim3) {                                                    \
-			sy[g] += ty;                                           \
-			sz[g] += tz;                                           \
-		}                                                              \
 		vn v = qi * f;                                                 \
-		vn ux = v * dx, uy = v * dy, uz = v * dz;                      \
-		if (MASKED) {                                                  \
-			ux = VSEL(m, ux, pzero);                               \
-			uy = VSEL(m, uy, pzero);                               \
-			uz = VSEL(m, uz, pzero);                               \
-		}                                                              \
 		size_t h_ = (j)-h0;                                            \
-		VSTORE(hx + h_, VLOAD(hx + h_) - ux);                          \
-		if (dim3) {                                                    \
-			VSTORE(hy + h_, VLOAD(hy + h_) - uy);                  \
-			VSTORE(hz + h_, VLOAD(hz + h_) - uz);                  \
+		if (MASKED) {                                                  \
+			vn tx = VSEL(m, w * dx, nzero);                        \
+			vn ty = VSEL(m, w * dy, nzero);                        \
+			vn tz = VSEL(m, w * dz, nzero);                        \
+			sx[g] += tx;                                           \
+			if (dim3) {                                            \
+				sy[g] += ty;                                   \
+				sz[g] += tz;                                   \
+			}                                                      \
+			vn ux = VSEL(m, v * dx, pzero);                        \
+			vn uy = VSEL(m, v * dy, pzero);                        \
+			vn uz = VSEL(m, v * dz, pzero);                        \
+			VSTORE(hx + h_, VLOAD(hx + h_) - ux);                  \
+			if (dim3) {                                            \
+				VSTORE(hy + h_, VLOAD(hy + h_) - uy);          \
+				VSTORE(hz + h_, VLOAD(hz + h_) - uz);          \
+			}                                                      \
+		} else {                                                       \
+			sx[g] = MADD(w, dx, sx[g]);                            \
+			VSTORE(hx + h_, NMADD(v, dx, VLOAD(hx + h_)));         \
+			if (dim3) {                                            \
+				sy[g] = MADD(w, dy, sy[g]);                    \
+				sz[g] = MADD(w, dz, sz[g]);                    \
+				VSTORE(hy + h_, NMADD(v, dy, VLOAD(hy + h_))); \
+				VSTORE(hz + h_, NMADD(v, dz, VLOAD(hz + h_))); \
+			}                                                      \
 		}                                                              \
 	} while (0)
 
@@ -177,11 +195,84 @@ KNAME(pass)(const coulomb *c, size_t i, size_t ja, size_t jb, int dim3,
 #undef WHOLE_BLOCK
 #undef EDGE_BLOCK
 #undef PAIR
-#undef PAIR_FACTOR
 	for (int g = 0; g < G; g++) {
 		ax[g] = sx[g];
 		ay[g] = sy[g];
 		az[g] = sz[g];
+	}
+}
+
+/* Rows i and i + 1 against the whole blocks [jc, je) (multiples of W, all
+ * j > i + 1): the pairs of pass() for each row, sharing the loads of bead
+ * j and the hand-over at j, which takes row i's term and then row i + 1's
+ * as two calls of pass() would. Two independent rows give the out-of-order
+ * core twice the work to overlap with the latency of the reciprocal square
+ * root; the sums are the same bits as row after row. */
+static inline __attribute__((always_inline)) void
+KNAME(pass2)(const coulomb *c, size_t i, size_t jc, size_t je, int dim3,
+	     int soften, int mscale, vn *ax, vn *ay, vn *az, vn *bx, vn *by,
+	     vn *bz, double *hx, double *hy, double *hz, size_t h0)
+{
+	const double *x = c->x, *y = c->y, *z = c->z, *qc = c->qc;
+	const double *rad = c->rad;
+	const size_t k = i + 1;
+	const vn xa = VSPLAT(x[i]), xb = VSPLAT(x[k]);
+	const vn ya = VSPLAT(dim3 ? y[i] : 0.0), yb = VSPLAT(dim3 ? y[k] : 0.0);
+	const vn za = VSPLAT(dim3 ? z[i] : 0.0), zb = VSPLAT(dim3 ? z[k] : 0.0);
+	const vn qa = VSPLAT(mscale ? qc[i] * c->im[i] : qc[i]);
+	const vn qb = VSPLAT(mscale ? qc[k] * c->im[k] : qc[k]);
+	const vn ima = VSPLAT(mscale ? c->im[i] : 1.0);
+	const vn imb = VSPLAT(mscale ? c->im[k] : 1.0);
+	const vn floor2 = VSPLAT(R2_FLOOR), pzero = VSPLAT(0.0);
+	vn sa[3][G], sb[3][G];
+	for (int g = 0; g < G; g++) {
+		sa[0][g] = ax[g], sa[1][g] = ay[g], sa[2][g] = az[g];
+		sb[0][g] = bx[g], sb[1][g] = by[g], sb[2][g] = bz[g];
+	}
+	/* row r's factor and its two weights at the register of j */
+#define ROW_TERMS(r, j, d, f, wj, vr)                                          \
+	do {                                                                   \
+		d[0] = x##r - xj;                                              \
+		vn d2_ = d[0] * d[0];                                          \
+		d[1] = d[2] = pzero;                                           \
+		if (dim3) {                                                    \
+			d[1] = y##r - yj;                                      \
+			d[2] = z##r - zj;                                      \
+			d2_ = MADD(d[2], d[2], MADD(d[1], d[1], d2_));         \
+		}                                                              \
+		d2_ = d2_ + floor2;                                            \
+		PAIR_FACTOR(f, d2_, j);                                        \
+		wj = qj * f;                                                   \
+		if (mscale)                                                    \
+			wj = wj * im##r;                                       \
+		vr = q##r * f;                                                 \
+	} while (0)
+	for (size_t j0 = jc; j0 < je; j0 += W)
+		for (int g = 0; g < G; g++) {
+			size_t j = j0 + (size_t)g * KW, h_ = j - h0;
+			vn xj = VLOAD(x + j), qj = VLOAD(qc + j);
+			vn yj = pzero, zj = pzero;
+			if (dim3) {
+				yj = VLOAD(y + j);
+				zj = VLOAD(z + j);
+			}
+			vn da[3], db[3], fa, fb, wa, wb, va, vb;
+			ROW_TERMS(a, j, da, fa, wa, va);
+			ROW_TERMS(b, j, db, fb, wb, vb);
+			double *hk[3] = {hx, hy, hz};
+			for (int m = 0; m < (dim3 ? 3 : 1); m++) {
+				sa[m][g] = MADD(wa, da[m], sa[m][g]);
+				sb[m][g] = MADD(wb, db[m], sb[m][g]);
+				VSTORE(
+				    hk[m] + h_,
+				    NMADD(vb, db[m],
+					  NMADD(va, da[m], VLOAD(hk[m] + h_))));
+			}
+		}
+#undef ROW_TERMS
+	for (int g = 0; g < G; g++) {
+		ax[g] = sa[0][g], ay[g] = sa[1][g], az[g] = sa[2][g];
+		bx[g] = sb[0][g], by[g] = sb[1][g], bz[g] = sb[2][g];
 	}
 }
 
@@ -217,21 +308,53 @@ KNAME(tile)(const coulomb *c, size_t i0, size_t i1, size_t j0, size_t j1,
 	for (int k = 0; k < (dim3 ? 3 : 1); k++)
 		memset(h[k], 0, hl * sizeof(double));
 	double *hy = dim3 ? h[1] : NULL, *hz = dim3 ? h[2] : NULL;
-	for (size_t i = i0; i < i1; i++) {
-		vn ax[G], ay[G], az[G];
+	size_t i = i0;
+	while (i < i1) {
+		vn ax[G], ay[G], az[G], bx[G], by[G], bz[G];
 		for (int g = 0; g < G; g++)
-			ax[g] = ay[g] = az[g] = zero;
+			ax[g] = ay[g] = az[g] = bx[g] = by[g] = bz[g] = zero;
 		size_t ja = diag ? i + 1 : j0;
 		size_t jb = i + w + 1 < j1 ? i + w + 1 : j1;
-		KNAME(pass)
-		(c, i, ja, jb, dim3, soften, mscale, ax, ay, az, h[0], hy, hz,
-		 j0);
-		size_t r = i - i0;
-		p[0][r] = LANESUM(diag ? p[0][r] : 0.0, ax);
-		if (dim3) {
-			p[1][r] = LANESUM(diag ? p[1][r] : 0.0, ay);
-			p[2][r] = LANESUM(diag ? p[2][r] : 0.0, az);
+		/* rows i and i + 1 share their common whole blocks [jc, je);
+		 * each row's other blocks go before (head) and after (tail),
+		 * row i first, so every sum keeps the order of one row at a
+		 * time */
+		size_t ka = diag ? i + 2 : j0;
+		size_t kb = i + w + 2 < j1 ? i + w + 2 : j1;
+		size_t jc = (ka + W - 1) / W * W, je = jb / W * W;
+		int two = i + 1 < i1 && jc < je;
+		if (!two) {
+			KNAME(pass)
+			(c, i, ja, jb, dim3, soften, mscale, ax, ay, az, h[0],
+			 hy, hz, j0);
+		} else {
+			KNAME(pass)
+			(c, i, ja, jc, dim3, soften, mscale, ax, ay, az, h[0],
+			 hy, hz, j0);
+			KNAME(pass)
+			(c, i + 1, ka, jc, dim3, soften, mscale, bx, by, bz,
+			 h[0], hy, hz, j0);
+			KNAME(pass2)
+			(c, i, jc, je, dim3, soften, mscale, ax, ay, az, bx, by,
+			 bz, h[0], hy, hz, j0);
+			KNAME(pass)
+			(c, i, je, jb, dim3, soften, mscale, ax, ay, az, h[0],
+			 hy, hz, j0);
+			KNAME(pass)
+			(c, i + 1, je, kb, dim3, soften, mscale, bx, by, bz,
+			 h[0], hy, hz, j0);
 		}
+		for (int t = 0; t <= two; t++) {
+			size_t r = i + (size_t)t - i0;
+			vn *sx = t ? bx : ax, *sy = t ? by : ay,
+			   *sz = t ? bz : az;
+			p[0][r] = LANESUM(diag ? p[0][r] : 0.0, sx);
+			if (dim3) {
+				p[1][r] = LANESUM(diag ? p[1][r] : 0.0, sy);
+				p[2][r] = LANESUM(diag ? p[2][r] : 0.0, sz);
+			}
+		}
+		i += 1 + (size_t)two;
 	}
 }
 
@@ -272,6 +395,9 @@ static void KNAME(tiles)(const coulomb *c, const js_tile *t, size_t nt,
 #undef TILE_CASE
 
 #undef LANESUM
+#undef PAIR_FACTOR
+#undef MADD
+#undef NMADD
 #undef VSEL
 #undef VSPLAT
 #undef VSTORE

@@ -3,10 +3,13 @@
  * under `#pragma GCC target` and picks one at create (js_simd_choose), so
  * the portable build runs at the machine's speed. The kernels keep eight
  * lanes in every variant (a register of 2, 4 or 8 doubles, 4, 2 or 1 of
- * them), so all variants add the same terms in the same order and give
- * the same bits (the build has -ffp-contract=off, and none of these
- * targets implies FMA). sqrt goes through intrinsics because the compiler
- * will not vectorise libm's sqrt while -fmath-errno is in force.
+ * them), so all variants add the same terms in the same order; SSE2 and
+ * AVX-512 give the same bits (the build has -ffp-contract=off). The AVX2
+ * variant is built with FMA and replaces division and sqrt by refined
+ * estimates (below), so its bits differ by a few ulp per term: it is
+ * checked against the oracle like the others (test_coulomb). sqrt goes through
+ * intrinsics because the compiler will not vectorise libm's sqrt while
+ * -fmath-errno is in force.
  */
 #ifndef JS_FORCES_SIMD_H
 #define JS_FORCES_SIMD_H
@@ -56,7 +59,9 @@
 #define vsqrt_avx2(v)	((__typeof__(v))_mm256_sqrt_pd((__m256d)(v)))
 #define vsqrt_avx512(v) ((__typeof__(v))_mm512_sqrt_pd((__m512d)(v)))
 
-/* AVX2 without division or square root, which are slow on the AVX2-only
+/* AVX2 (with FMA: every AVX2 CPU of these families has it, and the
+ * variant is only chosen where the CPU reports both) without division or
+ * square root, which are slow on the AVX2-only
  * CPUs (AMD family 23: a 4-wide vsqrtpd or vdivpd issues every 8-16
  * cycles): the float estimate y0 of 1/sqrt(x) or 1/x (rsqrtps, rcpps:
  * relative error below 1.5 2^-12), then in double the residual e of y0
@@ -68,7 +73,10 @@
  * that the result is wrong but finite, and only coincident beads, whose
  * term is f * 0 = 0, get there. Above FLT_MAX the estimate is 0 and so is
  * the result (R > 1e19 internal lengths: no jet).
- *   vrinv3_avx2(x): x^(-3/2) = y0^3 (1 - e)^(-3/2), e = 1 - x y0^2;
+ *   vrinv3_avx2(x): x^(-3/2) = y0^3 (1 - e)^(-3/2), e = 1 - x y0^2 (one
+ *                   fused rounding), the cubic in e by Estrin's scheme
+ *                   (two independent FMAs, then one), which shortens the
+ *                   dependent chain the pair loop waits on;
  *   vrsqrt_avx2(x): x^(-1/2) = y0 (1 - e)^(-1/2);
  *   vrcp_avx2(x):   1/x = y0 / (1 - e), e = 1 - x y0. */
 #define VEST_AVX2(x, op)                                                       \
@@ -78,12 +86,16 @@
 	({                                                                     \
 		__m256d rx_ = (__m256d)(v);                                    \
 		__m256d ry_ = VEST_AVX2(rx_, _mm_rsqrt_ps), ry2_ = ry_ * ry_;  \
-		__m256d re_ = 1.0 - rx_ * ry2_;                                \
-		__m256d rp_ = _mm256_set1_pd(315.0 / 128.0);                   \
-		rp_ = rp_ * re_ + 35.0 / 16.0;                                 \
-		rp_ = rp_ * re_ + 15.0 / 8.0;                                  \
-		rp_ = rp_ * re_ + 1.5;                                         \
-		(__typeof__(v))((ry_ * ry2_) + (ry_ * ry2_) * (rp_ * re_));    \
+		__m256d ry3_ = ry_ * ry2_;                                     \
+		__m256d re_ = _mm256_fnmadd_pd(rx_, ry2_, _mm256_set1_pd(1));  \
+		__m256d re2_ = re_ * re_, rye_ = ry3_ * re_;                   \
+		__m256d rh_ =                                                  \
+		    _mm256_fmadd_pd(_mm256_set1_pd(315.0 / 128.0), re_,        \
+				    _mm256_set1_pd(35.0 / 16.0));              \
+		__m256d rl_ = _mm256_fmadd_pd(_mm256_set1_pd(15.0 / 8.0), re_, \
+					      _mm256_set1_pd(1.5));            \
+		__m256d rp_ = _mm256_fmadd_pd(re2_, rh_, rl_);                 \
+		(__typeof__(v))_mm256_fmadd_pd(rye_, rp_, ry3_);               \
 	})
 #define vrsqrt_avx2(v)                                                         \
 	({                                                                     \
@@ -123,8 +135,9 @@ static inline int js_simd_supported(int v)
 	__builtin_cpu_init();
 	if (v == JS_SIMD_AVX512)
 		return __builtin_cpu_supports("avx512f");
-	if (v == JS_SIMD_AVX2)
-		return __builtin_cpu_supports("avx2");
+	if (v == JS_SIMD_AVX2) /* the variant's estimates use FMA */
+		return __builtin_cpu_supports("avx2") &&
+		       __builtin_cpu_supports("fma");
 	return 1;
 #else
 	return v == JS_SIMD_SSE2;

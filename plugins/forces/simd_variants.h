@@ -8,6 +8,9 @@
  *             x^(-3/2) without a division or a square root (simd.h), to a
  *             few ulp: a kernel that uses them gives other bits in that
  *             variant than in the others.
+ *   KFMA(a, b, c), KFNMA(a, b, c)  (AVX2 only, built with FMA) a b + c and
+ *             c - a b with one rounding; kernels fall back to the product
+ *             and the sum where they are not defined.
  * The portable variant is the x86-64 baseline (SSE2), or plain C elsewhere;
  * the others exist only where JS_SIMD_DISPATCH (simd.h) is set. The caller
  * defines JS_SIMD_KERNEL (a quoted header name) and includes this file
@@ -27,13 +30,19 @@
 
 #if JS_SIMD_DISPATCH
 #pragma GCC push_options
-#pragma GCC target("avx2")
+#pragma GCC target("avx2,fma")
 #define KNAME(x) x##_avx2
 #define KW	 4
 #define KSQRT	 vsqrt_avx2
 #define KRSQRT	 vrsqrt_avx2
 #define KRCP	 vrcp_avx2
 #define KRINV3	 vrinv3_avx2
+#define KFMA(a, b, c)                                                          \
+	((__typeof__(a))_mm256_fmadd_pd((__m256d)(a), (__m256d)(b),            \
+					(__m256d)(c)))
+#define KFNMA(a, b, c)                                                         \
+	((__typeof__(a))_mm256_fnmadd_pd((__m256d)(a), (__m256d)(b),           \
+					 (__m256d)(c)))
 #include JS_SIMD_KERNEL
 #undef KNAME
 #undef KW
@@ -41,6 +50,8 @@
 #undef KRSQRT
 #undef KRCP
 #undef KRINV3
+#undef KFMA
+#undef KFNMA
 #pragma GCC pop_options
 
 #pragma GCC push_options
