@@ -18,9 +18,10 @@ foreach(kind forces integrators remeshers nozzles collectors outputs)
     if(base MATCHES "^(gsl_|akima|bem_)")
       target_link_libraries(js_${base} PRIVATE GSL::gsl)
     endif()
-    # evaporation's rate loops: sqrt without errno and selects without
-    # traps let the compiler vectorise them (IEEE operations, same values)
-    if(base STREQUAL "evaporation")
+    # evaporation's rate loops and bem_field's table look-up: sqrt without
+    # errno and selects without traps let the compiler vectorise them
+    # (IEEE operations, same values)
+    if(base MATCHES "^(evaporation|bem_field)$")
       target_compile_options(js_${base} PRIVATE -fno-math-errno
         -fno-trapping-math)
     endif()

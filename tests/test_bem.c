@@ -539,6 +539,67 @@ static void test_images(void)
 	js_tk_free(tk);
 }
 
+/* The table at its default step (0.05) against the panel sum at 300
+ * points most near the tip (x in [0, 2] cm, r in [0, 1] cm), all looked up
+ * in one call of bem_table_eval_n (five blocks): the worst relative error
+ * of |E|; each point also the same bits by bem_table_eval. And
+ * bem_asinh, the look-up's mapping, against libm's asinh. */
+static void test_table_accuracy(void)
+{
+	double wa = 0.0;
+	for (int i = 0; i <= 2000; i++) {
+		double s = pow(10.0, -8.0 + 13.0 * i / 2000.0);
+		wa = fmax(wa,
+			  fabs(bem_asinh(s) - asinh(s)) / fmax(1.0, asinh(s)));
+		wa = fmax(wa, fabs(bem_asinh(1e-3 * i) - asinh(1e-3 * i)));
+	}
+	printf("bem_asinh against asinh: %.2e of max(1, asinh)\n", wa);
+	/* measured: 1.2e-14 (over 2e7 random points, 1.19e-14) */
+	CHECK(wa < 1e-13, "bem_asinh off by %.2e", wa);
+	bem_problem b;
+	if (needle(&b, 114.0, 1, 24)) {
+		CHECK(0, "needle solve");
+		return;
+	}
+	enum { NPT = 300 };
+	double px[NPT], pr[NPT], tx[NPT], tr[NPT];
+	for (size_t i = 0; i < NPT; i++) {
+		double f = fabs(sin(12.9898 * (double)(i + 1)));
+		double g = fabs(sin(78.233 * (double)(i + 1)));
+		px[i] = 2.0 * f * f * f;
+		pr[i] = g * g * g;
+	}
+	bem_table t = {0};
+	bem_quad q = {0};
+	int st = bem_table_init(&t, &b, 0.035, 64.0, 16.0, 0.05) ||
+		 bem_quad_init(&q);
+	st = st ? st : bem_table_eval_n(&t, NPT, px, pr, tx, tr);
+	double worst = 0.0;
+	size_t same = 0;
+	for (size_t i = 0; i < NPT && !st; i++) {
+		double ex, er, sx, sr;
+		st = bem_field_node(&b, &q, px[i], pr[i], &ex, &er) ||
+		     bem_table_eval(&t, px[i], pr[i], &sx, &sr);
+		worst =
+		    fmax(worst, hypot(tx[i] - ex, tr[i] - er) / hypot(ex, er));
+		same += !memcmp(&sx, &tx[i], sizeof sx) &&
+			!memcmp(&sr, &tr[i], sizeof sr);
+	}
+	printf("table (step 0.05) against panel sum at %d points near the "
+	       "tip: %.2e (%zu nodes computed)\n",
+	       NPT, worst, t.filled);
+	/* measured: 1.18e-5, the same to three digits as the scalar look-up
+	 * of main before bem_table_eval_n (asinh, Lagrange weights by
+	 * division) */
+	CHECK(st == 0 && worst < 1e-4, "table off by %.2e (status %d)", worst,
+	      st);
+	CHECK(same == NPT, "%zu of %d points the same bits one by one", same,
+	      NPT);
+	bem_table_free(&t);
+	bem_quad_free(&q);
+	bem_free(&b);
+}
+
 /* Points in x in [0, 2] cm, r in [0, 1] cm (a part of the table), visited
  * forwards by one lazy table and backwards by another: every field the
  * same bits as the eagerly built table's, the same nodes computed with
@@ -583,8 +644,7 @@ static void test_lazy_table(void)
 	for (size_t m = 0; m < n && !st; m++)
 		nodes += a.done[m] == z.done[m] &&
 			 (!a.done[m] ||
-			  (!memcmp(&a.ex[m], &e.ex[m], sizeof a.ex[m]) &&
-			   !memcmp(&a.er[m], &e.er[m], sizeof a.er[m])));
+			  !memcmp(&a.f[2 * m], &e.f[2 * m], 2 * sizeof *a.f));
 	printf("lazy table: %zu of %zu nodes computed for %d points\n",
 	       a.filled, n, NPT);
 	CHECK(nodes == n && a.filled == z.filled && e.filled == n &&
@@ -615,6 +675,7 @@ int main(int argc, char **argv)
 	test_bad_geometry();
 	test_images();
 	test_lazy_table();
+	test_table_accuracy();
 	printf("%d passed, %d failed\n", n_pass, n_fail);
 	return n_fail ? 1 : 0;
 }

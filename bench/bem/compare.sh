@@ -8,7 +8,10 @@
 #  - the whipping angle angl (deg), the current at the collector curc
 #    (statC s^-1) and the radius at the collector rc (cm), means of the
 #    print intervals (log and statout.dat).
-#   bash bench/bem/compare.sh BUILD OUT [T]
+#   bash bench/bem/compare.sh BUILD OUT [T] [JETSPIN OPTION...]
+# Options after T go to both runs, e.g. the adaptive integrator:
+#   bash bench/bem/compare.sh build OUT 0.05 --set integrator.plugin=dp54 \
+#     --set integrator.rtol=1e-8
 # RUN=0 reuses the runs in OUT (OUT/CASE.log and OUT/CASE/), summed over
 # (T - 0.02 s, T] even if they went on longer.
 set -euo pipefail
@@ -16,12 +19,13 @@ build=$(cd "${1:?build folder}" && pwd)
 mkdir -p "${2:?output folder}"
 out=$(cd "$2" && pwd)
 T=${3:-0.05}
+shift $(($# < 3 ? $# : 3))
 root=$(cd "$(dirname "$0")/../.." && pwd)
 for c in case3 needle-plate; do
 	[ "${RUN:-1}" = 0 ] && continue
 	rm -rf "${out:?}/$c"
-	"$build/jetspin" --config "$root/configs/$c.ini" --quiet \
-		--set run.final_time="$T" --set run.output_dir="$out/$c" \
+	nice -n 10 "$build/jetspin" --config "$root/configs/$c.ini" \
+		--set run.final_time="$T" --set run.output_dir="$out/$c" "$@" \
 		> "$out/$c.log" 2>&1 &
 done
 wait

@@ -264,35 +264,59 @@ static int create(const js_host *host, js_ctx *ctx, const js_params *p,
 	return st;
 }
 
-/* The field at every row by the table: branch-free except for the
- * check that a bead's stencil is computed (bem_table_eval) and that of
- * the table's radius after the loop. */
+/* The field at every row by the table, a block of beads at a time:
+ * their (x, r), the table at all of them (bem_table_eval_n), the
+ * accelerations; no branch but the check that a bead's stencil is
+ * computed (in bem_table_eval_n) and that of the table's radius after the
+ * loop. */
 static int accel_table(field *f, const js_eval *ev, js_state_view *d, size_t lo,
 		       size_t hi)
 {
 	const js_cstate_view *s = &ev->s;
-	double rmax = 0.0;
-	for (size_t i = lo; i < hi; i++) {
-		double y = ev->dim == 3 ? s->y[i] : 0.0;
-		double z = ev->dim == 3 ? s->z[i] : 0.0;
-		double r = f->L0 * sqrt(y * y + z * z);
-		/* behind the tip's plane a bead sees the field at x = 0 */
-		double x = fmin(fmax(f->L0 * s->x[i], 0.0), f->h), ex, er;
-		int st = bem_table_eval(&f->t, x, fmin(r, f->t.rmax), &ex, &er);
-		if (st)
-			return f->host->error(f->ctx, JS_ERR,
-					      "field table failed near x = %g "
-					      "cm, r = %g cm: %s",
-					      x, fmin(r, f->t.rmax),
-					      gsl_strerror(st));
-		double a = (ev->q[i] / ev->m[i]) * f->K,
-		       c = er / fmax(r, 1e-300);
-		d->vx[i] += a * ex;
+	const double L0 = f->L0, h = f->h, rt = f->t.rmax, K = f->K;
+	double rmax = 0.0, x[BEM_BLOCK], r[BEM_BLOCK], ex[BEM_BLOCK],
+	       er[BEM_BLOCK];
+	for (size_t b0 = lo; b0 < hi; b0 += BEM_BLOCK) {
+		size_t nb = hi - b0 < BEM_BLOCK ? hi - b0 : BEM_BLOCK;
+		const double *sx = s->x + b0;
 		if (ev->dim == 3) {
-			d->vy[i] += a * c * f->L0 * y;
-			d->vz[i] += a * c * f->L0 * z;
+			const double *sy = s->y + b0, *sz = s->z + b0;
+			for (size_t j = 0; j < nb; j++)
+				r[j] = L0 * sqrt(sy[j] * sy[j] + sz[j] * sz[j]);
+		} else {
+			for (size_t j = 0; j < nb; j++)
+				r[j] = 0.0;
 		}
-		rmax = fmax(rmax, r);
+		for (size_t j = 0; j < nb; j++) {
+			/* behind the tip's plane a bead sees the field at
+			 * x = 0 */
+			double xj = L0 * sx[j];
+			xj = xj > 0.0 ? xj : 0.0;
+			x[j] = xj < h ? xj : h;
+			rmax = rmax > r[j] ? rmax : r[j];
+			r[j] = r[j] < rt ? r[j] : rt;
+		}
+		int st = bem_table_eval_n(&f->t, nb, x, r, ex, er);
+		if (st)
+			return f->host->error(
+			    f->ctx, JS_ERR,
+			    "field table failed for a bead "
+			    "among %zu..%zu (x %g..%g cm): %s",
+			    b0, b0 + nb - 1, x[0], x[nb - 1], gsl_strerror(st));
+		const double *q = ev->q + b0, *mm = ev->m + b0;
+		double *dx = d->vx + b0;
+		for (size_t j = 0; j < nb; j++)
+			dx[j] += (q[j] / mm[j]) * K * ex[j];
+		if (ev->dim == 3) {
+			const double *sy = s->y + b0, *sz = s->z + b0;
+			double *dy = d->vy + b0, *dz = d->vz + b0;
+			for (size_t j = 0; j < nb; j++) {
+				double rj = r[j] > 1e-300 ? r[j] : 1e-300;
+				double c = (q[j] / mm[j]) * K * (er[j] / rj);
+				dy[j] += c * L0 * sy[j];
+				dz[j] += c * L0 * sz[j];
+			}
+		}
 	}
 	if (rmax > f->t.rmax)
 		return f->host->error(f->ctx, JS_ERR_UNSTABLE,
@@ -337,7 +361,7 @@ static int accel(void *self, const js_eval *ev, js_state_view *d, size_t lo,
 {
 	field *f = self;
 	gsl_error_handler_t *old = gsl_set_error_handler_off();
-	int st = !f->panels && !f->t.ex ? init_table(f) : JS_OK;
+	int st = !f->panels && !f->t.f ? init_table(f) : JS_OK;
 	if (!st)
 		st = f->panels ? accel_panels(f, ev, d, lo, hi)
 			       : accel_table(f, ev, d, lo, hi);

@@ -9,16 +9,19 @@
 #ifndef JS_PLUGINS_BEM_TABLE_H
 #define JS_PLUGINS_BEM_TABLE_H
 
+#include <stdint.h>
+#include <string.h>
 #include <time.h>
 
 #include "bem_solve.h"
 
 typedef struct bem_table {
 	size_t nu, nv;	   /* nodes in r and x (>= 4 each) */
-	double c;	   /* mapping length, cm */
+	double c, ic;	   /* mapping length, cm, and 1/c */
 	double iu, iv;	   /* 1/du, 1/dv */
 	double rmax, xmax; /* table extent, cm */
-	double *ex, *er;   /* ex[k * nu + i]: node r_i, x_k */
+	double *f;	   /* f[2 m], f[2 m + 1]: E_x, E_r at node m = k nu + i,
+			    * node r_i, x_k (a stencil's row: 64 bytes in a row) */
 	/* Filled lazily: done[k * nu + i] once node (i, k) is computed, ready
 	 * once the 4x4 stencil starting there is (bem_table_eval's only
 	 * check). A node's value depends on (i, k) alone, never on the order
@@ -32,12 +35,11 @@ typedef struct bem_table {
 
 static inline void bem_table_free(bem_table *t)
 {
-	free(t->ex);
-	free(t->er);
+	free(t->f);
 	free(t->done);
 	free(t->ready);
 	bem_quad_free(&t->q);
-	t->ex = t->er = NULL;
+	t->f = NULL;
 	t->done = t->ready = NULL;
 	t->q = (bem_quad){0};
 }
@@ -127,19 +129,17 @@ static inline int bem_table_init(bem_table *t, const bem_problem *b, double c,
 	t->nu = t->nu < 4 ? 4 : t->nu;
 	t->nv = t->nv < 4 ? 4 : t->nv;
 	t->c = c;
+	t->ic = 1.0 / c;
 	t->iu = (double)(t->nu - 1) / U;
 	t->iv = (double)(t->nv - 1) / V;
 	t->rmax = rmax;
 	t->xmax = xmax;
 	t->b = b;
 	size_t n = t->nu * t->nv;
-	t->ex = malloc(n * sizeof *t->ex);
-	t->er = malloc(n * sizeof *t->er);
+	t->f = malloc(2 * n * sizeof *t->f);
 	t->done = calloc(n, 1);
 	t->ready = calloc(n, 1);
-	return t->ex && t->er && t->done && t->ready && !bem_quad_init(&t->q)
-		   ? 0
-		   : -1;
+	return t->f && t->done && t->ready && !bem_quad_init(&t->q) ? 0 : -1;
 }
 
 /* Computes node (i, k) unless done. Returns 0 or a GSL status. */
@@ -150,7 +150,8 @@ static inline int bem_table_node(bem_table *t, size_t i, size_t k)
 		return 0;
 	double x = t->c * sinh((double)k / t->iv);
 	double r = t->c * sinh((double)i / t->iu);
-	int st = bem_field_node(t->b, &t->q, x, r, &t->ex[m], &t->er[m]);
+	int st =
+	    bem_field_node(t->b, &t->q, x, r, &t->f[2 * m], &t->f[2 * m + 1]);
 	if (!st) {
 		t->done[m] = 1;
 		t->filled++;
@@ -187,56 +188,130 @@ static inline int bem_table_build(bem_table *t, const bem_problem *b, double c,
 	return st;
 }
 
+/* asinh(s) for s >= 0 with no library call and no branch, so that a
+ * loop of it vectorises: log(w), w = s + sqrt(s^2 + 1) >= 1, from w's
+ * exponent k and mantissa m in [sqrt(1/2), sqrt(2)) (the bits of w moved
+ * by those of sqrt(1/2), as musl's log does) as k ln 2 + 2 atanh(z),
+ * z = (m - 1) / (m + 1), |z| < 0.172, by its series to z^15 (next term
+ * below 3e-14 z). Within 4.5e-16 max(1, asinh s) of libm's asinh
+ * (measured over 2e7 points, s from 1e-8 to 1e5): the table needs the
+ * mapped coordinate to an absolute 1e-15 or so, not a relative one. */
+static inline double bem_asinh(double s)
+{
+	double w = s + sqrt(s * s + 1.0);
+	uint64_t iw, im, ik;
+	memcpy(&iw, &w, sizeof iw);
+	uint64_t ix = iw - 0x3fe6a09e667f3bcdULL; /* w / sqrt(1/2) */
+	ik = (ix >> 52) | 0x4330000000000000ULL;  /* 2^52 + k */
+	im = (ix & 0x000fffffffffffffULL) + 0x3fe6a09e667f3bcdULL;
+	double m, kd;
+	memcpy(&m, &im, sizeof m);
+	memcpy(&kd, &ik, sizeof kd);
+	kd -= 4503599627370496.0;
+	double z = (m - 1.0) / (m + 1.0), z2 = z * z, z4 = z2 * z2;
+	double z8 = z4 * z4;
+	/* Estrin's scheme: short chains of dependent operations */
+	double p01 = 1.0 + z2 * (1.0 / 3.0), p23 = 1.0 / 5.0 + z2 * (1.0 / 7.0);
+	double p45 = 1.0 / 9.0 + z2 * (1.0 / 11.0),
+	       p67 = 1.0 / 13.0 + z2 * (1.0 / 15.0);
+	double p = (p01 + z4 * p23) + z8 * (p45 + z4 * p67);
+	return kd * 0.6931471805599453094 + 2.0 * z * p;
+}
+
 /* Cubic Lagrange weights for nodes 0..3 at s in [0, 3]. */
 static inline void bem_lagrange4(double s, double w[4])
 {
 	double a = s, b = s - 1.0, c = s - 2.0, d = s - 3.0;
-	w[0] = -b * c * d / 6.0;
-	w[1] = a * c * d / 2.0;
-	w[2] = -a * b * d / 2.0;
-	w[3] = a * b * c / 6.0;
+	w[0] = -b * c * d * (1.0 / 6.0);
+	w[1] = a * c * d * 0.5;
+	w[2] = -a * b * d * 0.5;
+	w[3] = a * b * c * (1.0 / 6.0);
 }
 
-/* Start of the 4-node stencil around mapped coordinate s (clamped to the
- * table, so points outside extrapolate from its edge: the caller keeps
- * them inside) and the offset of s from it. */
-static inline size_t bem_stencil(double s, size_t n, double *off)
+/* Start of the 4-node stencil around mapped coordinate s >= 0 (clamped
+ * to the table, so points outside extrapolate from its edge: the caller
+ * keeps them inside), as a double, and the offset of s from it. */
+static inline double bem_stencil(double s, double last, double *off)
 {
-	double i0 = fmin(fmax(floor(s) - 1.0, 0.0), (double)(n - 4));
+	double i0 = (double)(int)s - 1.0; /* floor, 0 <= s < 2^31 */
+	i0 = i0 < 0.0 ? 0.0 : i0;
+	i0 = i0 > last ? last : i0;
 	*off = s - i0;
-	return (size_t)i0;
+	return i0;
 }
 
-/* The interpolated field at (x, r), cm, computing the stencil's nodes the
- * first time it is used; no branch on the values. Returns 0 or a GSL
- * status. */
+enum { BEM_BLOCK = 64 };
+
+/* A node's (E_x, E_r) as one vector of two doubles (GCC and Clang vector
+ * extension), loaded unaligned; the interpolation then does both
+ * components in each operation. */
+typedef double bem_v2d __attribute__((vector_size(2 * sizeof(double))));
+
+static inline bem_v2d bem_v2d_at(const double *p)
+{
+	bem_v2d v;
+	memcpy(&v, p, sizeof v);
+	return v;
+}
+
+/* The interpolated field at the n points (x[j], r[j]), cm, x >= 0 and
+ * r >= 0, into ex[j], er[j] (statV cm^-1), computing a stencil's nodes
+ * the first time it is used. Three loops over a block of points: the
+ * mapped coordinates and stencils (no branch: it vectorises), the check
+ * that each stencil is computed (one byte), the interpolation. Returns 0
+ * or a GSL status. */
+static inline int bem_table_eval_n(bem_table *t, size_t n, const double *x,
+				   const double *r, double *ex, double *er)
+{
+	double ou[BEM_BLOCK], ov[BEM_BLOCK];
+	int m0[BEM_BLOCK];
+	const double lu = (double)(t->nu - 4), lv = (double)(t->nv - 4),
+		     nu = (double)t->nu;
+	for (size_t b0 = 0; b0 < n; b0 += BEM_BLOCK) {
+		size_t nb = n - b0 < BEM_BLOCK ? n - b0 : BEM_BLOCK;
+		const double *xb = x + b0, *rb = r + b0;
+		for (size_t j = 0; j < nb; j++) {
+			double i0 = bem_stencil(
+			    bem_asinh(rb[j] * t->ic) * t->iu, lu, &ou[j]);
+			double k0 = bem_stencil(
+			    bem_asinh(xb[j] * t->ic) * t->iv, lv, &ov[j]);
+			m0[j] = (int)(k0 * nu + i0);
+		}
+		for (size_t j = 0; j < nb; j++) {
+			size_t m = (size_t)m0[j];
+			if (__builtin_expect(!t->ready[m], 0)) {
+				int st =
+				    bem_table_fill(t, m % t->nu, m / t->nu);
+				if (st)
+					return st;
+			}
+		}
+		for (size_t j = 0; j < nb; j++) {
+			double wu[4], wv[4];
+			bem_lagrange4(ou[j], wu);
+			bem_lagrange4(ov[j], wv);
+			const double *row = t->f + 2 * (size_t)m0[j];
+			bem_v2d s = {0.0, 0.0};
+			for (size_t k = 0; k < 4; k++, row += 2 * t->nu) {
+				bem_v2d a = bem_v2d_at(row) * wu[0] +
+					    bem_v2d_at(row + 2) * wu[1] +
+					    bem_v2d_at(row + 4) * wu[2] +
+					    bem_v2d_at(row + 6) * wu[3];
+				s += a * wv[k];
+			}
+			ex[b0 + j] = s[0];
+			er[b0 + j] = s[1];
+		}
+	}
+	return 0;
+}
+
+/* The interpolated field at one point (x, r), cm: bem_table_eval_n's
+ * doubles. Returns 0 or a GSL status. */
 static inline int bem_table_eval(bem_table *t, double x, double r, double *ex,
 				 double *er)
 {
-	double ou, ov, wu[4], wv[4];
-	size_t i0 = bem_stencil(asinh(r / t->c) * t->iu, t->nu, &ou);
-	size_t k0 = bem_stencil(asinh(x / t->c) * t->iv, t->nv, &ov);
-	if (__builtin_expect(!t->ready[k0 * t->nu + i0], 0)) {
-		int st = bem_table_fill(t, i0, k0);
-		if (st)
-			return st;
-	}
-	bem_lagrange4(ou, wu);
-	bem_lagrange4(ov, wv);
-	double sx = 0.0, sr = 0.0;
-	for (size_t k = 0; k < 4; k++) {
-		const double *rx = t->ex + (k0 + k) * t->nu + i0;
-		const double *rr = t->er + (k0 + k) * t->nu + i0;
-		double ax = wu[0] * rx[0] + wu[1] * rx[1] + wu[2] * rx[2] +
-			    wu[3] * rx[3];
-		double ar = wu[0] * rr[0] + wu[1] * rr[1] + wu[2] * rr[2] +
-			    wu[3] * rr[3];
-		sx += wv[k] * ax;
-		sr += wv[k] * ar;
-	}
-	*ex = sx;
-	*er = sr;
-	return 0;
+	return bem_table_eval_n(t, 1, &x, &r, ex, er);
 }
 
 #endif
