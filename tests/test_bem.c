@@ -577,7 +577,7 @@ static void test_table_accuracy(void)
 	double worst = 0.0;
 	size_t same = 0;
 	for (size_t i = 0; i < NPT && !st; i++) {
-		double ex, er, sx, sr;
+		double ex = 0, er = 0, sx = 0, sr = 0;
 		st = bem_field_node(&b, &q, px[i], pr[i], &ex, &er) ||
 		     bem_table_eval(&t, px[i], pr[i], &sx, &sr);
 		worst =

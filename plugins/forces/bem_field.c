@@ -305,14 +305,17 @@ static int accel_table(field *f, const js_eval *ev, js_state_view *d, size_t lo,
 			    b0, b0 + nb - 1, x[0], x[nb - 1], gsl_strerror(st));
 		const double *q = ev->q + b0, *mm = ev->m + b0;
 		double *dx = d->vx + b0;
-		for (size_t j = 0; j < nb; j++)
-			dx[j] += (q[j] / mm[j]) * K * ex[j];
+		for (size_t j = 0; j < nb; j++) {
+			x[j] =
+			    (q[j] / mm[j]) * K; /* x done with: a = (q/m) K */
+			dx[j] += x[j] * ex[j];
+		}
 		if (ev->dim == 3) {
 			const double *sy = s->y + b0, *sz = s->z + b0;
 			double *dy = d->vy + b0, *dz = d->vz + b0;
 			for (size_t j = 0; j < nb; j++) {
 				double rj = r[j] > 1e-300 ? r[j] : 1e-300;
-				double c = (q[j] / mm[j]) * K * (er[j] / rj);
+				double c = x[j] * (er[j] / rj);
 				dy[j] += c * L0 * sy[j];
 				dz[j] += c * L0 * sz[j];
 			}

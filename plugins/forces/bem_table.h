@@ -218,16 +218,6 @@ static inline double bem_asinh(double s)
 	return kd * 0.6931471805599453094 + 2.0 * z * p;
 }
 
-/* Cubic Lagrange weights for nodes 0..3 at s in [0, 3]. */
-static inline void bem_lagrange4(double s, double w[4])
-{
-	double a = s, b = s - 1.0, c = s - 2.0, d = s - 3.0;
-	w[0] = -b * c * d * (1.0 / 6.0);
-	w[1] = a * c * d * 0.5;
-	w[2] = -a * b * d * 0.5;
-	w[3] = a * b * c * (1.0 / 6.0);
-}
-
 /* Start of the 4-node stencil around mapped coordinate s >= 0 (clamped
  * to the table, so points outside extrapolate from its edge: the caller
  * keeps them inside), as a double, and the offset of s from it. */
@@ -252,6 +242,17 @@ static inline bem_v2d bem_v2d_at(const double *p)
 	bem_v2d v;
 	memcpy(&v, p, sizeof v);
 	return v;
+}
+
+/* Cubic Lagrange weights w[0..3] for nodes 0..3 at s in [0, 3], for the
+ * two offsets in s at once (r and x). */
+static inline void bem_lagrange4v(bem_v2d s, bem_v2d w[4])
+{
+	bem_v2d a = s, b = s - 1.0, c = s - 2.0, d = s - 3.0;
+	w[0] = -b * c * d * (1.0 / 6.0);
+	w[1] = a * c * d * 0.5;
+	w[2] = -a * b * d * 0.5;
+	w[3] = a * b * c * (1.0 / 6.0);
 }
 
 /* The interpolated field at the n points (x[j], r[j]), cm, x >= 0 and
@@ -287,17 +288,16 @@ static inline int bem_table_eval_n(bem_table *t, size_t n, const double *x,
 			}
 		}
 		for (size_t j = 0; j < nb; j++) {
-			double wu[4], wv[4];
-			bem_lagrange4(ou[j], wu);
-			bem_lagrange4(ov[j], wv);
+			bem_v2d w[4]; /* w[i] = (wu[i], wv[i]) */
+			bem_lagrange4v((bem_v2d){ou[j], ov[j]}, w);
 			const double *row = t->f + 2 * (size_t)m0[j];
 			bem_v2d s = {0.0, 0.0};
 			for (size_t k = 0; k < 4; k++, row += 2 * t->nu) {
-				bem_v2d a = bem_v2d_at(row) * wu[0] +
-					    bem_v2d_at(row + 2) * wu[1] +
-					    bem_v2d_at(row + 4) * wu[2] +
-					    bem_v2d_at(row + 6) * wu[3];
-				s += a * wv[k];
+				bem_v2d a = bem_v2d_at(row) * w[0][0] +
+					    bem_v2d_at(row + 2) * w[1][0] +
+					    bem_v2d_at(row + 4) * w[2][0] +
+					    bem_v2d_at(row + 6) * w[3][0];
+				s += a * w[k][1];
 			}
 			ex[b0 + j] = s[0];
 			er[b0 + j] = s[1];
