@@ -223,9 +223,10 @@ static inline double bem_asinh(double s)
  * keeps them inside), as a double, and the offset of s from it. */
 static inline double bem_stencil(double s, double last, double *off)
 {
-	double i0 = (double)(int)s - 1.0; /* floor, 0 <= s < 2^31 */
-	i0 = i0 < 0.0 ? 0.0 : i0;
-	i0 = i0 > last ? last : i0;
+	int i = (int)s - 1, l = (int)last; /* floor, 0 <= s < 2^31 */
+	i = i > 0 ? i : 0;
+	i = i < l ? i : l;
+	double i0 = (double)i;
 	*off = s - i0;
 	return i0;
 }
