@@ -232,8 +232,13 @@ static int solve(const js_host *host, js_ctx *ctx, const js_params *p, field *f)
 static int init_table(field *f)
 {
 	if (bem_table_init(&f->t, &f->b, f->R, f->rmax, f->h, f->step)) {
+		size_t nu = f->t.nu, nv = f->t.nv;
 		bem_table_free(&f->t);
-		return f->host->error(f->ctx, JS_ERR_NOMEM, "out of memory");
+		return f->host->error(f->ctx, JS_ERR_NOMEM,
+				      "out of memory for the %zu x %zu field "
+				      "table (at most 2^31 nodes): raise "
+				      "table_step or lower table_radius",
+				      nu, nv);
 	}
 	f->host->info(f->ctx,
 		      "%zu x %zu field table, its nodes computed as the beads "

@@ -9,6 +9,7 @@
 #ifndef JS_PLUGINS_BEM_TABLE_H
 #define JS_PLUGINS_BEM_TABLE_H
 
+#include <limits.h>
 #include <stdint.h>
 #include <string.h>
 #include <time.h>
@@ -118,7 +119,8 @@ static inline int bem_field_node(const bem_problem *b, bem_quad *q, double x,
 
 /* Sets up the table over r in [0, rmax], x in [0, xmax] with mapped steps
  * of at most `step`, no node computed yet; keeps b, which must outlive
- * it. Returns 0 or -1 out of memory (then bem_table_free). */
+ * it. Returns 0 or -1 out of memory or for 2^31 nodes or more (then
+ * bem_table_free). */
 static inline int bem_table_init(bem_table *t, const bem_problem *b, double c,
 				 double rmax, double xmax, double step)
 {
@@ -136,6 +138,8 @@ static inline int bem_table_init(bem_table *t, const bem_problem *b, double c,
 	t->xmax = xmax;
 	t->b = b;
 	size_t n = t->nu * t->nv;
+	if (n > INT_MAX)
+		return -1;
 	t->f = malloc(2 * n * sizeof *t->f);
 	t->done = calloc(n, 1);
 	t->ready = calloc(n, 1);
@@ -192,10 +196,11 @@ static inline int bem_table_build(bem_table *t, const bem_problem *b, double c,
  * loop of it vectorises: log(w), w = s + sqrt(s^2 + 1) >= 1, from w's
  * exponent k and mantissa m in [sqrt(1/2), sqrt(2)) (the bits of w moved
  * by those of sqrt(1/2), as musl's log does) as k ln 2 + 2 atanh(z),
- * z = (m - 1) / (m + 1), |z| < 0.172, by its series to z^15 (next term
- * below 3e-14 z). Within 4.5e-16 max(1, asinh s) of libm's asinh
- * (measured over 2e7 points, s from 1e-8 to 1e5): the table needs the
- * mapped coordinate to an absolute 1e-15 or so, not a relative one. */
+ * z = (m - 1) / (m + 1), |z| < 0.172, by its series to z^15 (the next
+ * term below 3.5e-14 of the sum) in Estrin's scheme. Within 1.2e-14
+ * max(1, asinh s) of libm's asinh (measured over 2e7 points, s from 1e-8
+ * to 1e5; test_bem checks it): it moves the mapped coordinate by ~2e-13
+ * of a cell, far below the interpolation's error. */
 static inline double bem_asinh(double s)
 {
 	double w = s + sqrt(s * s + 1.0);
@@ -210,7 +215,6 @@ static inline double bem_asinh(double s)
 	kd -= 4503599627370496.0;
 	double z = (m - 1.0) / (m + 1.0), z2 = z * z, z4 = z2 * z2;
 	double z8 = z4 * z4;
-	/* Estrin's scheme: short chains of dependent operations */
 	double p01 = 1.0 + z2 * (1.0 / 3.0), p23 = 1.0 / 5.0 + z2 * (1.0 / 7.0);
 	double p45 = 1.0 / 9.0 + z2 * (1.0 / 11.0),
 	       p67 = 1.0 / 13.0 + z2 * (1.0 / 15.0);
@@ -260,8 +264,9 @@ static inline void bem_lagrange4v(bem_v2d s, bem_v2d w[4])
  * r >= 0, into ex[j], er[j] (statV cm^-1), computing a stencil's nodes
  * the first time it is used. Three loops over a block of points: the
  * mapped coordinates and stencils (no branch: it vectorises), the check
- * that each stencil is computed (one byte), the interpolation. Returns 0
- * or a GSL status. */
+ * that each stencil is computed (one byte), the interpolation. The table
+ * has fewer than 2^31 nodes (the stencil index is an int). Returns 0 or a
+ * GSL status. */
 static inline int bem_table_eval_n(bem_table *t, size_t n, const double *x,
 				   const double *r, double *ex, double *er)
 {
