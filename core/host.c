@@ -2,6 +2,7 @@
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "jetcore.h"
@@ -147,9 +148,12 @@ static int h_jet_insert(js_ctx *ctx, js_jet *jet, size_t at)
 	jet->q[at] = 1.0;
 	jet->vol[at] = r->units.V0s;
 	js_beads_init_row(r, jet, at);
-	r->obs.ins_m += 1.0;
-	r->obs.ins_q += 1.0;
-	r->obs.mass_in += 1.0;
+	js_obs *jo = js_obs_of_jet(r, jet->index);
+	for (js_obs *o = &r->obs; o; o = o != jo ? jo : NULL) {
+		o->ins_m += 1.0;
+		o->ins_q += 1.0;
+		o->mass_in += 1.0;
+	}
 	return JS_OK;
 }
 
@@ -171,18 +175,22 @@ static int h_jet_remove_leading(js_ctx *ctx, js_jet *jet)
 		dv2 += dvy * dvy + dvz * dvz;
 	}
 	double l = sqrt(l2);
-	o->rem_q += jet->q[0];
-	o->rem_m += jet->m[0];
-	o->mass_out += jet->m[0];
 	for (size_t k = 0; k < r->nbeads; k++)
 		if (r->beads[k].decl->flags & JS_BEAD_EXTENSIVE)
 			r->beads[k].removed += js_bead_values(
 			    jet, (js_bead_comp){r->beads[k].column})[0];
-	o->rem_v += jet->dim == 3 ? sqrt(speed2) : v.vx[0];
-	o->rem_sv += sqrt(dv2) / l;
-	o->rem_r += sqrt(jet->vol[0] / (M_PI * l));
-	o->nrem++;
-	o->removed_total++;
+	/* the run's sums, and with several jets this jet's (KEY.J) */
+	js_obs *jo = js_obs_of_jet(r, jet->index);
+	for (; o; o = o != jo ? jo : NULL) {
+		o->rem_q += jet->q[0];
+		o->rem_m += jet->m[0];
+		o->mass_out += jet->m[0];
+		o->rem_v += jet->dim == 3 ? sqrt(speed2) : v.vx[0];
+		o->rem_sv += sqrt(dv2) / l;
+		o->rem_r += sqrt(jet->vol[0] / (M_PI * l));
+		o->nrem++;
+		o->removed_total++;
+	}
 	return js_jet_erase_first(jet) == JS_OK
 		       ? JS_OK
 		       : h_error(ctx, JS_ERR, "cannot remove the leading bead");
@@ -197,7 +205,11 @@ static int h_jet_resize(js_ctx *ctx, js_jet *jet, size_t n)
 
 static void h_note_release(js_ctx *ctx, double vx, double vy, double vz)
 {
-	ctx->run->obs.rel_v = sqrt(vx * vx + vy * vy + vz * vz);
+	double s = sqrt(vx * vx + vy * vy + vz * vz);
+	ctx->run->obs.rel_v = s;
+	js_obs *jo = js_obs_of_jet(ctx->run, ctx->site);
+	if (jo)
+		jo->rel_v = s;
 }
 
 static void h_note_refinement(js_ctx *ctx)
@@ -293,10 +305,109 @@ static int unknown_key(js_ctx *ctx, const char *key)
 			   ctx->section, pname, key, hint, all);
 }
 
+/* ABI 2.3: KEY.J, key id of jet J, is JS_OBS_JET_BASE + (J - 1) *
+ * JS_OBS_COUNT + id; its label "KEY.J (unit)" lives in r->jet_labels. */
+#define JS_OBS_JET_BASE (1 << 24)
+#define JS_OBS_LABEL 48
+
+static int jet_key_error(js_ctx *ctx, const char *key, const char *what)
+{
+	const js_value *v = value_listing(ctx, key);
+	const js_cfg_section *cs =
+	    js_config_find_section(&ctx->run->cfg, ctx->section);
+	int own = v && (v->line || !strncmp(v->file, "--set ", 6));
+	const char *pname = "keys";
+	for (size_t i = 0; v && i < ctx->params->n; i++)
+		if (&ctx->params->v[i] == v)
+			pname = ctx->params->decl[i].key;
+	return js_diag_set(ctx->run->d, JS_ERR_CONFIG,
+			   "%s:%d: %s.%s: print key '%s': %s",
+			   own	? v->file
+			   : cs ? cs->file
+				: "(config)",
+			   own	? v->line
+			   : cs ? cs->line
+				: 0,
+			   ctx->section, pname, key, what);
+}
+
+/* The keys that have a value per jet, for a message. */
+static void per_jet_list(char *buf, size_t size)
+{
+	size_t len = 0;
+	buf[0] = 0;
+	for (int i = 0; i < JS_OBS_COUNT && len < size; i++)
+		if (js_obs_per_jet(i))
+			len += (size_t)snprintf(buf + len, size - len, "%s%s",
+						len ? " " : "",
+						js_obs_table[i].key);
+}
+
+/* KEY.J: *done = 1 when key has that form (found, or an error set). */
+static int jet_key_find(js_ctx *ctx, const char *key, js_obs_key *k,
+			int *done)
+{
+	js_run *r = ctx->run;
+	const char *dot = strrchr(key, '.');
+	*done = 0;
+	if (!dot)
+		return JS_OK;
+	*done = 1;
+	char base[32], msg[700], list[400];
+	size_t bl = (size_t)(dot - key);
+	const char *d = dot + 1;
+	size_t K = r->nsites ? r->nsites : 1;
+	int digits = *d != 0;
+	for (const char *c = d; *c; c++)
+		digits &= *c >= '0' && *c <= '9';
+	if (bl == 0 || bl >= sizeof base || !digits)
+		return unknown_key(ctx, key);
+	memcpy(base, key, bl);
+	base[bl] = 0;
+	int id = js_obs_lookup(base);
+	if (id < 0)
+		return unknown_key(ctx, key);
+	per_jet_list(list, sizeof list);
+	if (!js_obs_per_jet(id)) {
+		snprintf(msg, sizeof msg,
+			 "'%s' has no value per jet; expected one of: %s, "
+			 "with .1 .. .%zu (the jets in the order of "
+			 "[nozzle_array])",
+			 base, list, K);
+		return jet_key_error(ctx, key, msg);
+	}
+	unsigned long J = strtoul(d, NULL, 10);
+	if (J < 1 || J > K || strlen(d) > 6) {
+		snprintf(msg, sizeof msg,
+			 "jet %s, but the run has %zu jet%s ([nozzle_array]); "
+			 "expected %s.1 .. %s.%zu",
+			 d, K, K > 1 ? "s" : "", base, base, K);
+		return jet_key_error(ctx, key, msg);
+	}
+	if (!r->jet_labels) {
+		r->jet_labels = calloc(K * JS_OBS_COUNT, JS_OBS_LABEL);
+		if (!r->jet_labels)
+			return js_diag_set(r->d, JS_ERR_NOMEM, "out of memory");
+	}
+	/* the label: the key's with the suffix after the key's name */
+	const char *lab = js_obs_table[id].label;
+	size_t kl = strlen(js_obs_table[id].key);
+	char *dst = r->jet_labels +
+		    ((J - 1) * JS_OBS_COUNT + (size_t)id) * JS_OBS_LABEL;
+	snprintf(dst, JS_OBS_LABEL, "%s.%lu%s", js_obs_table[id].key, J,
+		 strncmp(lab, js_obs_table[id].key, kl) ? "" : lab + kl);
+	js_obs_request(&r->obs, id);
+	k->id = JS_OBS_JET_BASE + (int)(J - 1) * JS_OBS_COUNT + id;
+	return JS_OK;
+}
+
 /* Print keys: the core's ids, then JS_OBS_COUNT + k for the plugins'
- * component k. */
+ * component k, and JS_OBS_JET_BASE on for KEY.J. */
 static int h_obs_find(js_ctx *ctx, const char *key, js_obs_key *k)
 {
+	int done = 0, rc = jet_key_find(ctx, key, k, &done);
+	if (done)
+		return rc;
 	int id = js_obs_lookup(key);
 	int b = id < 0 ? js_beads_lookup(ctx->run, key) : -1;
 	if (b >= 0) {
@@ -318,6 +429,11 @@ static int h_obs_find(js_ctx *ctx, const char *key, js_obs_key *k)
 static double h_obs_value(js_ctx *ctx, js_obs_key k)
 {
 	size_t nb = ctx->run->nbeads;
+	if (k.id >= JS_OBS_JET_BASE) {
+		int i = k.id - JS_OBS_JET_BASE;
+		return js_obs_value_jet(ctx->run, i % JS_OBS_COUNT,
+					(size_t)(i / JS_OBS_COUNT));
+	}
 	if (k.id >= JS_OBS_COUNT + (int)nb)
 		return js_beads_collected(ctx->run,
 					  (size_t)k.id - JS_OBS_COUNT - nb);
@@ -345,6 +461,9 @@ static int h_gather_rows(js_ctx *ctx, double *a, size_t n)
 static const char *h_obs_label(js_ctx *ctx, js_obs_key k)
 {
 	size_t nb = ctx->run->nbeads;
+	if (k.id >= JS_OBS_JET_BASE && ctx->run->jet_labels)
+		return ctx->run->jet_labels +
+		       (size_t)(k.id - JS_OBS_JET_BASE) * JS_OBS_LABEL;
 	if (k.id >= JS_OBS_COUNT && (size_t)(k.id - JS_OBS_COUNT) < nb)
 		return ctx->run->beads[k.id - JS_OBS_COUNT].label;
 	if (k.id >= JS_OBS_COUNT && (size_t)(k.id - JS_OBS_COUNT) < 2 * nb)
@@ -471,6 +590,12 @@ static const js_nozzle_site *h_nozzle_site(js_ctx *ctx)
 	return &ctx->run->sites[ctx->site];
 }
 
+/* ABI 2.3: the number of jets of the run. */
+static size_t h_jet_count(js_ctx *ctx)
+{
+	return ctx->run->nsites ? ctx->run->nsites : 1;
+}
+
 const js_host js_host_table = {
 	.abi_major = JS_ABI_MAJOR,
 	.abi_minor = JS_ABI_MINOR,
@@ -522,6 +647,7 @@ const js_host js_host_table = {
 	.derived_find = h_derived_find,
 	.landings = h_landings,
 	.nozzle_site = h_nozzle_site,
+	.jet_count = h_jet_count,
 };
 
 /* ---- one table per plugin kind ------------------------------------------- */

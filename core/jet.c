@@ -18,6 +18,7 @@ int js_jet_alloc(js_jet *j, int dim, int extra, size_t cap)
 	j->nbase = dim == 1 ? 3 : 7;
 	j->ncomp = j->nbase + extra;
 	j->blocked = JS_NONE;
+	j->njets = 1;
 	return js_jet_reserve(j, cap < 8 ? 8 : cap);
 }
 

@@ -120,6 +120,26 @@ const js_jet *js_multi_all(js_run *r)
 	return a;
 }
 
+/* ABI 2.3: the chains know their jet, and the outputs' merged jet its
+ * chains (jet.h: index, njets, first, chains). */
+static int js_multi_views(js_run *r)
+{
+	js_multi *M = r->multi;
+	M->chainp = calloc(M->K, sizeof *M->chainp);
+	M->jo = calloc(M->K, sizeof *M->jo);
+	if (!M->chainp || !M->jo)
+		return JS_ERR_NOMEM;
+	for (size_t k = 0; k < M->K; k++) {
+		js_jet *j = js_run_chain(r, k);
+		j->index = k;
+		M->chainp[k] = j;
+	}
+	M->all.njets = M->K;
+	M->all.first = M->boff;
+	M->all.chains = M->chainp;
+	return JS_OK;
+}
+
 /* A copy of chain 0's initial jet (before any nozzle's init). */
 static int copy_jet(js_jet *dst, const js_jet *src)
 {
@@ -196,6 +216,8 @@ int js_multi_setup(js_run *r)
 		if (no->init && no->init(M->noz[k]->self, j) != JS_OK)
 			return d->status ? d->status : JS_ERR;
 	}
+	if (js_multi_views(r) != JS_OK)
+		return js_diag_set(d, JS_ERR_NOMEM, "out of memory");
 	for (size_t k = 0; k < r->nforces; k++) {
 		const js_force_ops *o = r->forces[k]->plugin->ops;
 		M->any_all |= r->forces[k]->plugin->abi_minor >= 2 &&
@@ -231,6 +253,8 @@ void js_multi_free(js_run *r)
 			js_run_free_ctx(M->noz[k]);
 	}
 	js_jet_free(&M->all);
+	free(M->chainp);
+	free(M->jo);
 	free(M->jets);
 	free(M->sub);
 	free(M->noz);

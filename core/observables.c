@@ -1,5 +1,6 @@
 /* core/observables.c - values of the print keys. */
 #include <math.h>
+#include <stddef.h>
 #include <string.h>
 
 #include "run.h"
@@ -122,20 +123,33 @@ static int wants_mxst(const js_obs *o)
 	return wants(o, JS_OBS_MXST) || wants(o, JS_OBS_MXSX);
 }
 
-void js_obs_step_end(js_run *r)
+/* Per-jet sums of a run of several jets (ABI 2.3 keys KEY.J): jet k's
+ * js_obs, NULL with one jet. */
+static js_obs *jet_obs(js_run *r, size_t k)
 {
-	js_obs *o = &r->obs;
-	o->lp_end = wants_lp(o) ? path_length(&r->jet) : 0.0;
-	if (wants_mxst(o))
-		sample_stress(o, &r->jet);
+	return r->multi && r->multi->jo ? &r->multi->jo[k] : NULL;
 }
 
-void js_obs_accumulate(js_run *r, double w)
+static void step_end_one(js_obs *o, const js_obs *want, const js_jet *j)
 {
-	js_obs *o = &r->obs;
+	o->lp_end = wants_lp(want) ? path_length(j) : 0.0;
+	if (wants_mxst(want))
+		sample_stress(o, j);
+}
+
+void js_obs_step_end(js_run *r)
+{
+	step_end_one(&r->obs, &r->obs, &r->jet);
+	for (size_t k = 0; jet_obs(r, k) && k < r->multi->K; k++)
+		step_end_one(jet_obs(r, k), &r->obs, js_run_chain(r, k));
+}
+
+static void accumulate_one(js_obs *o, const js_obs *want, const js_jet *j,
+			   double w)
+{
 	o->nsteps++;
 	o->sum_w += w;
-	double lp = wants_lp(o) ? path_length(&r->jet) : 0.0;
+	double lp = wants_lp(want) ? path_length(j) : 0.0;
 	if (w == 1.0) {
 		/* fixed steps: the original's mean over steps */
 		o->sum_vn += o->rel_v;
@@ -151,8 +165,15 @@ void js_obs_accumulate(js_run *r, double w)
 	}
 	o->rel_v_prev = o->rel_v;
 	o->lp_prev = lp;
-	if (wants_mxst(o))
-		sample_stress(o, &r->jet);
+	if (wants_mxst(want))
+		sample_stress(o, j);
+}
+
+void js_obs_accumulate(js_run *r, double w)
+{
+	accumulate_one(&r->obs, &r->obs, &r->jet, w);
+	for (size_t k = 0; jet_obs(r, k) && k < r->multi->K; k++)
+		accumulate_one(jet_obs(r, k), &r->obs, js_run_chain(r, k), w);
 }
 
 /* Sum of the core's bead masses, nozzle excluded. */
@@ -169,6 +190,13 @@ void js_obs_start(js_run *r)
 	js_obs *o = &r->obs;
 	o->rel_v_prev = o->rel_v;
 	o->lp_prev = wants_lp(o) ? path_length(&r->jet) : 0.0;
+	for (size_t k = 0; jet_obs(r, k) && k < r->multi->K; k++) {
+		js_obs *jo = jet_obs(r, k);
+		const js_jet *j = js_run_chain(r, k);
+		jo->rel_v_prev = jo->rel_v;
+		jo->lp_prev = wants_lp(o) ? path_length(j) : 0.0;
+		jo->mass_in = jet_mass(j);
+	}
 }
 
 /* A key some force computes (nms, erms of coulomb_mts, v of static_field):
@@ -197,6 +225,16 @@ static double collector_value(js_run *r, const char *key)
 	return o->observe && o->observe(c->self, key, &v) ? v : 0.0;
 }
 
+/* The interval sums restart at internal time t. */
+static void reset_sums(js_obs *o, double t)
+{
+	o->ins_q = o->ins_m = o->rem_q = o->rem_m = 0.0;
+	o->rem_v = o->rem_sv = o->rem_r = 0.0;
+	o->nrem = o->nsteps = 0;
+	o->sum_vn = o->sum_lp = o->sum_w = o->mxst = o->mxsx = 0.0;
+	o->t_last_print = t;
+}
+
 void js_obs_reset_interval(js_run *r)
 {
 	js_obs *o = &r->obs;
@@ -205,23 +243,41 @@ void js_obs_reset_interval(js_run *r)
 		if (fo && fo->interval_end)
 			fo->interval_end(r->forces[k]->self);
 	}
-	o->ins_q = o->ins_m = o->rem_q = o->rem_m = 0.0;
-	o->rem_v = o->rem_sv = o->rem_r = 0.0;
-	o->nrem = o->nsteps = 0;
-	o->sum_vn = o->sum_lp = o->sum_w = o->mxst = o->mxsx = 0.0;
-	o->t_last_print = r->jet.t;
+	reset_sums(o, r->jet.t);
+	for (size_t k = 0; jet_obs(r, k) && k < r->multi->K; k++)
+		reset_sums(jet_obs(r, k), r->jet.t);
 	double now = js_wall_seconds();
 	o->cpu_last = now - o->wall_last;
 	o->wall_last = now;
 	o->nprints++;
 }
 
-double js_obs_value(js_run *r, int id)
+/* Beads of jet k on the collector's record (ABI 2.3 rows' jets). */
+static size_t landed(js_run *r, size_t k)
+{
+	const js_ctx *c = r->collector;
+	if (!c || c->plugin->abi_minor < 1)
+		return 0;
+	const js_collector_ops *op = c->plugin->ops;
+	const js_landing_log *g = op->landings ? op->landings(c->self) : NULL;
+	if (!g || g->size <= offsetof(js_landing_log, jet) || !g->jet)
+		return 0;
+	size_t n = 0;
+	for (size_t i = 0; i < g->n; i++)
+		n += g->jet[i] == k;
+	return n;
+}
+
+/* Key id of chain j (jet `site`) with its sums o: what js_obs_value gives
+ * in a run of one jet, and KEY.J of jet J = site + 1. yz, yzs and angl
+ * are measured from the axis of the jet's needle. */
+static double value_of(js_run *r, const js_jet *j, const js_obs *o,
+		       size_t site, int id)
 {
 	const js_units *u = &r->units;
-	const js_jet *j = &r->jet;
-	const js_obs *o = &r->obs;
 	js_state_view v = js_jet_view(j);
+	const js_nozzle_site *ns = r->sites ? &r->sites[site] : NULL;
+	const double ay = ns ? ns->y : 0.0, az = ns ? ns->z : 0.0;
 	const double L0 = u->L0, t0 = u->t0, vel = L0 / t0;
 	/* the interval since the previous print, in seconds */
 	double span = (j->t - o->t_last_print) * t0;
@@ -230,7 +286,7 @@ double js_obs_value(js_run *r, int id)
 	double y0 = j->dim == 3 ? v.y[0] : 0.0, z0 = j->dim == 3 ? v.z[0] : 0.0;
 	double vy0 = j->dim == 3 ? v.vy[0] : 0.0;
 	double vz0 = j->dim == 3 ? v.vz[0] : 0.0;
-	double rho = sqrt(y0 * y0 + z0 * z0);
+	double ry = y0 - ay, rz = z0 - az, rho = sqrt(ry * ry + rz * rz);
 	size_t last = j->n >= 2 ? j->n - 2 : 0;
 	switch ((js_obs_id)id) {
 	case JS_OBS_T: return j->t * t0;
@@ -294,7 +350,9 @@ double js_obs_value(js_run *r, int id)
 	case JS_OBS_MJET: return jet_mass(j) * u->m0;
 	case JS_OBS_MCOL: return o->mass_out * u->m0;
 	case JS_OBS_MINS: return o->mass_in * u->m0;
-	case JS_OBS_NLAND: return collector_value(r, "nland");
+	case JS_OBS_NLAND:
+		return r->multi ? (double)landed(r, site)
+				: collector_value(r, "nland");
 	case JS_OBS_MATS: return collector_value(r, "mats");
 	case JS_OBS_MATSE: return collector_value(r, "matse");
 	case JS_OBS_MATR: return collector_value(r, "matr");
@@ -302,4 +360,89 @@ double js_obs_value(js_run *r, int id)
 	case JS_OBS_COUNT: break;
 	}
 	return NAN;
+}
+
+/* ABI 2.3: the keys with a value per jet (KEY.J), and how the plain key
+ * combines the jets in a run of several: of the leading jet (the tip
+ * farthest along x), summed, a mean over the jets, pooled over the beads
+ * every jet removed, or the largest. */
+enum { PJ_NONE = 0, PJ_TIP, PJ_SUM, PJ_MEAN, PJ_POOL, PJ_MAX, PJ_FIRST };
+
+static int per_jet(int id)
+{
+	switch ((js_obs_id)id) {
+	case JS_OBS_X: case JS_OBS_Y: case JS_OBS_Z: case JS_OBS_XS:
+	case JS_OBS_YS: case JS_OBS_ZS: case JS_OBS_ST: case JS_OBS_STS:
+	case JS_OBS_VX: case JS_OBS_VY: case JS_OBS_VZ: case JS_OBS_VXS:
+	case JS_OBS_VYS: case JS_OBS_VZS: case JS_OBS_YZ: case JS_OBS_YZS:
+	case JS_OBS_ANGL:
+		return PJ_TIP;
+	case JS_OBS_N: case JS_OBS_F: case JS_OBS_L: case JS_OBS_CURN:
+	case JS_OBS_CURC: case JS_OBS_MFN: case JS_OBS_MFC: case JS_OBS_MJET:
+	case JS_OBS_MCOL: case JS_OBS_MINS: case JS_OBS_NLAND:
+		return PJ_SUM;
+	case JS_OBS_VN: case JS_OBS_LP: case JS_OBS_RLP:
+		return PJ_MEAN;
+	case JS_OBS_VC: case JS_OBS_SVC: case JS_OBS_RC: case JS_OBS_RRR:
+		return PJ_POOL;
+	case JS_OBS_MXST: case JS_OBS_MXSX:
+		return PJ_MAX;
+	case JS_OBS_MASS: case JS_OBS_Q:
+		return PJ_FIRST;
+	default:
+		return PJ_NONE;
+	}
+}
+
+int js_obs_per_jet(int id)
+{
+	return id >= 0 && id < JS_OBS_COUNT && per_jet(id) != PJ_NONE;
+}
+
+double js_obs_value_jet(js_run *r, int id, size_t k)
+{
+	if (!r->multi)
+		return value_of(r, &r->jet, &r->obs, 0, id);
+	return value_of(r, js_run_chain(r, k), jet_obs(r, k), k, id);
+}
+
+/* The jet whose leading bead is farthest along x (the first on a tie). */
+static size_t leading_jet(js_run *r)
+{
+	size_t best = 0;
+	for (size_t k = 1; k < r->multi->K; k++)
+		if (js_run_chain(r, k)->state[0] > js_run_chain(r, best)->state[0])
+			best = k;
+	return best;
+}
+
+double js_obs_value(js_run *r, int id)
+{
+	int how = r->multi && id >= 0 && id < JS_OBS_COUNT ? per_jet(id)
+							   : PJ_NONE;
+	if (how == PJ_NONE || how == PJ_FIRST ||
+	    (how == PJ_SUM && id == JS_OBS_NLAND))
+		return value_of(r, &r->jet, &r->obs, 0, id);
+	size_t K = r->multi->K;
+	if (how == PJ_TIP)
+		return js_obs_value_jet(r, id, leading_jet(r));
+	if (how == PJ_POOL) /* the host pooled the removals in r->obs */
+		return value_of(r, &r->jet, &r->obs, 0, id);
+	if (how == PJ_MAX) {
+		size_t best = 0;
+		for (size_t k = 1; k < K; k++)
+			if (jet_obs(r, k)->mxst > jet_obs(r, best)->mxst)
+				best = k;
+		return js_obs_value_jet(r, id, best);
+	}
+	double sum = 0.0;
+	for (size_t k = 0; k < K; k++)
+		sum += js_obs_value_jet(r, id, k);
+	return how == PJ_MEAN ? sum / (double)K : sum;
+}
+
+/* What KEY.J (J = k + 1) records, from the host's chain events. */
+js_obs *js_obs_of_jet(js_run *r, size_t k)
+{
+	return jet_obs(r, k);
 }

@@ -73,8 +73,17 @@ void js_obs_accumulate(js_run_t *r, double w);
  * in the step rather than the state the events left. */
 void js_obs_step_end(js_run_t *r);
 
-/* Value of key id now, in the key's unit (CGS or scaled). */
+/* Value of key id now, in the key's unit (CGS or scaled). In a run of
+ * several jets the keys that have a value per jet combine the jets
+ * (docs/output.md "Several jets"). */
 double js_obs_value(js_run_t *r, int id);
+
+/* ABI 2.3, print keys KEY.J: whether key id has a value per jet, and its
+ * value for jet k (0-based; k = 0 in a run of one jet gives the key). */
+int js_obs_per_jet(int id);
+double js_obs_value_jet(js_run_t *r, int id, size_t k);
+/* The sums of jet k in a run of several jets, NULL with one. */
+js_obs *js_obs_of_jet(js_run_t *r, size_t k);
 
 /* At t = 0: the left ends of the first step's time means. */
 void js_obs_start(js_run_t *r);

@@ -659,6 +659,7 @@ void js_run_free(js_run *r)
 	js_multi_free(r);
 	js_params_free(r->array_p);
 	free(r->sites);
+	free(r->jet_labels);
 	free(r->output_dir);
 	js_registry_free(&r->reg);
 	js_config_free(&r->cfg);

@@ -158,6 +158,7 @@ struct js_run {
 	 * the previous poll (loop.c) */
 	unsigned long long next_poll, last_poll_step;
 	double last_poll_wall;
+	char *jet_labels; /* per-jet print keys' labels (observables.c) */
 };
 
 /* Builds a run from a filled config (INI or legacy): loads plugins, checks
@@ -215,6 +216,8 @@ struct js_multi {
 	js_geometry *g;
 	js_jet all;  /* every chain in one jet, for the outputs */
 	int any_all; /* some force has JS_SCOPE_ALL_JETS */
+	const js_jet **chainp; /* K chains, all.chains (ABI 2.3) */
+	js_obs *jo;	       /* K per jet: print-key sums (observables.c) */
 };
 
 /* chain k of the run (0 .. js_run_nchains - 1) */

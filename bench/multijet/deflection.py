@@ -1,17 +1,33 @@
 #!/usr/bin/env python3
 """Three jets in a line (configs/multijet-line3.ini) for needle spacings
-0.5, 1, 2 and 4 cm against the single jet (configs/case3.ini), short runs:
-the outer jets' deflection angle, the mean over the frames (every 1e-4 s
-after T0) of the angle between the x axis and the direction from the
-needle to the jet's tip, in the plane of the line (y), with the single
-jet's angle (its own drift under the perturbation) subtracted. Also the
-middle jet's angle against the single jet's.
+0.5, 1, 2 and 4 cm against the single jet (configs/case3.ini).
 
-    python3 bench/multijet/deflection.py BUILD [FINAL_TIME [T0]]
-Prints one row per spacing. Runs with nice -n 10."""
+For each run, over the window T0 <= t <= T:
+- the deflection angle of each jet: the mean over the print rows (every
+  1e-4 s) of the angle between the x axis and the direction from the jet's
+  needle to its leading bead, in the plane of the line (x, y), from the
+  per-jet print keys x.J, y.J (docs/output.md "Several jets"); positive
+  outward (away from the middle needle) for the outer jets, towards +y for
+  the middle and the single jet. Its standard error comes from 10 batch
+  means of the rows (the tip whips round with the rotating nozzle; rows
+  every 7.2e-5 s, off the nozzle's period of 1e-4 s).
+- the deposited spread from the deposition record (deposit.csv, its jet
+  column): per jet the rms distance of its landings from their centroid,
+  the centroid's offset from the needle's axis (y), and over all jets the
+  rms distance of every landing from the array's axis (the x axis).
+
+    python3 bench/multijet/deflection.py BUILD [T [T0 [DT [OUT [single]]]]]
+
+T (default 0.05 s), T0 (0.02 s: the single jet is steady from about
+0.015 s), DT the fixed Heun step (2e-7 s; the manual's 1e-8 s is the
+reference, see README.md). The runs go to OUT (default a new temporary
+folder); a run whose statout.dat is complete there is not repeated, so
+the command can be rerun to print the table again; `single` runs the
+single jet only (the time-step check). Runs with nice -n 10.
+"""
+import csv
 import math
 import os
-import re
 import subprocess
 import sys
 import tempfile
@@ -19,52 +35,116 @@ import tempfile
 here = os.path.dirname(os.path.abspath(__file__))
 src = os.path.join(here, "..", "..")
 build = sys.argv[1]
-T = float(sys.argv[2]) if len(sys.argv) > 2 else 2e-3
-T0 = float(sys.argv[3]) if len(sys.argv) > 3 else 5e-4
-tmp = tempfile.mkdtemp(prefix="mj-bench-")
+T = float(sys.argv[2]) if len(sys.argv) > 2 else 0.05
+T0 = float(sys.argv[3]) if len(sys.argv) > 3 else 0.02
+DT = float(sys.argv[4]) if len(sys.argv) > 4 else 2e-7
+out = sys.argv[5] if len(sys.argv) > 5 else tempfile.mkdtemp(prefix="mj-bench-")
+# print rows every 7.2e-5 s: not a multiple of the nozzle's period (1e-4 s),
+# so that the rows sample every phase of the whipping tip
+PRINT = 7.2e-5
+ONLY_SINGLE = len(sys.argv) > 6 and sys.argv[6] == "single"
 
 
-def run(cfg, out, extra):
-    args = ["nice", "-n", "10", os.path.join(build, "jetspin"), "--config", cfg, "--quiet",
-            "--set", "run.final_time=%g" % T, "--set", "run.print_time=1e-4",
-            "--set", "output.xyz.every=%g" % T, "--set", "output.frames.every=1e-4",
-            "--set", "output.frames.rescale=1e8", "--set", "run.output_dir=" + out] + extra
-    subprocess.run(args, check=True)
-    fr = []
-    k = 1
-    while os.path.exists(os.path.join(out, "frame%06d.xyz" % k)):
-        lines = open(os.path.join(out, "frame%06d.xyz" % k)).read().split("\n")
-        n = int(lines[0])
-        P = [[float(v) / 1e8 for v in re.findall(r"-?\d+\.\d{5}", l)] for l in lines[2:2 + n]]
-        fr.append((k * 1e-4, P))
-        k += 1
-    return fr
+def run(name, cfg, K, extra):
+    """Runs cfg into out/name unless done; returns (rows, landings)."""
+    d = os.path.join(out, name)
+    stat = os.path.join(d, "statout.dat")
+    keys = ["t"]
+    for k in range(1, K + 1):
+        keys += ["x.%d" % k, "y.%d" % k, "z.%d" % k]
+    def done():
+        if not os.path.exists(stat):
+            return False
+        last = open(stat).readlines()[-1].split()
+        return last[0] != "#" and abs(float(last[1]) - T) < 1e-9
+    if not done():
+        args = ["nice", "-n", "10", os.path.join(build, "jetspin"), "--config", cfg,
+                "--quiet", "--set", "run.final_time=%g" % T,
+                "--set", "run.timestep=%g" % DT, "--set", "run.print_time=%g" % PRINT,
+                "--set", "output.statdat.keys=" + " ".join(keys),
+                "--set", "output.xyz.every=%g" % T,
+                "--set", "output.log.keys=t x n",
+                "--set", "output.deposit.file=deposit.csv",
+                "--set", "run.output_dir=" + d] + extra
+        subprocess.run(args, check=True)
+    rows = []
+    for line in open(stat):
+        if line.startswith("#"):
+            continue
+        v = [float(x) for x in line.split()]
+        rows.append(v[1:])  # drop the step column
+    land = []
+    with open(os.path.join(d, "deposit.csv")) as f:
+        r = csv.reader(l for l in f if not l.startswith("#"))
+        head = next(r)
+        it, iy, iz = head.index("t_s"), head.index("y_cm"), head.index("z_cm")
+        ij = head.index("jet") if "jet" in head else None
+        for row in r:
+            land.append((float(row[it]), float(row[iy]), float(row[iz]),
+                         int(row[ij]) if ij is not None else 1))
+    return rows, land
 
 
-def chains(P):
-    starts = [0] + [i + 1 for i, p in enumerate(P[:-1]) if p[0] == 0.0]
-    ends = starts[1:] + [len(P)]
-    return [P[a:b] for a, b in zip(starts, ends)]
+def mean_se(v, nb=10):
+    m = sum(v) / len(v)
+    per = len(v) // nb
+    if per < 1:
+        return m, float("nan")
+    b = [sum(v[i * per:(i + 1) * per]) / per for i in range(nb)]
+    mb = sum(b) / nb
+    return m, math.sqrt(sum((x - mb) ** 2 for x in b) / (nb * (nb - 1)))
 
 
-def angle(c):
-    tip, noz = c[0], c[-1]
-    return math.degrees(math.atan2(tip[1] - noz[1], tip[0] - noz[0]))
+def angles(rows, k, yn):
+    """Tip angles (deg) of jet k (0-based) in (x, y), rows in the window."""
+    a = []
+    for v in rows:
+        if v[0] < T0 - 1e-12:
+            continue
+        x, y = v[1 + 3 * k], v[2 + 3 * k]
+        a.append(math.degrees(math.atan2(y - yn, x)))
+    return a
 
 
-single = run(os.path.join(src, "configs", "case3.ini"), os.path.join(tmp, "single"), [])
-a1 = {t: angle(P) for t, P in single}
-print("# T = %g s, mean over frames t >= %g s; angles in degrees, positive: towards +y" % (T, T0))
-print("# spacing[cm]  outer_-y[deg]  outer_+y[deg]  middle[deg]  single[deg]  tips_y_at_T[cm]")
+def spread(land, k, yn):
+    """Landings of jet k+1 in the window: count, centroid y offset from the
+    needle, rms distance from the centroid (cm)."""
+    p = [(y, z) for t, y, z, j in land if j == k + 1 and t >= T0]
+    if not p:
+        return 0, float("nan"), float("nan")
+    cy = sum(y for y, _ in p) / len(p)
+    cz = sum(z for _, z in p) / len(p)
+    rms = math.sqrt(sum((y - cy) ** 2 + (z - cz) ** 2 for y, z in p) / len(p))
+    return len(p), cy - yn, rms
+
+
+def rms_axis(land):
+    p = [(y, z) for t, y, z, j in land if t >= T0]
+    return math.sqrt(sum(y * y + z * z for y, z in p) / len(p)) if p else float("nan")
+
+
+print("# T = %g s, window %g .. %g s, Heun dt = %g s, runs in %s" % (T, T0, T, DT, out))
+rows, land = run("single", os.path.join(src, "configs", "case3.ini"), 1, [])
+a, se = mean_se(angles(rows, 0, 0.0))
+nl, off, rms = spread(land, 0, 0.0)
+print("# single jet (case 3): tip angle %.3f +- %.3f deg; %d landings, centroid "
+      "offset %.4f cm, rms spread %.4f cm, rms radius from the axis %.4f cm"
+      % (a, se, nl, off, rms, rms_axis(land)))
+if ONLY_SINGLE:
+    sys.exit(0)
+print("# angles in deg (+- standard error of 10 batch means), positive outward "
+      "for the outer jets; lengths in cm")
+print("# spacing  outer_1_deg      outer_3_deg      middle_deg       "
+      "off_1   off_2   off_3   rms_1   rms_2   rms_3   rms_all  landings")
 for s in (0.5, 1.0, 2.0, 4.0):
-    fr = run(os.path.join(src, "configs", "multijet-line3.ini"), os.path.join(tmp, "s%g" % s),
-             ["--set", "nozzle_array.spacing=%g" % s])
-    rows = [(t, chains(P)) for t, P in fr if t >= T0 - 1e-12]
-    d = [[], [], []]
-    for t, cs in rows:
-        for k in range(3):
-            d[k].append(angle(cs[k]) - a1[min(a1, key=lambda u: abs(u - t))])
-    m = [sum(v) / len(v) for v in d]
-    s1 = sum(a1[t] for t, _ in rows) / len(rows)
-    tips = " ".join("%.4f" % c[0][1] for c in rows[-1][1])
-    print("%8g  %12.4f  %12.4f  %11.4f  %11.4f  %s" % (s, m[0], m[2], m[1], s1, tips))
+    rows, land = run("s%g" % s, os.path.join(src, "configs", "multijet-line3.ini"), 3,
+                     ["--set", "nozzle_array.spacing=%g" % s])
+    yn = [-s, 0.0, s]
+    a = [mean_se(angles(rows, k, yn[k])) for k in range(3)]
+    sp = [spread(land, k, yn[k]) for k in range(3)]
+    print("%8g  %6.3f +- %5.3f  %6.3f +- %5.3f  %6.3f +- %5.3f  %6.3f  %6.3f  %6.3f  "
+          "%6.3f  %6.3f  %6.3f  %7.3f  %d"
+          % (s, -a[0][0], a[0][1], a[2][0], a[2][1], a[1][0], a[1][1],
+             -sp[0][1], sp[1][1], sp[2][1], sp[0][2], sp[1][2], sp[2][2],
+             rms_axis(land), sum(x[0] for x in sp)))
+    sys.stdout.flush()

@@ -80,7 +80,42 @@ typedef struct js_jet {
 	unsigned long long nstep;/* steps taken */
 	int nbase;               /* the core's components, 3 or 7; columns
 				    nbase..ncomp-1 are plugins' components */
+	/* ABI 2.3: several jets ([nozzle_array], docs/model.md "Several
+	 * jets"). A chain (what nozzles, collectors, remeshers and forces
+	 * of scope JS_SCOPE_CHAIN get) has njets = 1, first = chains = NULL
+	 * and `index` its jet in the array, 0-based (0 in a run of one
+	 * jet). The jet outputs get in a run of K > 1 jets holds every
+	 * chain, one after the other: njets = K, jet k's beads are rows
+	 * first[k] .. first[k+1]-1 (first[K] = n), chains[k] is jet k's own
+	 * chain (its blocked bead is chains[k]->blocked; this view's
+	 * `blocked` is JS_NONE), index = 0. Read them with js_jet_count and
+	 * js_jet_chain, which also serve a core older than 2.3. */
+	size_t index;
+	size_t njets;
+	const size_t *first;
+	const struct js_jet *const *chains;
 } js_jet;
+
+/* The number of jets a jet holds: K for the outputs' view of a run of K
+ * jets, 1 otherwise. */
+static inline size_t js_jet_count(const js_jet *j)
+{
+	return j->size > offsetof(js_jet, chains) && j->njets > 1 && j->chains
+		       ? j->njets
+		       : 1;
+}
+
+/* Jet k (0-based, < js_jet_count) of a jet: its own chain; j itself when
+ * j holds one jet. Its beads are rows js_jet_first(j, k) .. of j. */
+static inline const js_jet *js_jet_chain(const js_jet *j, size_t k)
+{
+	return js_jet_count(j) > 1 ? j->chains[k] : j;
+}
+
+static inline size_t js_jet_first(const js_jet *j, size_t k)
+{
+	return js_jet_count(j) > 1 ? j->first[k] : (k ? j->n : 0);
+}
 
 /* View of any packed vector laid out like the jet's state. */
 static inline js_state_view js_view_of(double *y, size_t n, int dim)

@@ -361,6 +361,11 @@ typedef struct js_landing_log {
 	double period_u;          /* u wraps at this (the drum's 2 pi R), 0 */
 	size_t n;
 	const js_landing *rows;
+	/* ABI 2.3: the jet of each row, 0-based (js_jet.index of the chain
+	 * the bead landed from): n entries, or NULL in a run of one jet
+	 * (host->jet_count) and from a collector built for ABI < 2.3 (check
+	 * `size`). */
+	const unsigned *jet;
 } js_landing_log;
 
 /* ABI 2.2: one nozzle of the run's array ([nozzle_array], docs/model.md
@@ -579,7 +584,8 @@ typedef struct js_plugin {
  *   every kind      register_plugin, error, warn, info, param, units,
  *                   groups, air, dim, output_dir, is_root, log_stream,
  *                   seed, report_group, bead_find, bead_count, bead_info,
- *                   bead_set_initial (and what later minors add)
+ *                   bead_set_initial, jet_count (ABI 2.3) (and what
+ *                   later minors add)
  *   force           + obs_wanted, gather_rows, tiles, tiles_reduce
  *   integrator      + sys_size, sys_state, sys_kinds, sys_rhs, sys_noise,
  *                     sys_constrain, sys_normals, sys_beads, note_rejected
@@ -755,6 +761,10 @@ struct js_host {
 	 * nozzle array ([nozzle_array]; js_nozzle_site). Never NULL for a
 	 * nozzle; other kinds are refused. */
 	const js_nozzle_site *(*nozzle_site)(js_ctx *ctx);
+	/* ABI 2.3, every kind: the run's number of jets (the nozzles of
+	 * [nozzle_array]; 1 without it). Fixed for the run (a restart cannot
+	 * change it), so a plugin may shape its checkpoint record by it. */
+	size_t (*jet_count)(js_ctx *ctx);
 };
 
 /* Every module exports this. */

@@ -5,7 +5,8 @@
  * computes where on its surface a bead landed, this file the rest.
  *
  * Memory: one js_landing (about 130 bytes) per landed bead for the whole
- * run, because the output draws the mat at the end from every row.
+ * run, because the output draws the mat at the end from every row; with
+ * several jets also the jet of each row (ABI 2.3 js_landing_log.jet).
  */
 #ifndef JS_COLLECTOR_LANDING_H
 #define JS_COLLECTOR_LANDING_H
@@ -27,6 +28,8 @@
 typedef struct js_land_log {
 	js_landing_log pub;
 	js_landing *rows;
+	unsigned *jet; /* the jet of each row (several jets only, ABI 2.3) */
+	int several;   /* host->jet_count > 1 */
 	size_t cap;
 	double L0; /* cm per internal length (matr) */
 	int has_dry;
@@ -49,6 +52,7 @@ static inline int js_land_init(js_land_log *g, const js_host *host, js_ctx *ctx,
 	g->pub.radius_from = "wet radius sqrt(V/(pi l)) (no dry_radius "
 			     "component in this run)";
 	g->L0 = host->units(ctx)->L0;
+	g->several = host->jet_count(ctx) > 1;
 	size_t nb = host->bead_count(ctx);
 	for (size_t k = 0; k < nb; k++) {
 		js_bead_info bi;
@@ -71,8 +75,11 @@ static inline int js_land_init(js_land_log *g, const js_host *host, js_ctx *ctx,
 static inline void js_land_free(js_land_log *g)
 {
 	free(g->rows);
+	free(g->jet);
 	g->rows = NULL;
+	g->jet = NULL;
 	g->pub.rows = NULL;
+	g->pub.jet = NULL;
 	g->pub.n = g->cap = 0;
 }
 
@@ -136,12 +143,21 @@ static inline int js_land_add(js_land_log *g, const js_host *host, js_ctx *ctx,
 	if (g->pub.n == g->cap) {
 		size_t cap = g->cap ? 2 * g->cap : 256;
 		js_landing *p = realloc(g->rows, cap * sizeof *p);
-		if (!p)
+		if (p)
+			g->rows = p;
+		unsigned *q = p && g->several
+				      ? realloc(g->jet, cap * sizeof *q)
+				      : g->jet;
+		if (!p || (g->several && !q))
 			return host->error(ctx, JS_ERR_NOMEM,
 					   "out of memory "
 					   "(deposition record)");
-		g->rows = p;
+		g->jet = q;
 		g->cap = cap;
+	}
+	if (g->several) {
+		g->jet[g->pub.n] = (unsigned)jet->index;
+		g->pub.jet = g->jet;
 	}
 	js_landing r;
 	memset(&r, 0, sizeof r);
@@ -219,6 +235,8 @@ static inline int js_land_save(const js_land_log *g, const js_host *host,
 	int rc = host->ckpt_write(ck, &n, sizeof n);
 	if (rc == JS_OK && n)
 		rc = host->ckpt_write(ck, g->rows, n * sizeof *g->rows);
+	if (rc == JS_OK && n && g->several)
+		rc = host->ckpt_write(ck, g->jet, n * sizeof *g->jet);
 	return rc;
 }
 
@@ -241,13 +259,18 @@ static inline int js_land_load(js_land_log *g, const js_host *host, js_ctx *ctx,
 				   "deposition record of %zu rows",
 				   n);
 	g->rows = malloc(n * sizeof *g->rows);
-	if (!g->rows)
+	g->jet = g->several ? malloc(n * sizeof *g->jet) : NULL;
+	if (!g->rows || (g->several && !g->jet))
 		return host->error(ctx, JS_ERR_NOMEM, "out of memory");
 	g->cap = n;
 	if ((rc = host->ckpt_read(ck, g->rows, n * sizeof *g->rows)) != JS_OK)
 		return rc;
+	if (g->several &&
+	    (rc = host->ckpt_read(ck, g->jet, n * sizeof *g->jet)) != JS_OK)
+		return rc;
 	g->pub.n = n;
 	g->pub.rows = g->rows;
+	g->pub.jet = g->jet;
 	for (size_t i = 0; i < n; i++) {
 		g->sum_r += g->rows[i].radius;
 		if (g->rows[i].has_segment) {

@@ -9,6 +9,7 @@
  * standard error in the titles; with draw = yes the run draws them. */
 #include <math.h>
 #include <spawn.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -61,18 +62,30 @@ static int create(const js_host *host, js_ctx *ctx, const js_params *p,
 	return rc == JS_OK ? host->obs_find(ctx, "matse", &d->kse) : rc;
 }
 
+/* The jet of each row (ABI 2.3), NULL in a run of one jet. */
+static const unsigned *row_jets(const js_landing_log *g)
+{
+	return g->size > offsetof(js_landing_log, jet) ? g->jet : NULL;
+}
+
 static void header(const deposit *d, const js_landing_log *g)
 {
 	fprintf(d->f,
-		"# jetspin deposition record, one row per landed bead\n"
+		"# jetspin deposition record, one row per landed bead%s\n"
 		"# surface coordinates: %s\n# radius: %s\n"
 		"# segment: the fibre element from the landed chain neighbour "
 		"(du, dw, the shorter way round a drum of circumference %.10g "
 		"cm; segment = 0: none); theta its angle to u\n",
+		row_jets(g) ? "; jet: the nozzle it came from, 1 .. the "
+			      "number of nozzles in the order of "
+			      "[nozzle_array] (a number, no unit); segment "
+			      "from the landed neighbour of the same jet"
+			    : "",
 		g->surface, g->radius_from, g->period_u * d->u->L0);
 	fprintf(d->f, "t_s,u_cm,w_cm,x_cm,y_cm,z_cm,radius_cm,q_statC,"
 		      "vx_cm_s,vy_cm_s,vz_cm_s,v_rel_cm_s,segment,du_cm,dw_cm,"
-		      "theta_deg,cos2theta\n");
+		      "theta_deg,cos2theta%s\n",
+		row_jets(g) ? ",jet" : "");
 }
 
 static void put_row(const deposit *d, const js_landing_log *g, size_t k)
@@ -81,11 +94,14 @@ static void put_row(const deposit *d, const js_landing_log *g, size_t k)
 	double L = d->u->L0, V = d->u->L0 / d->u->t0;
 	fprintf(d->f,
 		"%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,"
-		"%.10g,%.10g,%d,%.10g,%.10g,%.10g,%.10g\n",
+		"%.10g,%.10g,%d,%.10g,%.10g,%.10g,%.10g",
 		r->t * d->u->t0, r->u * L, r->w * L, r->x * L, r->y * L,
 		r->z * L, r->radius * L, r->q * d->u->q0, r->vx * V, r->vy * V,
 		r->vz * V, r->v_rel * V, r->has_segment, r->du * L, r->dw * L,
 		r->theta * 180.0 / M_PI, r->cos2theta);
+	if (row_jets(g))
+		fprintf(d->f, ",%u", row_jets(g)[k] + 1);
+	fputc('\n', d->f);
 }
 
 static int write_rows(void *self, const js_jet *jet)
@@ -222,6 +238,20 @@ static void script(const deposit *d, FILE *f, const js_landing_log *g)
 		"plot '%s' skip 5 using (bw * (floor(2e4 * $7 / bw) + 0.5))"
 		":(1.0) smooth frequency with boxes notitle\n",
 		d->mat, g->n, bin_width(g, d->u->L0), d->name);
+	if (!row_jets(g))
+		return;
+	unsigned K = (unsigned)d->host->jet_count(d->ctx);
+	fprintf(f,
+		"set output '%s_jets.png'\nset size ratio -1\n"
+		"set title 'the %zu landings of %u jets, coloured by jet'\n"
+		"set xlabel 'u (cm)'\nset ylabel 'w (cm)'\nset autoscale x\n"
+		"set style fill empty\nset cblabel 'jet'\nset cbrange "
+		"[0.5:%u.5]\nset cbtics 1\nset palette maxcolors %u\n"
+		"set palette defined (0 'blue', 1 'red', 2 'orange', 3 "
+		"'forest-green', 4 'purple', 5 'cyan', 6 'black')\n"
+		"plot '%s' skip 5 using %s:3:18 with points pt 7 ps 0.4 lc "
+		"palette notitle\n",
+		d->mat, g->n, K, K, K, d->name, ucol);
 }
 
 static int run_gnuplot(const deposit *d, const char *dir)

@@ -16,7 +16,11 @@
  * The species tells beads apart with real element symbols, since ASE
  * refuses any other: C a free bead, O a bead collected (frozen on the
  * collector), N the nozzle. In 1-D y, z, vy and vz are 0. The plugins'
- * per-bead components follow as NAME:R:1, one column each, CGS. */
+ * per-bead components follow as NAME:R:1, one column each, CGS. In a run
+ * of several jets ([nozzle_array]) the jets follow one another, each from
+ * its leading bead to its nozzle, and a last column jet:I:1 gives each
+ * bead's jet, 1 .. the number of nozzles in the order of [nozzle_array]
+ * (a run of one jet has no such column). */
 #include <stdio.h>
 #include <stdlib.h>
 
@@ -84,6 +88,9 @@ static int write_frame(void *self, const js_jet *jet)
 		x->beads.n);
 	for (size_t k = 0; k < x->comps.n; k++)
 		fprintf(x->f, ":%s:R:1", x->comps.info[k].name);
+	const int several = x->beads.njets > 1;
+	if (several)
+		fputs(":jet:I:1", x->f);
 	fprintf(x->f, " Time=%.10g Step=%llu\n", jet->t * x->u->t0,
 		jet->nstep);
 	for (size_t i = 0; i < x->beads.n; i++) {
@@ -98,6 +105,8 @@ static int write_frame(void *self, const js_jet *jet)
 		for (size_t k = 0; k < x->comps.n; k++)
 			fprintf(x->f, " %17.10e",
 				js_out_comp(&x->comps, jet, k, b->row));
+		if (several)
+			fprintf(x->f, " %zu", b->jet + 1);
 		fputc('\n', x->f);
 	}
 	return js_out_flush(host, x->ctx, x->f, x->path);

@@ -6,6 +6,9 @@
  * share a number; like the original, no frame is written at t = 0.
  * Atoms run from the leading bead to the nozzle; the blocked bead (not yet
  * part of the jet) is left out, so every bond is an element of the chain.
+ * In a run of several jets ([nozzle_array]) the jets follow one another,
+ * each its own chain (PDB chain ID A, B, ... and PSF segment J1, J2 ...,
+ * in the order of [nozzle_array]), with no bond between two jets.
  *
  * Coordinates are cm times `rescale`, written f8.3 as the format has them:
  * the default 100 resolves 1e-5 cm (the sideways offsets near the nozzle
@@ -74,10 +77,12 @@ static int create(const js_host *host, js_ctx *ctx, const js_params *p,
 }
 
 /* ATOM records in the columns of the PDB format (serial i5, name " C",
- * residue ALA numbered like the atom, x y z 3f8.3, occupancy, B factor,
+ * residue ALA numbered like the atom, chain A, or one chain ID per jet in
+ * a run of several (chain_id), x y z 3f8.3, occupancy, B factor,
  * element "C" in columns 77-78, read by Open Babel and VMD alike), then
  * CONECT records for the chain's bonds (i, i+1), so that a reader draws
- * the N - 1 elements instead of guessing bonds from distances. */
+ * the N - 1 elements instead of guessing bonds from distances (none joins
+ * two jets). */
 static int fits(const pdb *d)
 {
 	for (size_t i = 0; i < d->beads.n; i++) {
@@ -89,43 +94,72 @@ static int fits(const pdb *d)
 	return 1;
 }
 
+/* The chain ID of jet j: A for a run of one jet; with several A..Z, a..z,
+ * 0..9 (then again from A: the format has one column for it). */
+static char chain_id(size_t j)
+{
+	static const char ids[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789";
+	return ids[j % (sizeof ids - 1)];
+}
+
+/* Row i is bonded to row i+1: both of the same jet. */
+static int bonded(const js_beads *s, size_t i)
+{
+	return s->b[i].jet == s->b[i + 1].jet;
+}
+
 static void write_pdb(const pdb *d, FILE *f)
 {
 	for (size_t i = 0; i < d->beads.n; i++) {
 		const js_bead *b = &d->beads.b[i];
 		fprintf(f,
-			"ATOM  %5zu  C   ALA A%4zu    %8.3f%8.3f%8.3f  1.00  "
+			"ATOM  %5zu  C   ALA %c%4zu    %8.3f%8.3f%8.3f  1.00  "
 			"0.00           C\n",
-			i + 1, (i + 1) % 10000, b->x * d->rescale,
-			b->y * d->rescale, b->z * d->rescale);
+			i + 1, chain_id(b->jet), (i + 1) % 10000,
+			b->x * d->rescale, b->y * d->rescale,
+			b->z * d->rescale);
 	}
 	for (size_t i = 1; i < d->beads.n; i++)
-		fprintf(f, "CONECT%5zu%5zu\n", i, i + 1);
+		if (bonded(&d->beads, i - 1))
+			fprintf(f, "CONECT%5zu%5zu\n", i, i + 1);
 	fputs("END\n", f);
 }
 
 /* The header "PSF", the title block (!NTITLE and its one REMARKS line, as
  * the format and MDAnalysis need), !NATOM with one carbon per bead
- * (segment PROT, residue ALA numbered like the atom), a blank line,
- * !NBOND with the bonds (1,2) ... (N-1,N), 8 integers per line. */
+ * (segment PROT, or J1, J2 ... per jet in a run of several; residue ALA
+ * numbered like the atom), a blank line, !NBOND with the bonds (1,2) ...
+ * (N-1,N) but none between two jets, 8 integers per line. */
 static void write_psf(const pdb *d, FILE *f)
 {
-	size_t n = d->beads.n;
+	const js_beads *s = &d->beads;
+	size_t n = s->n;
 	fprintf(f,
 		"PSF\n\n       1 !NTITLE\n REMARKS jetspin jet, one bead "
 		"per atom, coordinates in the pdb file\n\n%8zu !NATOM\n",
 		n);
-	for (size_t i = 1; i <= n; i++)
+	for (size_t i = 1; i <= n; i++) {
+		char seg[8] = "PROT";
+		if (s->njets > 1)
+			snprintf(seg, sizeof seg, "J%zu",
+				 (s->b[i - 1].jet + 1) % 1000);
 		fprintf(f,
-			"%8zu PROT %-4zu ALA  C    C      0.000000       "
+			"%8zu %-4s %-4zu ALA  C    C      0.000000       "
 			"12.0110           0\n",
-			i, i);
-	size_t nb = n ? n - 1 : 0;
+			i, seg, i);
+	}
+	size_t nb = 0;
+	for (size_t k = 0; k + 1 < n; k++)
+		nb += bonded(s, k) ? 1 : 0;
 	fprintf(f, "\n%8zu !NBOND: bonds\n", nb);
-	for (size_t k = 0; k < nb; k++) {
+	size_t c = 0;
+	for (size_t k = 0; k + 1 < n; k++) {
+		if (!bonded(s, k))
+			continue;
 		fprintf(f, "%8zu%8zu", k + 1, k + 2);
-		if (k % 4 == 3 || k + 1 == nb)
+		if (c % 4 == 3 || c + 1 == nb)
 			fputc('\n', f);
+		c++;
 	}
 }
 

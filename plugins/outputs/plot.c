@@ -317,6 +317,9 @@ static void jet_script(plot *g, FILE *f, const js_jet *jet, const char *png)
 	fputs("$jet << EOD\n", f);
 	for (size_t k = s->n; k-- > 0;) {
 		const js_bead *b = &s->b[k];
+		/* several jets: a blank line ends one jet's line */
+		if (k + 1 < s->n && b->jet != s->b[k + 1].jet)
+			fputc('\n', f);
 		put_number(f, b->x);
 		put_number(f, b->y);
 		put_number(f, b->z);

@@ -10,7 +10,11 @@
  * stress (g cm^-1 s^-2), velocity (3 components, cm s^-1) and charge
  * (statC), one array per per-bead component of a plugin (named as the
  * component, CGS), and the frame's time as the field TimeValue. ASCII, so that any
- * XML parser reads it. In 1-D y and z are 0.
+ * XML parser reads it. In 1-D y and z are 0. In a run of several jets
+ * ([nozzle_array]) the points are the jets one after the other, each jet
+ * its own polyline (none joins two jets), and the Int32 point array `jet`
+ * gives each point's jet, 1 .. the number of nozzles in the order of
+ * [nozzle_array] (absent in a run of one jet).
  *
  * The collection is rewritten after each frame into a temporary file that
  * is renamed over it, so it is always complete and names only frames that
@@ -132,10 +136,66 @@ static void write_components(vtk *v, FILE *f, const js_jet *jet)
 	}
 }
 
+/* Jet j's rows when it has a polyline (two points or more), else 0. */
+static size_t line_points(const js_beads *s, size_t j)
+{
+	size_t m = s->jets[j + 1] - s->jets[j];
+	return m >= 2 ? m : 0;
+}
+
+/* Integers, 12 a line. */
+static void put_int(FILE *f, size_t c, size_t total, size_t value)
+{
+	fprintf(f, "%s%zu", c % 12 ? " " : "          ", value);
+	if (c % 12 == 11 || c + 1 == total)
+		fputc('\n', f);
+}
+
+/* One polyline per jet (no cell joins two jets), ABI 2.3. */
+static void write_lines(FILE *f, const js_beads *s)
+{
+	size_t lines = 0, npts = 0, c = 0;
+	for (size_t j = 0; j < s->njets; j++) {
+		lines += line_points(s, j) ? 1 : 0;
+		npts += line_points(s, j);
+	}
+	fprintf(f, "      <Lines>\n"
+		   "        <DataArray type=\"Int32\" Name=\"connectivity\" "
+		   "format=\"ascii\">\n");
+	for (size_t j = 0; j < s->njets; j++)
+		for (size_t i = 0; i < line_points(s, j); i++, c++)
+			put_int(f, c, npts, s->jets[j] + i);
+	fprintf(f, "        </DataArray>\n"
+		   "        <DataArray type=\"Int32\" Name=\"offsets\" "
+		   "format=\"ascii\">\n");
+	size_t end = 0;
+	c = 0;
+	for (size_t j = 0; j < s->njets; j++)
+		if (line_points(s, j)) {
+			end += line_points(s, j);
+			put_int(f, c++, lines, end);
+		}
+	fprintf(f, "        </DataArray>\n      </Lines>\n");
+}
+
+/* Point data jet (1-based, Int32) in a run of several jets. */
+static void write_jets(FILE *f, const js_beads *s)
+{
+	if (s->njets < 2)
+		return;
+	fprintf(f, "        <DataArray type=\"Int32\" Name=\"jet\" "
+		   "format=\"ascii\">\n");
+	for (size_t i = 0; i < s->n; i++)
+		put_int(f, i, s->n, s->b[i].jet + 1);
+	fprintf(f, "        </DataArray>\n");
+}
+
 static void write_piece(vtk *v, FILE *f, double t, const js_jet *jet)
 {
 	const js_beads *s = &v->beads;
-	size_t lines = s->n >= 2 ? 1 : 0;
+	size_t lines = 0;
+	for (size_t j = 0; j < s->njets; j++)
+		lines += line_points(s, j) ? 1 : 0;
 	fprintf(f, "<?xml version=\"1.0\"?>\n"
 		   "<VTKFile type=\"PolyData\" version=\"0.1\" "
 		   "byte_order=\"LittleEndian\">\n"
@@ -156,23 +216,12 @@ static void write_piece(vtk *v, FILE *f, double t, const js_jet *jet)
 	write_vectors(f, "velocity", s, offsetof(js_bead, vx), "        ");
 	write_array(f, "charge", s, offsetof(js_bead, charge));
 	write_components(v, f, jet);
+	write_jets(f, s);
 	fprintf(f, "      </PointData>\n      <Points>\n");
 	write_vectors(f, NULL, s, offsetof(js_bead, x), "        ");
-	fprintf(f, "      </Points>\n      <Lines>\n"
-		   "        <DataArray type=\"Int32\" Name=\"connectivity\" "
-		   "format=\"ascii\">\n");
-	for (size_t i = 0; lines && i < s->n; i++) {
-		fprintf(f, "%s%zu", i % 12 ? " " : "          ", i);
-		if (i % 12 == 11 || i + 1 == s->n)
-			fputc('\n', f);
-	}
-	fprintf(f, "        </DataArray>\n"
-		   "        <DataArray type=\"Int32\" Name=\"offsets\" "
-		   "format=\"ascii\">\n");
-	if (lines)
-		fprintf(f, "          %zu\n", s->n);
-	fprintf(f, "        </DataArray>\n      </Lines>\n    </Piece>\n"
-		   "  </PolyData>\n</VTKFile>\n");
+	fprintf(f, "      </Points>\n");
+	write_lines(f, s);
+	fprintf(f, "    </Piece>\n  </PolyData>\n</VTKFile>\n");
 }
 
 static int write_collection(vtk *v)

@@ -60,7 +60,7 @@ static int write_frame(void *self, const js_jet *jet)
 		if (rc != JS_OK)
 			return rc;
 	}
-	size_t beads = jet->n - (jet->blocked != JS_NONE ? 1 : 0);
+	size_t beads = js_xyz_atoms(jet);
 	if (beads > x->maxnum && !x->warned) {
 		x->warned = 1;
 		x->host->warn(x->ctx,
