@@ -308,7 +308,7 @@ static int unknown_key(js_ctx *ctx, const char *key)
 /* ABI 2.3: KEY.J, key id of jet J, is JS_OBS_JET_BASE + (J - 1) *
  * JS_OBS_COUNT + id; its label "KEY.J (unit)" lives in r->jet_labels. */
 #define JS_OBS_JET_BASE (1 << 24)
-#define JS_OBS_LABEL 48
+#define JS_OBS_LABEL	48
 
 static int jet_key_error(js_ctx *ctx, const char *key, const char *what)
 {
@@ -344,8 +344,7 @@ static void per_jet_list(char *buf, size_t size)
 }
 
 /* KEY.J: *done = 1 when key has that form (found, or an error set). */
-static int jet_key_find(js_ctx *ctx, const char *key, js_obs_key *k,
-			int *done)
+static int jet_key_find(js_ctx *ctx, const char *key, js_obs_key *k, int *done)
 {
 	js_run *r = ctx->run;
 	const char *dot = strrchr(key, '.');

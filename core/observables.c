@@ -271,8 +271,8 @@ static size_t landed(js_run *r, size_t k)
 /* Key id of chain j (jet `site`) with its sums o: what js_obs_value gives
  * in a run of one jet, and KEY.J of jet J = site + 1. yz, yzs and angl
  * are measured from the axis of the jet's needle. */
-static double value_of(js_run *r, const js_jet *j, const js_obs *o,
-		       size_t site, int id)
+static double value_of(js_run *r, const js_jet *j, const js_obs *o, size_t site,
+		       int id)
 {
 	const js_units *u = &r->units;
 	js_state_view v = js_jet_view(j);
@@ -371,26 +371,46 @@ enum { PJ_NONE = 0, PJ_TIP, PJ_SUM, PJ_MEAN, PJ_POOL, PJ_MAX, PJ_FIRST };
 static int per_jet(int id)
 {
 	switch ((js_obs_id)id) {
-	case JS_OBS_X: case JS_OBS_Y: case JS_OBS_Z: case JS_OBS_XS:
-	case JS_OBS_YS: case JS_OBS_ZS: case JS_OBS_ST: case JS_OBS_STS:
-	case JS_OBS_VX: case JS_OBS_VY: case JS_OBS_VZ: case JS_OBS_VXS:
-	case JS_OBS_VYS: case JS_OBS_VZS: case JS_OBS_YZ: case JS_OBS_YZS:
-	case JS_OBS_ANGL:
-		return PJ_TIP;
-	case JS_OBS_N: case JS_OBS_F: case JS_OBS_L: case JS_OBS_CURN:
-	case JS_OBS_CURC: case JS_OBS_MFN: case JS_OBS_MFC: case JS_OBS_MJET:
-	case JS_OBS_MCOL: case JS_OBS_MINS: case JS_OBS_NLAND:
-		return PJ_SUM;
-	case JS_OBS_VN: case JS_OBS_LP: case JS_OBS_RLP:
-		return PJ_MEAN;
-	case JS_OBS_VC: case JS_OBS_SVC: case JS_OBS_RC: case JS_OBS_RRR:
-		return PJ_POOL;
-	case JS_OBS_MXST: case JS_OBS_MXSX:
-		return PJ_MAX;
-	case JS_OBS_MASS: case JS_OBS_Q:
-		return PJ_FIRST;
-	default:
-		return PJ_NONE;
+	case JS_OBS_X:
+	case JS_OBS_Y:
+	case JS_OBS_Z:
+	case JS_OBS_XS:
+	case JS_OBS_YS:
+	case JS_OBS_ZS:
+	case JS_OBS_ST:
+	case JS_OBS_STS:
+	case JS_OBS_VX:
+	case JS_OBS_VY:
+	case JS_OBS_VZ:
+	case JS_OBS_VXS:
+	case JS_OBS_VYS:
+	case JS_OBS_VZS:
+	case JS_OBS_YZ:
+	case JS_OBS_YZS:
+	case JS_OBS_ANGL: return PJ_TIP;
+	case JS_OBS_N:
+	case JS_OBS_F:
+	case JS_OBS_L:
+	case JS_OBS_CURN:
+	case JS_OBS_CURC:
+	case JS_OBS_MFN:
+	case JS_OBS_MFC:
+	case JS_OBS_MJET:
+	case JS_OBS_MCOL:
+	case JS_OBS_MINS:
+	case JS_OBS_NLAND: return PJ_SUM;
+	case JS_OBS_VN:
+	case JS_OBS_LP:
+	case JS_OBS_RLP: return PJ_MEAN;
+	case JS_OBS_VC:
+	case JS_OBS_SVC:
+	case JS_OBS_RC:
+	case JS_OBS_RRR: return PJ_POOL;
+	case JS_OBS_MXST:
+	case JS_OBS_MXSX: return PJ_MAX;
+	case JS_OBS_MASS:
+	case JS_OBS_Q: return PJ_FIRST;
+	default: return PJ_NONE;
 	}
 }
 
@@ -411,17 +431,19 @@ static size_t leading_jet(js_run *r)
 {
 	size_t best = 0;
 	for (size_t k = 1; k < r->multi->K; k++)
-		if (js_run_chain(r, k)->state[0] > js_run_chain(r, best)->state[0])
+		if (js_run_chain(r, k)->state[0] >
+		    js_run_chain(r, best)->state[0])
 			best = k;
 	return best;
 }
 
 double js_obs_value(js_run *r, int id)
 {
-	int how = r->multi && id >= 0 && id < JS_OBS_COUNT ? per_jet(id)
-							   : PJ_NONE;
-	if (how == PJ_NONE || how == PJ_FIRST ||
-	    (how == PJ_SUM && id == JS_OBS_NLAND))
+	int how =
+	    r->multi && id >= 0 && id < JS_OBS_COUNT ? per_jet(id) : PJ_NONE;
+	if (id == JS_OBS_NLAND) /* the collector's count: every jet's */
+		return collector_value(r, "nland");
+	if (how == PJ_NONE || how == PJ_FIRST)
 		return value_of(r, &r->jet, &r->obs, 0, id);
 	size_t K = r->multi->K;
 	if (how == PJ_TIP)

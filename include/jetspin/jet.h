@@ -101,8 +101,8 @@ typedef struct js_jet {
 static inline size_t js_jet_count(const js_jet *j)
 {
 	return j->size > offsetof(js_jet, chains) && j->njets > 1 && j->chains
-		       ? j->njets
-		       : 1;
+		   ? j->njets
+		   : 1;
 }
 
 /* Jet k (0-based, < js_jet_count) of a jet: its own chain; j itself when

@@ -145,9 +145,8 @@ static inline int js_land_add(js_land_log *g, const js_host *host, js_ctx *ctx,
 		js_landing *p = realloc(g->rows, cap * sizeof *p);
 		if (p)
 			g->rows = p;
-		unsigned *q = p && g->several
-				      ? realloc(g->jet, cap * sizeof *q)
-				      : g->jet;
+		unsigned *q =
+		    p && g->several ? realloc(g->jet, cap * sizeof *q) : g->jet;
 		if (!p || (g->several && !q))
 			return host->error(ctx, JS_ERR_NOMEM,
 					   "out of memory "

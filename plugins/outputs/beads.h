@@ -38,7 +38,7 @@ typedef struct js_bead {
 	double mass;	   /* g */
 	js_bead_kind kind;
 	size_t row;        /* index in the jet */
-	size_t jet;        /* its jet, 0-based (jet.h index) */
+	size_t jet;	   /* its jet, 0-based (jet.h index) */
 } js_bead;
 
 /* Rows of one frame; the buffer is kept between frames. */
@@ -95,7 +95,7 @@ static inline void js_beads_fill_chain(js_beads *s, size_t *k, const js_jet *c,
 			if (l > 0.0)
 				b->radius = sqrt(c->vol[i] / (M_PI * l)) * lu;
 		}
-		b->kind = i == n - 1 ? JS_BEAD_NOZZLE
+		b->kind = i == n - 1			? JS_BEAD_NOZZLE
 			  : (c->frozen && c->frozen[i]) ? JS_BEAD_COLLECTED
 							: JS_BEAD_JET;
 	}

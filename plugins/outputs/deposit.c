@@ -62,10 +62,12 @@ static int create(const js_host *host, js_ctx *ctx, const js_params *p,
 	return rc == JS_OK ? host->obs_find(ctx, "matse", &d->kse) : rc;
 }
 
-/* The jet of each row (ABI 2.3), NULL in a run of one jet. */
-static const unsigned *row_jets(const js_landing_log *g)
+/* Whether the rows carry their jet (ABI 2.3): a run of several jets
+ * with a collector that records them. */
+static int with_jets(const deposit *d, const js_landing_log *g)
 {
-	return g->size > offsetof(js_landing_log, jet) ? g->jet : NULL;
+	return d->host->jet_count(d->ctx) > 1 &&
+	       g->size > offsetof(js_landing_log, jet);
 }
 
 static void header(const deposit *d, const js_landing_log *g)
@@ -76,16 +78,17 @@ static void header(const deposit *d, const js_landing_log *g)
 		"# segment: the fibre element from the landed chain neighbour "
 		"(du, dw, the shorter way round a drum of circumference %.10g "
 		"cm; segment = 0: none); theta its angle to u\n",
-		row_jets(g) ? "; jet: the nozzle it came from, 1 .. the "
-			      "number of nozzles in the order of "
-			      "[nozzle_array] (a number, no unit); segment "
-			      "from the landed neighbour of the same jet"
-			    : "",
+		with_jets(d, g) ? "; jet: the nozzle it came from, 1 .. the "
+				  "number of nozzles in the order of "
+				  "[nozzle_array] (a number, no unit); segment "
+				  "from the landed neighbour of the same jet"
+				: "",
 		g->surface, g->radius_from, g->period_u * d->u->L0);
-	fprintf(d->f, "t_s,u_cm,w_cm,x_cm,y_cm,z_cm,radius_cm,q_statC,"
-		      "vx_cm_s,vy_cm_s,vz_cm_s,v_rel_cm_s,segment,du_cm,dw_cm,"
-		      "theta_deg,cos2theta%s\n",
-		row_jets(g) ? ",jet" : "");
+	fprintf(d->f,
+		"t_s,u_cm,w_cm,x_cm,y_cm,z_cm,radius_cm,q_statC,"
+		"vx_cm_s,vy_cm_s,vz_cm_s,v_rel_cm_s,segment,du_cm,dw_cm,"
+		"theta_deg,cos2theta%s\n",
+		with_jets(d, g) ? ",jet" : "");
 }
 
 static void put_row(const deposit *d, const js_landing_log *g, size_t k)
@@ -99,8 +102,8 @@ static void put_row(const deposit *d, const js_landing_log *g, size_t k)
 		r->z * L, r->radius * L, r->q * d->u->q0, r->vx * V, r->vy * V,
 		r->vz * V, r->v_rel * V, r->has_segment, r->du * L, r->dw * L,
 		r->theta * 180.0 / M_PI, r->cos2theta);
-	if (row_jets(g))
-		fprintf(d->f, ",%u", row_jets(g)[k] + 1);
+	if (with_jets(d, g))
+		fprintf(d->f, ",%u", g->jet ? g->jet[k] + 1 : 0);
 	fputc('\n', d->f);
 }
 
@@ -238,7 +241,7 @@ static void script(const deposit *d, FILE *f, const js_landing_log *g)
 		"plot '%s' skip 5 using (bw * (floor(2e4 * $7 / bw) + 0.5))"
 		":(1.0) smooth frequency with boxes notitle\n",
 		d->mat, g->n, bin_width(g, d->u->L0), d->name);
-	if (!row_jets(g))
+	if (!with_jets(d, g))
 		return;
 	unsigned K = (unsigned)d->host->jet_count(d->ctx);
 	fprintf(f,

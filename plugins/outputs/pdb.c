@@ -98,7 +98,8 @@ static int fits(const pdb *d)
  * 0..9 (then again from A: the format has one column for it). */
 static char chain_id(size_t j)
 {
-	static const char ids[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789";
+	static const char ids[] =
+	    "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789";
 	return ids[j % (sizeof ids - 1)];
 }
 

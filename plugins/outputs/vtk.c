@@ -9,8 +9,8 @@
  * the PointData arrays radius (cm, of the element to the upstream bead),
  * stress (g cm^-1 s^-2), velocity (3 components, cm s^-1) and charge
  * (statC), one array per per-bead component of a plugin (named as the
- * component, CGS), and the frame's time as the field TimeValue. ASCII, so that any
- * XML parser reads it. In 1-D y and z are 0. In a run of several jets
+ * component, CGS), and the frame's time as the field TimeValue. ASCII, so that
+ * any XML parser reads it. In 1-D y and z are 0. In a run of several jets
  * ([nozzle_array]) the points are the jets one after the other, each jet
  * its own polyline (none joins two jets), and the Int32 point array `jet`
  * gives each point's jet, 1 .. the number of nozzles in the order of
