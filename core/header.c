@@ -24,6 +24,17 @@ void js_run_print_header(js_run *r)
 	fprintf(out, "model %s, %zu initial element%s, integrator %s\n\n",
 		r->dim == 1 ? "1-D" : "3-D", r->n0 - 1, r->n0 > 2 ? "s" : "",
 		r->integrator->plugin->name);
+	if (r->nsites > 1) {
+		/* the jets' numbers of the print keys KEY.J (docs/config.md) */
+		fprintf(out, "%zu jets ([nozzle_array]; print keys KEY.J are "
+			     "of jet J), needles at (y, z) in cm:\n",
+			r->nsites);
+		for (size_t k = 0; k < r->nsites; k++)
+			fprintf(out, "  jet %zu  (%.6g, %.6g)%s", k + 1,
+				r->sites[k].y * u->L0, r->sites[k].z * u->L0,
+				k % 4 == 3 || k + 1 == r->nsites ? "\n" : "");
+		fputc('\n', out);
+	}
 	if (r->profile && strcmp(r->profile, "manual"))
 		fprintf(out,
 			"profile %s: the version's choices where no key "

@@ -18,9 +18,10 @@ For each run, over the window T0 <= t <= T:
 
     python3 bench/multijet/deflection.py BUILD [T [T0 [DT [OUT [single]]]]]
 
-T (default 0.05 s), T0 (0.02 s: the single jet is steady from about
+T (default 0.04 s), T0 (0.02 s: the single jet is steady from about
 0.015 s), DT the fixed Heun step (2e-7 s; the manual's 1e-8 s is the
-reference, see README.md). The runs go to OUT (default a new temporary
+reference, see README.md); a run that goes unstable is repeated at half
+its step (down to DT/8), and the table gives the step each run used. The runs go to OUT (default a new temporary
 folder); a run whose statout.dat is complete there is not repeated, so
 the command can be rerun to print the table again; `single` runs the
 single jet only (the time-step check). Runs with nice -n 10.
@@ -35,7 +36,7 @@ import tempfile
 here = os.path.dirname(os.path.abspath(__file__))
 src = os.path.join(here, "..", "..")
 build = sys.argv[1]
-T = float(sys.argv[2]) if len(sys.argv) > 2 else 0.05
+T = float(sys.argv[2]) if len(sys.argv) > 2 else 0.04
 T0 = float(sys.argv[3]) if len(sys.argv) > 3 else 0.02
 DT = float(sys.argv[4]) if len(sys.argv) > 4 else 2e-7
 out = sys.argv[5] if len(sys.argv) > 5 else tempfile.mkdtemp(prefix="mj-bench-")
@@ -45,8 +46,10 @@ PRINT = 7.2e-5
 ONLY_SINGLE = len(sys.argv) > 6 and sys.argv[6] == "single"
 
 
-def run(name, cfg, K, extra):
-    """Runs cfg into out/name unless done; returns (rows, landings)."""
+def run(name, cfg, K, extra, dt=None):
+    """Runs cfg into out/name unless done (a run that goes unstable is run
+    again at half the step, down to DT/8); returns (rows, landings, dt)."""
+    dt = dt or DT
     d = os.path.join(out, name)
     stat = os.path.join(d, "statout.dat")
     keys = ["t"]
@@ -57,16 +60,27 @@ def run(name, cfg, K, extra):
             return False
         last = open(stat).readlines()[-1].split()
         return last[0] != "#" and abs(float(last[1]) - T) < 1e-9
-    if not done():
+    used = os.path.join(d, "timestep")
+    if done() and os.path.exists(used):
+        dt = float(open(used).read())
+    elif not done():
         args = ["nice", "-n", "10", os.path.join(build, "jetspin"), "--config", cfg,
                 "--quiet", "--set", "run.final_time=%g" % T,
-                "--set", "run.timestep=%g" % DT, "--set", "run.print_time=%g" % PRINT,
+                "--set", "run.timestep=%g" % dt, "--set", "run.print_time=%g" % PRINT,
                 "--set", "output.statdat.keys=" + " ".join(keys),
                 "--set", "output.xyz.every=%g" % T,
                 "--set", "output.log.keys=t x n",
                 "--set", "output.deposit.file=deposit.csv",
                 "--set", "run.output_dir=" + d] + extra
-        subprocess.run(args, check=True)
+        p = subprocess.run(args, capture_output=True, text=True)
+        if p.returncode != 0:
+            if "instability" in p.stderr and dt > DT / 8 * 1.01:
+                print("# %s: unstable at dt = %g s (%s), again at %g s"
+                      % (name, dt, p.stderr.strip().split(": ", 2)[-1][:80], dt / 2))
+                sys.stdout.flush()
+                return run(name, cfg, K, extra, dt / 2)
+            sys.exit("%s failed: %s" % (name, p.stderr))
+        open(used, "w").write("%g\n" % dt)
     rows = []
     for line in open(stat):
         if line.startswith("#"):
@@ -82,7 +96,7 @@ def run(name, cfg, K, extra):
         for row in r:
             land.append((float(row[it]), float(row[iy]), float(row[iz]),
                          int(row[ij]) if ij is not None else 1))
-    return rows, land
+    return rows, land, dt
 
 
 def mean_se(v, nb=10):
@@ -124,27 +138,27 @@ def rms_axis(land):
 
 
 print("# T = %g s, window %g .. %g s, Heun dt = %g s, runs in %s" % (T, T0, T, DT, out))
-rows, land = run("single", os.path.join(src, "configs", "case3.ini"), 1, [])
+rows, land, dt = run("single", os.path.join(src, "configs", "case3.ini"), 1, [])
 a, se = mean_se(angles(rows, 0, 0.0))
 nl, off, rms = spread(land, 0, 0.0)
-print("# single jet (case 3): tip angle %.3f +- %.3f deg; %d landings, centroid "
-      "offset %.4f cm, rms spread %.4f cm, rms radius from the axis %.4f cm"
-      % (a, se, nl, off, rms, rms_axis(land)))
+print("# single jet (case 3, dt %g s): tip angle %.3f +- %.3f deg; %d landings, "
+      "centroid offset %.4f cm, rms spread %.4f cm, rms radius from the axis %.4f cm"
+      % (dt, a, se, nl, off, rms, rms_axis(land)))
 if ONLY_SINGLE:
     sys.exit(0)
 print("# angles in deg (+- standard error of 10 batch means), positive outward "
       "for the outer jets; lengths in cm")
 print("# spacing  outer_1_deg      outer_3_deg      middle_deg       "
-      "off_1   off_2   off_3   rms_1   rms_2   rms_3   rms_all  landings")
-for s in (0.5, 1.0, 2.0, 4.0):
-    rows, land = run("s%g" % s, os.path.join(src, "configs", "multijet-line3.ini"), 3,
+      "off_1   off_2   off_3   rms_1   rms_2   rms_3   rms_all  landings  dt_s")
+for s in (1.0, 2.0, 4.0, 0.5):
+    rows, land, dt = run("s%g" % s, os.path.join(src, "configs", "multijet-line3.ini"), 3,
                      ["--set", "nozzle_array.spacing=%g" % s])
     yn = [-s, 0.0, s]
     a = [mean_se(angles(rows, k, yn[k])) for k in range(3)]
     sp = [spread(land, k, yn[k]) for k in range(3)]
     print("%8g  %6.3f +- %5.3f  %6.3f +- %5.3f  %6.3f +- %5.3f  %6.3f  %6.3f  %6.3f  "
-          "%6.3f  %6.3f  %6.3f  %7.3f  %d"
+          "%6.3f  %6.3f  %6.3f  %7.3f  %8d  %g"
           % (s, -a[0][0], a[0][1], a[2][0], a[2][1], a[1][0], a[1][1],
              -sp[0][1], sp[1][1], sp[2][1], sp[0][2], sp[1][2], sp[2][2],
-             rms_axis(land), sum(x[0] for x in sp)))
+             rms_axis(land), sum(x[0] for x in sp), dt))
     sys.stdout.flush()

@@ -9,7 +9,9 @@
 
 static const js_param_decl params[] = {
 	{"keys", JS_PT_LIST, NULL, JS_DIM_NONE, 0, 0, 0, NULL,
-	 "print keys of the columns (the manual's output table)"},
+	 "print keys of the columns (the manual's output table); with "
+	 "several jets KEY.J is jet J's key (x.2, n.3) and KEY all jets' "
+	 "(docs/config.md \"Print keys of several jets\")"},
 	JS_TABLE_DIGITS("10"),
 };
 
