@@ -23,8 +23,9 @@ T (default 0.04 s), T0 (0.02 s: the single jet is steady from about
 reference, see README.md); a run that goes unstable is repeated at half
 its step (down to DT/8), and the table gives the step each run used. The runs go to OUT (default a new temporary
 folder); a run whose statout.dat is complete there is not repeated, so
-the command can be rerun to print the table again; `single` runs the
-single jet only (the time-step check). Runs with nice -n 10.
+the command can be rerun to print the table again (a run that went
+further than T is cut at T); `single` runs the single jet only (the
+time-step check), a list of spacings (1,2) those and the single jet. Runs with nice -n 10.
 """
 import csv
 import math
@@ -43,7 +44,10 @@ out = sys.argv[5] if len(sys.argv) > 5 else tempfile.mkdtemp(prefix="mj-bench-")
 # print rows every 7.2e-5 s: not a multiple of the nozzle's period (1e-4 s),
 # so that the rows sample every phase of the whipping tip
 PRINT = 7.2e-5
-ONLY_SINGLE = len(sys.argv) > 6 and sys.argv[6] == "single"
+# the 6th argument: `single` (the single jet only) or spacings, e.g. 1,2
+ONLY = sys.argv[6].split(",") if len(sys.argv) > 6 else None
+ONLY_SINGLE = ONLY == ["single"]
+SPACINGS = [float(v) for v in ONLY] if ONLY and not ONLY_SINGLE else [1.0, 2.0, 4.0, 0.5]
 
 
 def run(name, cfg, K, extra, dt=None):
@@ -59,7 +63,7 @@ def run(name, cfg, K, extra, dt=None):
         if not os.path.exists(stat):
             return False
         last = open(stat).readlines()[-1].split()
-        return last[0] != "#" and abs(float(last[1]) - T) < 1e-9
+        return last[0] != "#" and float(last[1]) >= T - 1e-9
     used = os.path.join(d, "timestep")
     if done() and os.path.exists(used):
         dt = float(open(used).read())
@@ -86,7 +90,8 @@ def run(name, cfg, K, extra, dt=None):
         if line.startswith("#"):
             continue
         v = [float(x) for x in line.split()]
-        rows.append(v[1:])  # drop the step column
+        if v[1] <= T + 1e-9:
+            rows.append(v[1:])  # drop the step column
     land = []
     with open(os.path.join(d, "deposit.csv")) as f:
         r = csv.reader(l for l in f if not l.startswith("#"))
@@ -123,7 +128,7 @@ def angles(rows, k, yn):
 def spread(land, k, yn):
     """Landings of jet k+1 in the window: count, centroid y offset from the
     needle, rms distance from the centroid (cm)."""
-    p = [(y, z) for t, y, z, j in land if j == k + 1 and t >= T0]
+    p = [(y, z) for t, y, z, j in land if j == k + 1 and T0 <= t <= T]
     if not p:
         return 0, float("nan"), float("nan")
     cy = sum(y for y, _ in p) / len(p)
@@ -133,12 +138,13 @@ def spread(land, k, yn):
 
 
 def rms_axis(land):
-    p = [(y, z) for t, y, z, j in land if t >= T0]
+    p = [(y, z) for t, y, z, j in land if T0 <= t <= T]
     return math.sqrt(sum(y * y + z * z for y, z in p) / len(p)) if p else float("nan")
 
 
 print("# T = %g s, window %g .. %g s, Heun dt = %g s, runs in %s" % (T, T0, T, DT, out))
-rows, land, dt = run("single", os.path.join(src, "configs", "case3.ini"), 1, [])
+rows, land, dt = run("single", os.path.join(src, "configs", "case3.ini"), 1, [],
+                     DT if ONLY is None or ONLY_SINGLE else None)
 a, se = mean_se(angles(rows, 0, 0.0))
 nl, off, rms = spread(land, 0, 0.0)
 print("# single jet (case 3, dt %g s): tip angle %.3f +- %.3f deg; %d landings, "
@@ -150,7 +156,7 @@ print("# angles in deg (+- standard error of 10 batch means), positive outward "
       "for the outer jets; lengths in cm")
 print("# spacing  outer_1_deg      outer_3_deg      middle_deg       "
       "off_1   off_2   off_3   rms_1   rms_2   rms_3   rms_all  landings  dt_s")
-for s in (1.0, 2.0, 4.0, 0.5):
+for s in SPACINGS:
     rows, land, dt = run("s%g" % s, os.path.join(src, "configs", "multijet-line3.ini"), 3,
                      ["--set", "nozzle_array.spacing=%g" % s])
     yn = [-s, 0.0, s]
