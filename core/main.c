@@ -46,6 +46,7 @@ static int exit_code(int st)
 	case JS_ERR_CONFIG:
 	case JS_ERR_PLUGIN: return 2;
 	case JS_ERR_INTERRUPTED: return 3;
+	case JS_ERR_RUNAWAY: return 4;
 	default: return 1;
 	}
 }

@@ -86,7 +86,7 @@ static int wants(const js_obs *o, int id)
 	return (o->want >> id) & 1u;
 }
 
-static double path_length(const js_jet *j)
+double js_obs_path_length(const js_jet *j)
 {
 	js_state_view v = js_jet_view(j);
 	double L = 0.0;
@@ -125,7 +125,7 @@ static int wants_mxst(const js_obs *o)
 void js_obs_step_end(js_run *r)
 {
 	js_obs *o = &r->obs;
-	o->lp_end = wants_lp(o) ? path_length(&r->jet) : 0.0;
+	o->lp_end = wants_lp(o) ? js_obs_path_length(&r->jet) : 0.0;
 	if (wants_mxst(o))
 		sample_stress(o, &r->jet);
 }
@@ -135,7 +135,7 @@ void js_obs_accumulate(js_run *r, double w)
 	js_obs *o = &r->obs;
 	o->nsteps++;
 	o->sum_w += w;
-	double lp = wants_lp(o) ? path_length(&r->jet) : 0.0;
+	double lp = wants_lp(o) ? js_obs_path_length(&r->jet) : 0.0;
 	if (w == 1.0) {
 		/* fixed steps: the original's mean over steps */
 		o->sum_vn += o->rel_v;
@@ -168,7 +168,7 @@ void js_obs_start(js_run *r)
 {
 	js_obs *o = &r->obs;
 	o->rel_v_prev = o->rel_v;
-	o->lp_prev = wants_lp(o) ? path_length(&r->jet) : 0.0;
+	o->lp_prev = wants_lp(o) ? js_obs_path_length(&r->jet) : 0.0;
 }
 
 /* A key some force computes (nms, erms of coulomb_mts, v of static_field):

@@ -82,4 +82,9 @@ void js_obs_start(js_run_t *r);
 /* Called after every output wrote at a print time. */
 void js_obs_reset_interval(js_run_t *r);
 
+/* Path length of a jet's chain of beads (internal length): the sum of its
+ * element lengths, nozzle element included. */
+struct js_jet;
+double js_obs_path_length(const struct js_jet *j);
+
 #endif

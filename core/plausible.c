@@ -3,9 +3,19 @@
  * refused anyway, as longer than the bead spacing): the run
  * goes on (a user may mean it), the warning names the key, its line and the
  * CGS value the other unit would have given. The bounds are far outside
- * what an electrospinning jet can have, so a real case never sees one. */
+ * what an electrospinning jet can have, so a real case never sees one.
+ *
+ * And the run-away guard: a run whose jet goes unphysical in a way that is
+ * not a numerical instability (a jet coiling on itself, its path length
+ * and bead count growing without bound) stops cleanly after the step that
+ * crossed run.max_path_ratio or run.max_beads, with a checkpoint to go on
+ * from, its outputs closed and exit status 4. */
+#include <math.h>
 #include <stdio.h>
+#include <string.h>
 
+#include "checkpoint.h"
+#include "observables.h"
 #include "params.h"
 #include "run.h"
 
@@ -43,4 +53,115 @@ void js_plausible_jet(js_run *r)
 			"value; if it is in %s, write %g (the CGS value)\n",
 			where, b->key, v->d, b->unit, b->other, v->d * b->si);
 	}
+}
+
+/* The run-away guard: limits from [run], checked after every step. */
+void js_plausible_setup(js_run *r)
+{
+	r->max_path_ratio = js_params_get(r->run_p, "max_path_ratio")->d;
+	r->max_beads = js_params_get(r->run_p, "max_beads")->i;
+}
+
+/* The tip's plugin components that are physical quantities (the
+ * polymer_fraction of evaporation, ...; not the remesher's tags) as
+ * ", name = value unit" in CGS into buf. */
+static void tip_components(const js_run *r, const js_jet *j, size_t tip,
+			   char *buf, size_t size)
+{
+	size_t used = 0;
+	buf[0] = '\0';
+	for (size_t k = 0; k < r->nbeads && used + 1 < size; k++) {
+		const js_bead_decl *d = r->beads[k].decl;
+		if (d->flags & JS_BEAD_DISCRETE || strstr(d->name, "anchor"))
+			continue;
+		size_t c = (size_t)j->nbase + k;
+		double val =
+		    j->state[c * j->n] * js_units_scale(&r->units, d->dim);
+		char unit[64];
+		js_dim_text(d->dim, unit, sizeof unit);
+		int w = snprintf(buf + used, size - used, ", %s = %g%s%s",
+				 d->name, val, *unit ? " " : "", unit);
+		if (w < 0)
+			break;
+		used += (size_t)w;
+	}
+}
+
+/* Where the run stops: the checkpoint to go on from, then the message. */
+static int stop_runaway(js_run *r, const js_jet *j, const char *what,
+			const char *why, const char *key, double limit_suggest)
+{
+	const char *name =
+	    r->checkpoint_name ? r->checkpoint_name : "checkpoint.jsck";
+	int rc = js_checkpoint_write(r, name);
+	if (rc != JS_OK)
+		return rc;
+	js_state_view v = js_jet_view(j);
+	double L0 = r->units.L0;
+	size_t tip = 0; /* the leading free bead */
+	while (tip + 2 < j->n && j->frozen && j->frozen[tip])
+		tip++;
+	double yz = j->dim == 3 ? hypot(v.y[tip], v.z[tip]) * L0 : 0.0;
+	char comps[512];
+	tip_components(r, j, tip, comps, sizeof comps);
+	return js_diag_set(
+	    r->d, JS_ERR_RUNAWAY,
+	    "run-away guard: stopped at t = %.10g s (step %llu): %s; its "
+	    "tip, the leading free bead %llu (of %zu), is at x = %g cm, %g "
+	    "cm off the axis%s. %s, and the bead model (no contact between "
+	    "crossing segments) lets the coils pass through each other: "
+	    "the state is no longer a physical jet (docs/model.md, Run-away "
+	    "guard). The outputs are complete up to this time; checkpoint "
+	    "written to %s/%s. To go on anyway: jetspin --restart %s/%s "
+	    "--set run.%s=%g; to change the case: less charge "
+	    "(jet.density_charge) or field, a stiffer jet "
+	    "(jet.elastic_modulus), a weaker air flow against the jet "
+	    "(air.velocity: a drying jet runs away in it, docs/model.md)",
+	    j->t * r->units.t0, j->nstep, what, r->obs.removed_total + tip,
+	    j->n - 1, v.x[tip] * L0, yz, comps, why, r->output_dir, name,
+	    r->output_dir, name, key, limit_suggest);
+}
+
+int js_plausible_step(js_run *r)
+{
+	if (r->max_path_ratio <= 0.0 && r->max_beads <= 0)
+		return JS_OK;
+	size_t K = js_run_nchains(r);
+	for (size_t k = 0; k < K; k++) {
+		const js_jet *j = js_run_chain(r, k);
+		char what[512], jet[32] = "the jet";
+		if (j->n < 2)
+			continue;
+		if (K > 1)
+			snprintf(jet, sizeof jet, "jet %zu", k);
+		if (r->max_beads > 0 && (long long)j->n > r->max_beads) {
+			snprintf(what, sizeof what,
+				 "%s has %zu beads (nozzle included), above "
+				 "run.max_beads = %lld",
+				 jet, j->n, r->max_beads);
+			return stop_runaway(
+			    r, j, what,
+			    "A jet that needs this many beads is "
+			    "stretched and coiled far beyond "
+			    "its gap (the remesher splits "
+			    "every stretched element)",
+			    "max_beads", 2.0 * (double)r->max_beads);
+		}
+		if (r->max_path_ratio <= 0.0)
+			continue;
+		double lp = js_obs_path_length(j);
+		if (!(lp > r->max_path_ratio * r->units.H))
+			continue;
+		snprintf(what, sizeof what,
+			 "%s in flight is %.6g cm long, %.4g times the "
+			 "nozzle-collector distance %g cm, above "
+			 "run.max_path_ratio = %g",
+			 jet, lp * r->units.L0, lp / r->units.H,
+			 r->units.H * r->units.L0, r->max_path_ratio);
+		return stop_runaway(r, j, what,
+				    "A jet in flight this long is coiling on "
+				    "itself",
+				    "max_path_ratio", 2.0 * r->max_path_ratio);
+	}
+	return JS_OK;
 }

@@ -6,9 +6,10 @@
  *   run.final_time, run.print_time, run.output_dir (the folder to continue
  *   in: every file the checkpoint appends to must be there, unchanged),
  *   run.check_ranks, run.job_time and run.close_time (the limits of the
- *   next batch job), run.load (more plugins to choose from, for new
- *   outputs), any key of an [output.*] section except its plugin, and
- *   new [output.*] sections.
+ *   next batch job), run.max_path_ratio and run.max_beads (the
+ *   run-away guard, to go on past it), run.load (more plugins to choose
+ *   from, for new outputs), any key of an [output.*] section except its
+ *   plugin, and new [output.*] sections.
  * Everything else ([jet], [field], [force.*], [integrator], [nozzle],
  * [collector], [remesh], run.timestep, run.model, run.seed, and any new
  * section that is not an output) is refused, unless the value is the one
@@ -19,8 +20,9 @@
 #include "checkpoint.h"
 
 static const char *const run_allowed[] = {
-	"final_time", "print_time", "output_dir", "check_ranks",
-	"job_time",   "close_time", "load",	  NULL};
+	"final_time", "print_time", "output_dir",     "check_ranks",
+	"job_time",   "close_time", "max_path_ratio", "max_beads",
+	"load",	      NULL};
 
 static int in_list(const char *const *list, const char *key)
 {
@@ -68,7 +70,8 @@ int js_restart_check_set(const js_config *cfg, const char *section,
 			   "with --config instead. A restart accepts "
 			   "run.final_time, run.print_time, run.output_dir, "
 			   "run.check_ranks, run.job_time, "
-			   "run.close_time, run.load, the keys of "
+			   "run.close_time, run.max_path_ratio, "
+			   "run.max_beads, run.load, the keys of "
 			   "[output.*] sections and new output sections",
 			   section, key, value, had, why_not(section, key));
 }

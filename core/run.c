@@ -352,6 +352,7 @@ static int setup_core_sections(js_run *r)
 	    js_nozzle_array_setup(r) != JS_OK)
 		return r->d->status;
 	js_plausible_jet(r);
+	js_plausible_setup(r);
 	return JS_OK;
 }
 

@@ -148,6 +148,8 @@ struct js_run {
 	double wall_start; /* wall clock at the program's start (main.c) */
 	double job_limit;  /* run.job_time - run.close_time, s; 0: none */
 	int time_up;       /* the loop stopped for job_limit */
+	double max_path_ratio; /* run-away guard, lp / h; 0: none */
+	long long max_beads;   /* run-away guard, beads of a chain; 0: none */
 	unsigned long long steps_rejected;
 	double h_min, h_max;
 	js_bead_slot *beads; /* the plugins' per-bead components */
@@ -255,8 +257,15 @@ void js_system_normals(js_system *s, unsigned long long draw, double *out,
 		       size_t per_entry);
 
 double js_wall_seconds(void);
-/* plausible.c: warnings for [jet] values in a likely wrong unit */
+/* plausible.c: warnings for [jet] values in a likely wrong unit; the
+ * run-away guard's limits (run.max_path_ratio, run.max_beads) and its check
+ * after every step (JS_OK, or JS_ERR_RUNAWAY with the message set) */
 void js_plausible_jet(js_run *r);
+void js_plausible_setup(js_run *r);
+int js_plausible_step(js_run *r);
+/* The run stopped on the run-away guard (exit status 4); core-private, not
+ * a plugin status. */
+#define JS_ERR_RUNAWAY (-64)
 /* profile.c: run.profile's choices, set where the user wrote none */
 int js_profile_apply(js_run *r);
 /* progress.c: the terminal's progress line */

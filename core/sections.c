@@ -42,6 +42,17 @@ const js_param_decl js_run_decl[] = {
 	{"close_time", JS_PT_DOUBLE, "0", JS_DIM_TIME, JS_PF_MIN, 0, 0, NULL,
 	 "wall-clock seconds of job_time kept for writing the checkpoint and "
 	 "closing the files"},
+	{"max_path_ratio", JS_PT_DOUBLE, "30", JS_DIM_NONE, JS_PF_MIN, 0, 0,
+	 NULL,
+	 "run-away guard: the run stops (checkpoint written, exit status 4) "
+	 "when a jet's path length in flight exceeds this many times the "
+	 "nozzle-collector distance: the jet is coiling on itself, which the "
+	 "bead model (no contact between crossing segments) cannot describe; "
+	 "the manual's cases stay below 18; 0: no limit"},
+	{"max_beads", JS_PT_INT, "0", JS_DIM_NONE, JS_PF_MIN, 0, 0, NULL,
+	 "run-away guard: the run stops (checkpoint written, exit status 4) "
+	 "when a jet has more beads than this, nozzle included (0: no "
+	 "limit)"},
 };
 const size_t js_run_ndecl = sizeof js_run_decl / sizeof js_run_decl[0];
 
