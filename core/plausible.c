@@ -117,9 +117,9 @@ static int stop_runaway(js_run *r, const js_jet *j, const char *what,
 	    "(jet.density_charge) or field, a stiffer jet "
 	    "(jet.elastic_modulus), a weaker air flow against the jet "
 	    "(air.velocity: a drying jet runs away in it, docs/model.md)",
-	    j->t * r->units.t0, j->nstep, what, r->obs.removed_total + tip,
-	    j->n - 1, v.x[tip] * L0, yz, comps, why, r->output_dir, name,
-	    r->output_dir, name, key, limit_suggest);
+	    r->jet.t * r->units.t0, r->jet.nstep, what,
+	    r->obs.removed_total + tip, j->n - 1, v.x[tip] * L0, yz, comps, why,
+	    r->output_dir, name, r->output_dir, name, key, limit_suggest);
 }
 
 int js_plausible_step(js_run *r)
@@ -147,7 +147,11 @@ int js_plausible_step(js_run *r)
 			    "every stretched element)",
 			    "max_beads", 2.0 * (double)r->max_beads);
 		}
-		if (r->max_path_ratio <= 0.0)
+		/* the path length every 16 steps (a pass over the beads with
+		 * a square root each; a coiling jet grows by a few per cent a
+		 * thousand steps), and on the last */
+		if (r->max_path_ratio <= 0.0 ||
+		    (r->jet.nstep % 16u && r->jet.t < r->t_end))
 			continue;
 		double lp = js_obs_path_length(j);
 		if (!(lp > r->max_path_ratio * r->units.H))

@@ -9,7 +9,10 @@
 #           evaporation) through the legacy adapter, with the remesher's
 #           new elements at the threshold as the development line spaces
 #           them (remesh.spacing = 0.4 cm; jetspin's default l_step makes
-#           the second remesh at 3 ms give 1762 beads);
+#           the second remesh at 3 ms give 1762 beads), Platen at DT
+#           (default 1e-7 s; the input's 5e-9 s is 20 times slower), with
+#           the run-away guard's default (it stops at 6.9 ms, exit 4: see
+#           README.md);
 # all to FINAL_TIME (default 0.05 s), then prints the last rows of their
 # logs and the collector means (table.sh). Long: case 3 takes 5e6 steps.
 set -euo pipefail
@@ -26,6 +29,7 @@ mkdir -p "$out"
 mkdir -p "$out/failing"
 cp "$root/bench/evaporation/input.dat" "$out/failing/"
 (cd "$out/failing" && "$build/jetspin" input.dat --set run.final_time="$T" --set remesh.spacing=0.4 \
+	--set run.timestep="${DT:-1e-7}" \
 	--set "output.log.keys=$keys nref cpc drc evf mut" \
 	--set "output.statdat.keys=t x vn yz n curn curc nref cpc drc evf mut" \
 	--set output.extxyz.every=1e-3 > run.out 2>&1) &
