@@ -57,19 +57,19 @@ static int check_stable_chain(js_run *r, const js_jet *j)
 			return js_diag_set(
 				r->d, JS_ERR_UNSTABLE,
 				"instability at t = %.10g s (step %llu): bead "
-				"%llu went behind the nozzle (x = %g cm), %g "
-				"cm off the axis, the jet %g cm long; reduce "
-				"run.timestep (now %g s) or check the applied "
-				"potential and viscosity; if a smaller step "
-				"stops the same way, the jet loops back past "
-				"the nozzle (docs/model.md, Run-away guard)",
+				"%llu went behind the nozzle (x = %g cm); "
+				"reduce run.timestep (now %g s) or check the "
+				"applied potential and viscosity (the bead is "
+				"%g cm off the axis, the jet %g cm long: if a "
+				"smaller step stops the same way, the jet "
+				"loops back past the nozzle, docs/model.md, "
+				"Run-away guard)",
 				t_s, j->nstep, r->obs.removed_total + i,
-				v.x[i] * r->units.L0,
+				v.x[i] * r->units.L0, r->dt * r->units.t0,
 				j->dim == 3 ? hypot(v.y[i], v.z[i]) *
 						  r->units.L0
 					    : 0.0,
-				js_obs_path_length(j) * r->units.L0,
-				r->dt * r->units.t0);
+				js_obs_path_length(j) * r->units.L0);
 		if (j->dim == 1 && !j->frozen[i] && i != j->blocked &&
 		    i + 1 != j->blocked && !(v.x[i] > v.x[i + 1]))
 			return js_diag_set(

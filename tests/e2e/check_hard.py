@@ -30,8 +30,10 @@ IN6 = [os.path.join(SRC, "examples", "input-6", "input.dat")]
 # ones (bench/hard/run.sh) keep "either" until they are measured.
 CASES = [
     ("straight-3d", ["--config", os.path.join(HARD, "straight-3d.ini")], "end", False),
+    # a thousand times case 3's charge: the jet is 490 cm long (30 gaps) at
+    # 1.17e-5 s and the run-away guard stops it cleanly (exit 4)
     ("high-charge-3d", C3 + ["--set", "jet.density_charge=4.4e7", "--set", "run.final_time=2e-5",
-                             "--set", "run.print_time=1e-6", "--set", "output.xyz.every=5e-6"], "end", False),
+                             "--set", "run.print_time=1e-6", "--set", "output.xyz.every=5e-6"], "either", False),
     ("huge-charge-3d", C3 + ["--set", "jet.density_charge=4.4e9"], "end", False),
     ("high-charge-1d", C1 + ["--set", "jet.density_charge=3.7e6"], "end", False),
     ("low-viscosity-3d", C3 + ["--set", "jet.viscosity=1e-3"], "end", False),
@@ -84,6 +86,9 @@ UNSTABLE = re.compile(
     r"jetspin: error: (numerical )?instability at t = [-+0-9.e]+ s \(step \d+\): bead \d+ "
     r"(\(of \d+\) has (x|y|z|vx|vy|vz|stress) = \S+|went behind the nozzle \(x = \S+ cm\)|"
     r"overtook its upstream neighbour \(element length \S+ cm <= 0\)); reduce run\.timestep \(now \S+ s\)")
+# a jet that coils beyond run.max_path_ratio stops cleanly too (exit 4)
+RUNAWAY = re.compile(r"jetspin: error: run-away guard: stopped at t = [-+0-9.e]+ s \(step \d+\): [^;]*, above "
+                     r"run\.max_(path_ratio|beads) = \S+;")
 NAN = re.compile(r"(?<![A-Za-z])[-+]?nan(?![A-Za-z])", re.I)
 BOUND = 1e150
 
@@ -125,6 +130,9 @@ def _run_case(out, name, args, outcome, timeout):
         t.check("Run summary" in log, "%s: no run summary" % name)
     elif code == 1 and unstable:
         what = "stopped: " + unstable.group(0)[len("jetspin: error: "):]
+        t.check(outcome != "end", "%s: %s; expected to run to the end" % (name, what))
+    elif code == 4 and RUNAWAY.search(err):
+        what = "stopped: " + RUNAWAY.search(err).group(0)[len("jetspin: error: "):]
         t.check(outcome != "end", "%s: %s; expected to run to the end" % (name, what))
     else:
         what = "exit %d" % code

@@ -5,8 +5,8 @@ bound. With a low limit the guard stops it within 5 ms of jet time: exit
 status 4, a message naming the time, the tip bead, the quantity, its value
 against the limit, the physical reason and what to change; the outputs
 written so far are intact (no NaN), and the checkpoint continues the run
-with a raised limit. The default limit leaves the manual's cases (their
-logs) a wide margin."""
+with a raised limit. Case 3 runs to its end under the default limit, which
+leaves the manual's cases (their logs) a wide margin."""
 import math
 import os
 import re
@@ -74,6 +74,19 @@ t.check("needs this many beads" in msg and "--set run.max_beads=100" in msg,
 ok, nrows, last = intact(d, stop_time(msg))
 t.check(ok, "statout.dat intact: %d rows to t = %g s" % (nrows, last))
 
+# case 3 itself (dp54, 15,000 steps) runs to 0.1 s, steady from 0.03 s on,
+# under the default guard:
+# its jet is 218 cm long, 13.6 gaps
+d = tmpdir("runaway-case3")
+code, out, err = run(["--config", os.path.join(SRC, "configs", "case3.ini"), "--quiet",
+                      "--set", "integrator.plugin=dp54", "--set", "run.output_dir=" + d,
+                      "--set", "run.final_time=0.1",
+                      "--set", "output.statdat.keys=t lp n"])
+header, rows = read_table(os.path.join(d, "statout.dat"))
+t.check(code == 0 and abs(rows[-1][header.index("t")] - 0.1) < 1e-12, "case 3 runs to 0.1 s: exit %d %s" % (code, err.strip()[-300:]))
+lp3 = max(r[header.index("lp")] for r in rows)
+t.check(200.0 < lp3 < 30.0 * 16.0, "case 3's path length %g cm stays below 30 gaps" % lp3)
+
 # the default (30 gaps) against the manual's cases: their largest path
 # length over the gap, from the original's logs (case 3 13.6, case 4 17.4)
 ref = os.path.join(SRC, "..", "shared", "reference", "manual-examples")
@@ -87,5 +100,5 @@ for k in (3, 4):
     worst = max(worst, max(lps) / 16.0)
 if worst:
     t.check(worst < 30.0 / 1.5, "the manual's cases reach %.3g gaps, the default 30 is 1.5x above" % worst)
-print("stopped at %g s with lp %g cm; manual cases reach %.3g gaps" % (ts, lp, worst))
+print("stopped at %g s with lp %g cm; case 3 reaches %g cm; manual cases reach %.3g gaps" % (ts, lp, lp3, worst))
 t.finish()
