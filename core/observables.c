@@ -87,7 +87,7 @@ static int wants(const js_obs *o, int id)
 	return (o->want >> id) & 1u;
 }
 
-static double path_length(const js_jet *j)
+double js_obs_path_length(const js_jet *j)
 {
 	js_state_view v = js_jet_view(j);
 	double L = 0.0;
@@ -132,7 +132,7 @@ static js_obs *jet_obs(js_run *r, size_t k)
 
 static void step_end_one(js_obs *o, const js_obs *want, const js_jet *j)
 {
-	o->lp_end = wants_lp(want) ? path_length(j) : 0.0;
+	o->lp_end = wants_lp(want) ? js_obs_path_length(j) : 0.0;
 	if (wants_mxst(want))
 		sample_stress(o, j);
 }
@@ -149,7 +149,7 @@ static void accumulate_one(js_obs *o, const js_obs *want, const js_jet *j,
 {
 	o->nsteps++;
 	o->sum_w += w;
-	double lp = wants_lp(want) ? path_length(j) : 0.0;
+	double lp = wants_lp(want) ? js_obs_path_length(j) : 0.0;
 	if (w == 1.0) {
 		/* fixed steps: the original's mean over steps */
 		o->sum_vn += o->rel_v;
@@ -189,12 +189,12 @@ void js_obs_start(js_run *r)
 {
 	js_obs *o = &r->obs;
 	o->rel_v_prev = o->rel_v;
-	o->lp_prev = wants_lp(o) ? path_length(&r->jet) : 0.0;
+	o->lp_prev = wants_lp(o) ? js_obs_path_length(&r->jet) : 0.0;
 	for (size_t k = 0; jet_obs(r, k) && k < r->multi->K; k++) {
 		js_obs *jo = jet_obs(r, k);
 		const js_jet *j = js_run_chain(r, k);
 		jo->rel_v_prev = jo->rel_v;
-		jo->lp_prev = wants_lp(o) ? path_length(j) : 0.0;
+		jo->lp_prev = wants_lp(o) ? js_obs_path_length(j) : 0.0;
 		jo->mass_in = jet_mass(j);
 	}
 }
