@@ -146,13 +146,6 @@ static int stream_hash_to(js_run *r, js_stream *s, long size);
 
 int js_checkpoint_write(js_run *r, const char *name)
 {
-	if (r->multi)
-		return js_diag_set(r->d, JS_ERR_CONFIG,
-				   "%s: a run of %zu jets ([nozzle_array]) "
-				   "cannot write a checkpoint in this build; "
-				   "expected one jet for checkpoints and "
-				   "restarts",
-				   name ? name : "checkpoint", r->multi->K);
 	/* every rank saves its plugins' state (a save may be collective);
 	 * only the root rank's records go into the file */
 	buf recs = {0};
@@ -193,6 +186,21 @@ int js_checkpoint_write(js_run *r, const char *name)
 	put(&b, j->q, j->n * sizeof(double));
 	put(&b, j->vol, j->n * sizeof(double));
 	put(&b, j->frozen, j->n);
+	if (r->multi) { /* several jets: chains 1 .. K-1 after the first */
+		put_u64(&b, r->multi->K);
+		for (size_t k = 1; k < r->multi->K; k++) {
+			const js_jet *c = js_run_chain(r, k);
+			put_u64(&b, c->n);
+			put_u64(&b, c->blocked == JS_NONE ? UINT64_MAX
+							  : c->blocked);
+			put(&b, c->state,
+			    (size_t)c->ncomp * c->n * sizeof(double));
+			put(&b, c->m, c->n * sizeof(double));
+			put(&b, c->q, c->n * sizeof(double));
+			put(&b, c->vol, c->n * sizeof(double));
+			put(&b, c->frozen, c->n);
+		}
+	}
 	obs_io(&b, &r->obs, 1);
 	for (size_t k = 0; k < r->nbeads; k++)
 		put_f64(&b, r->beads[k].removed);
@@ -386,6 +394,44 @@ static int check_components(js_run *r, buf *b)
 	return JS_OK;
 }
 
+/* Several jets: chains 1 .. K-1 as js_checkpoint_write put them after
+ * the first; 1 when they fit, 0 when inconsistent, < 0 on an error set. */
+static int read_chains(js_run *r, buf *b)
+{
+	js_multi *M = r->multi;
+	const js_jet *j0 = &r->jet;
+	uint64_t K = get_u64(b);
+	if (b->bad || K != M->K) {
+		js_diag_set(r->d, JS_ERR_CONFIG,
+			    "checkpoint: it holds %llu jets, this run's "
+			    "[nozzle_array] has %zu",
+			    (unsigned long long)K, M->K);
+		return -1;
+	}
+	for (size_t k = 1; k < M->K; k++) {
+		js_jet *c = js_run_chain(r, k);
+		size_t n = get_u64(b);
+		uint64_t blocked = get_u64(b);
+		if (b->bad || n < 2 || n > (1u << 30))
+			return 0;
+		if (js_jet_set_count(c, n) != JS_OK) {
+			js_diag_set(r->d, JS_ERR_NOMEM, "out of memory");
+			return -1;
+		}
+		c->blocked = blocked == UINT64_MAX ? JS_NONE : (size_t)blocked;
+		if (c->blocked != JS_NONE && c->blocked + 2 != n)
+			return 0;
+		get(b, c->state, (size_t)c->ncomp * n * sizeof(double));
+		get(b, c->m, n * sizeof(double));
+		get(b, c->q, n * sizeof(double));
+		get(b, c->vol, n * sizeof(double));
+		get(b, c->frozen, n);
+		c->t = j0->t;
+		c->nstep = j0->nstep;
+	}
+	return !b->bad;
+}
+
 int js_checkpoint_apply(js_run *r)
 {
 	buf *b = r->restart;
@@ -410,6 +456,9 @@ int js_checkpoint_apply(js_run *r)
 	get(b, j->q, n * sizeof(double));
 	get(b, j->vol, n * sizeof(double));
 	get(b, j->frozen, n);
+	int chains_ok = 1;
+	if (r->multi && (chains_ok = read_chains(r, b)) < 0)
+		return r->d->status;
 	obs_io(b, &r->obs, 0);
 	for (size_t k = 0; k < r->nbeads; k++)
 		r->beads[k].removed = get_f64(b);
@@ -443,13 +492,15 @@ int js_checkpoint_apply(js_run *r)
 	}
 	unsigned long long chain = get_u64(b);
 	int rc = JS_OK;
-	if (b->bad || (j->blocked != JS_NONE && j->blocked + 2 != n))
+	if (b->bad || !chains_ok ||
+	    (j->blocked != JS_NONE && j->blocked + 2 != n))
 		rc = js_diag_set(r->d, JS_ERR_CONFIG,
 				 "checkpoint: truncated or inconsistent");
 	/* the files first: a refused restart leaves every file untouched */
 	if (rc == JS_OK)
 		rc = streams_verify(r);
-	if (rc == JS_OK && js_system_resize(&r->sys) != JS_OK)
+	if (rc == JS_OK && (r->multi ? js_multi_resize(r)
+				     : js_system_resize(&r->sys)) != JS_OK)
 		rc = js_diag_set(r->d, JS_ERR_NOMEM, "out of memory");
 	/* the chain is the one the checkpointed run had: a plugin that keeps
 	 * state per chain (coulomb_mts) sees no change */
@@ -507,6 +558,11 @@ static void ctx_ck_ops(const js_ctx *c, ck_fn *save, ck_fn *load)
 	}
 }
 
+static size_t ctx_room(const js_run *r)
+{
+	return r->nforces + r->noutputs + 4 + (r->multi ? r->multi->K : 0);
+}
+
 /* Every instance of the run, in a fixed order; returns the count. */
 static size_t all_ctx(js_run *r, js_ctx **out)
 {
@@ -517,6 +573,10 @@ static size_t all_ctx(js_run *r, js_ctx **out)
 	for (size_t k = 0; k < 4; k++)
 		if (one[k])
 			out[n++] = one[k];
+	/* several jets: the nozzles of chains 1 .. K-1, the same section as
+	 * chain 0's (their records are matched in this order) */
+	for (size_t k = 1; r->multi && k < r->multi->K; k++)
+		out[n++] = r->multi->noz[k];
 	for (size_t k = 0; k < r->noutputs; k++)
 		out[n++] = r->outputs[k];
 	return n;
@@ -555,7 +615,7 @@ int js_ckpt_get(js_ckpt *ck, void *data, size_t n)
 /* u64 count, then per record: section, plugin name, u64 length, bytes. */
 static int records_write(js_run *r, buf *out)
 {
-	js_ctx **list = malloc((r->nforces + r->noutputs + 4) * sizeof *list);
+	js_ctx **list = malloc(ctx_room(r) * sizeof *list);
 	if (!list)
 		return js_diag_set(r->d, JS_ERR_NOMEM, "out of memory");
 	size_t n = all_ctx(r, list);
@@ -590,8 +650,14 @@ static int records_write(js_run *r, buf *out)
 	return rc == JS_OK ? JS_OK : r->d->status ? r->d->status : rc;
 }
 
-static js_ctx *ctx_of_section(js_ctx **list, size_t n, const char *sec)
+/* The first instance of a section not yet loaded (the nozzles of several
+ * jets share one section: their records come in chain order). */
+static js_ctx *ctx_of_section(js_ctx **list, size_t n, const char *sec,
+			      const unsigned char *done)
 {
+	for (size_t k = 0; k < n; k++)
+		if (!done[k] && strcmp(list[k]->section, sec) == 0)
+			return list[k];
 	for (size_t k = 0; k < n; k++)
 		if (strcmp(list[k]->section, sec) == 0)
 			return list[k];
@@ -626,8 +692,8 @@ static int load_one(js_run *r, js_ctx *c, const char *plugin, buf *rec)
 
 static int records_apply(js_run *r, buf *b, const int *known)
 {
-	js_ctx **list = malloc((r->nforces + r->noutputs + 4) * sizeof *list);
-	unsigned char *done = calloc(r->nforces + r->noutputs + 4, 1);
+	js_ctx **list = malloc(ctx_room(r) * sizeof *list);
+	unsigned char *done = calloc(ctx_room(r), 1);
 	if (!list || !done) {
 		free(list);
 		free(done);
@@ -643,7 +709,7 @@ static int records_apply(js_run *r, buf *b, const int *known)
 			rc = js_diag_set(r->d, JS_ERR_CONFIG,
 					 "checkpoint: truncated plugin record");
 		} else {
-			js_ctx *c = ctx_of_section(list, n, sec);
+			js_ctx *c = ctx_of_section(list, n, sec, done);
 			buf rec = {b->p + b->pos, (size_t)len, (size_t)len, 0, 0};
 			b->pos += (size_t)len;
 			if (!c)
@@ -655,8 +721,10 @@ static int records_apply(js_run *r, buf *b, const int *known)
 			else
 				rc = load_one(r, c, plugin, &rec);
 			for (size_t i = 0; c && i < n; i++)
-				if (list[i] == c)
+				if (list[i] == c) {
 					done[i] = 1;
+					break;
+				}
 		}
 		free(sec);
 		free(plugin);

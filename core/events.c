@@ -23,20 +23,48 @@
 
 /* The signed distance to the nearest event of the nozzle or the collector
  * (>= 0 once one is due); -inf when neither has events. */
-static double event_distance(js_run *r)
+static double chain_event_distance(js_run *r, js_ctx *nz, const js_jet *j)
 {
 	double g = -INFINITY;
-	if (r->nozzle) {
-		const js_nozzle_ops *o = r->nozzle->plugin->ops;
+	if (nz) {
+		const js_nozzle_ops *o = nz->plugin->ops;
 		if (o->event)
-			g = fmax(g, o->event(r->nozzle->self, &r->jet));
+			g = fmax(g, o->event(nz->self, j));
 	}
 	if (r->collector) {
 		const js_collector_ops *o = r->collector->plugin->ops;
 		if (o->event)
-			g = fmax(g, o->event(r->collector->self, &r->jet));
+			g = fmax(g, o->event(r->collector->self, j));
 	}
 	return g;
+}
+
+/* Several jets: the nearest event of any chain, each chain's nozzle and
+ * the collector on that chain, the chains' states taken from the
+ * integrator's packed state (multijet.c). */
+static double event_distance(js_run *r)
+{
+	if (!r->multi)
+		return chain_event_distance(r, r->nozzle, &r->jet);
+	js_multi *M = r->multi;
+	js_multi_unpack(r);
+	double g = -INFINITY;
+	for (size_t k = 0; k < M->K; k++)
+		g = fmax(
+		    g, chain_event_distance(r, M->noz[k], js_run_chain(r, k)));
+	return g;
+}
+
+/* The state the integrator advances: the jet's, or the chains' packed. */
+static double *ystate(js_run *r)
+{
+	return r->multi ? r->multi->y : r->jet.state;
+}
+
+static size_t ysize(const js_run *r)
+{
+	return r->multi ? r->multi->off[r->multi->K]
+			: (size_t)r->jet.ncomp * r->jet.n;
 }
 
 static int fit(js_run *r, double **p, size_t *cap, size_t size)
@@ -51,13 +79,10 @@ static int fit(js_run *r, double **p, size_t *cap, size_t size)
 	return JS_OK;
 }
 
-/* The jet's state at t + theta h on the step y0 -> y1 of length h. */
-static void interpolate(js_run *r, double theta, double h)
+static void interpolate_chain(size_t n, size_t nc, size_t dim, const double *y0,
+			      const double *y1, double *y, double theta,
+			      double h)
 {
-	js_jet *j = &r->jet;
-	const size_t n = j->n, nc = (size_t)j->ncomp, dim = (size_t)j->dim;
-	const double *y0 = r->y0, *y1 = r->y1;
-	double *y = j->state;
 	const double u = 1.0 - theta;
 	const double h00 = (1.0 + 2.0 * theta) * u * u, h01 = 1.0 - h00;
 	const double h10 = h * theta * u * u, h11 = -h * theta * theta * u;
@@ -71,6 +96,24 @@ static void interpolate(js_run *r, double theta, double h)
 	}
 	for (size_t k = dim * n; k < nc * n; k++)
 		y[k] = u * y0[k] + theta * y1[k];
+}
+
+/* The jet's state at t + theta h on the step y0 -> y1 of length h (each
+ * chain on its own with several jets). */
+static void interpolate(js_run *r, double theta, double h)
+{
+	const js_jet *j = &r->jet;
+	const size_t nc = (size_t)j->ncomp, dim = (size_t)j->dim;
+	if (!r->multi) {
+		interpolate_chain(j->n, nc, dim, r->y0, r->y1, j->state, theta,
+				  h);
+		return;
+	}
+	const js_multi *M = r->multi;
+	for (size_t k = 0; k < M->K; k++)
+		interpolate_chain(M->sub[k].jet->n, nc, dim, r->y0 + M->off[k],
+				  r->y1 + M->off[k], M->y + M->off[k], theta,
+				  h);
 }
 
 /* Illinois regula falsi for g(x) = target on [a, b], g(a) < target <
@@ -117,7 +160,7 @@ static int state_at(js_run *r, int (*dense)(void *, double, double *),
 		    double theta, double h)
 {
 	if (dense)
-		return dense(r->integrator->self, theta, r->jet.state);
+		return dense(r->integrator->self, theta, ystate(r));
 	interpolate(r, theta, h);
 	return JS_OK;
 }
@@ -153,15 +196,15 @@ static int locate_on_interpolant(js_run *r,
 static int retake(js_run *r, double t, double theta, double g0, double g1,
 		  double tol, double *h_done)
 {
-	js_jet *j = &r->jet;
 	const js_integrator_ops *io = r->integrator->plugin->ops;
 	void *integ = r->integrator->self;
-	const size_t size = (size_t)j->ncomp * j->n;
+	const size_t size = ysize(r);
+	double *y = ystate(r);
 	const double target = 0.5 * tol;
 	bracket k = {0.0, g0 - target, *h_done, g1 - target, 0};
 	double hm = theta * *h_done;
 	for (int iter = 0; iter < 40; iter++) {
-		memcpy(j->state, r->y0, size * sizeof *r->y0);
+		memcpy(y, r->y0, size * sizeof *r->y0);
 		io->reset(integ);
 		double hd = hm, hn;
 		int rc = io->step(integ, &r->sys, t, hm, &hd, &hn);
@@ -190,17 +233,17 @@ static int retake(js_run *r, double t, double theta, double g0, double g1,
 int js_step_located(js_run *r, double t, double h, double *h_done,
 		    double *h_next)
 {
-	js_jet *j = &r->jet;
 	const js_integrator_ops *io = r->integrator->plugin->ops;
 	void *integ = r->integrator->self;
-	size_t size = (size_t)j->ncomp * j->n;
+	size_t size = ysize(r);
+	double *y = ystate(r);
 	double g0 = event_distance(r);
 	int locate = g0 < 0.0 && isfinite(g0);
 	int rc = locate ? fit(r, &r->y0, &r->y0_cap, size) : JS_OK;
 	if (rc != JS_OK)
 		return rc;
 	if (locate)
-		memcpy(r->y0, j->state, size * sizeof *r->y0);
+		memcpy(r->y0, y, size * sizeof *r->y0);
 	rc = io->step(integ, &r->sys, t, h, h_done, h_next);
 	if (rc != JS_OK || !locate)
 		return rc;
@@ -209,7 +252,7 @@ int js_step_located(js_run *r, double t, double h, double *h_done,
 		return JS_OK; /* no event inside, or met closely enough */
 	if ((rc = fit(r, &r->y1, &r->y1_cap, size)) != JS_OK)
 		return rc;
-	memcpy(r->y1, j->state, size * sizeof *r->y1);
+	memcpy(r->y1, y, size * sizeof *r->y1);
 	int (*dense)(void *, double, double *) = dense_of(r);
 	double theta = 0.5, g = g1;
 	if (dense &&
@@ -218,7 +261,7 @@ int js_step_located(js_run *r, double t, double h, double *h_done,
 	    g >= 0.0 && g <= tol) {
 		/* the held bead stays where the nozzle holds it, as in every
 		 * stage state */
-		js_system_constrain(&r->sys, j->state);
+		js_system_constrain(&r->sys, y);
 		*h_done *= theta;
 		io->reset(integ);
 		return JS_OK;

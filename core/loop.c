@@ -407,10 +407,6 @@ static int advance(js_run *r, loop_state *ls, double *h_done, int *at_print)
 		return rc;
 	}
 	j->nstep++;
-	if (r->multi) {
-		j->t = t_target; /* fixed steps only (js_multi_setup) */
-		js_multi_unpack(r);
-	}
 	if (ls->adaptive) {
 		/* a full clipped step lands on the print time */
 		int landed = *h_done >= h && t_target - j->t == h;
@@ -422,6 +418,8 @@ static int advance(js_run *r, loop_state *ls, double *h_done, int *at_print)
 		*at_print = (long long)j->nstep == ls->next_print_step ||
 			    j->nstep == (unsigned long long)r->nsteps;
 	}
+	if (r->multi)
+		js_multi_unpack(r); /* the chains at the new time */
 	if (r->h_min == 0.0 || *h_done < r->h_min)
 		r->h_min = *h_done;
 	if (*h_done > r->h_max)

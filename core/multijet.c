@@ -147,18 +147,16 @@ int js_multi_setup(js_run *r)
 	js_diag *d = r->d;
 	size_t K = r->nsites;
 	const js_integrator_ops *io = r->integrator->plugin->ops;
-	if (io->flags & (JS_INT_ADAPTIVE | JS_INT_STOCHASTIC)) {
+	if (io->flags & JS_INT_STOCHASTIC) {
 		const js_cfg_entry *e =
 		    js_config_find(&r->cfg, "integrator", "plugin");
 		return js_diag_set(
 		    d, JS_ERR_CONFIG,
-		    "%s:%d: integrator.plugin: %s is %s, but %zu jets "
-		    "([nozzle_array]) need a deterministic fixed-step "
-		    "integrator in this build; expected heun, rk4 or euler",
+		    "%s:%d: integrator.plugin: %s is stochastic, but %zu "
+		    "jets ([nozzle_array]) need a deterministic integrator "
+		    "in this build; expected heun, rk4, euler, bs32 or dp54",
 		    e ? e->file : "(config)", e ? e->line : 0,
-		    r->integrator->plugin->name,
-		    (io->flags & JS_INT_ADAPTIVE) ? "adaptive" : "stochastic",
-		    K);
+		    r->integrator->plugin->name, K);
 	}
 	js_multi *M = calloc(1, sizeof *M);
 	if (!M)

@@ -35,6 +35,12 @@ const js_param_decl js_nozzle_array_decl[] = {
     {"phases", JS_PT_LIST, "", JS_DIM_NONE, 0, 0, 0, NULL,
      "perturbation phase of each nozzle (rad), one per nozzle in the "
      "order of the layout; default: the nozzle plugin's own phase"},
+    {"mirror", JS_PT_CHOICE, "none", JS_DIM_NONE, 0, 0, 0, "none|y|z",
+     "y (z): every nozzle whose position is another's, earlier in the "
+     "layout, with y (z) negated is that nozzle's mirror image across the "
+     "plane y = 0 (z = 0): its position, phase and perturbation are the "
+     "other's mirrored exactly, so the two jets stay mirror images bit for "
+     "bit; every nozzle off the plane needs such a partner"},
 };
 const size_t js_nozzle_array_ndecl =
     sizeof js_nozzle_array_decl / sizeof js_nozzle_array_decl[0];
@@ -106,6 +112,62 @@ static int layout_hex(js_run *r, long count, double s)
 				if (push(r, s * y, s * z) != JS_OK)
 					return JS_ERR_NOMEM;
 			}
+	return JS_OK;
+}
+
+/* mirror = y or z: pairs each nozzle off the plane with the earlier
+ * nozzle that is its image (to 1e-9 of the spacing, scale in cm), then
+ * makes the image exact. */
+static int mirror_pairs(js_run *r, const js_value *v, int image, double scale)
+{
+	const double tol = 1e-9 * scale / r->units.L0;
+	for (size_t k = 0; k < r->nsites; k++) {
+		js_nozzle_site *a = &r->sites[k];
+		double ma = image == 1 ? a->y : a->z; /* mirrored coordinate */
+		double fa = image == 1 ? a->z : a->y; /* the one kept */
+		if (fabs(ma) <= tol) {
+			if (image == 1)
+				a->y = 0.0;
+			else
+				a->z = 0.0;
+			continue; /* on the plane: its own image */
+		}
+		size_t j = 0;
+		for (; j < r->nsites; j++) {
+			const js_nozzle_site *b = &r->sites[j];
+			double mb = image == 1 ? b->y : b->z;
+			double fb = image == 1 ? b->z : b->y;
+			if (j != k && fabs(ma + mb) <= tol &&
+			    fabs(fa - fb) <= tol)
+				break;
+		}
+		if (j == r->nsites) {
+			char msg[320];
+			snprintf(msg, sizeof msg,
+				 "nozzle %zu at (y, z) = (%g, %g) cm has no "
+				 "image across the plane %s = 0; expected "
+				 "every nozzle off the plane to have a "
+				 "partner with %s negated (or mirror = none)",
+				 k + 1, a->y * r->units.L0, a->z * r->units.L0,
+				 image == 1 ? "y" : "z",
+				 image == 1 ? "y" : "z");
+			return bad(r, v, "mirror", msg);
+		}
+		if (j > k)
+			continue; /* k is the original, j its image */
+		const js_nozzle_site *b = &r->sites[j];
+		a->image = image;
+		a->image_of = j;
+		if (image == 1) {
+			a->y = -b->y;
+			a->z = b->z;
+		} else {
+			a->y = b->y;
+			a->z = -b->z;
+		}
+		a->phase = b->phase;
+		a->has_phase = b->has_phase;
+	}
 	return JS_OK;
 }
 
@@ -227,6 +289,10 @@ int js_nozzle_array_setup(js_run *r)
 	}
 	for (size_t i = 0; i < r->nsites; i++)
 		r->sites[i].count = r->nsites;
+	const js_value *mi = js_params_get(r->array_p, "mirror");
+	if (mi->str[0] != 'n' && mirror_pairs(r, mi, mi->str[0] == 'y' ? 1 : 2,
+					      s > 0.0 ? s : 1.0) != JS_OK)
+		return r->d->status;
 	/* needles may not overlap: centres at least two radii apart */
 	double a0 = r->units.a0, L0 = r->units.L0;
 	for (size_t i = 0; i < r->nsites; i++)

@@ -228,6 +228,8 @@ static int make_eval(js_system *s, double t, const double *y, js_eval *ev,
 	ev->nstep = j->nstep;
 	ev->chain = s->chain;
 	ev->derived = NULL;
+	ev->njets = 1;
+	ev->jet_start = NULL;
 	ev->g = NULL;
 	if (s->d_m) {
 		int rc = derive_stage(s, ev);
@@ -529,6 +531,8 @@ static void merge_eval(js_multi *M, size_t nc, int dim, js_eval *mev,
 	mev->g = mg;
 	mev->blocked = JS_NONE; /* each chain's held bead is in role[] */
 	mev->derived = NULL;
+	mev->njets = M->K;
+	mev->jet_start = M->boff;
 }
 
 /* The right-hand side of several jets: every chain's forces on that

@@ -179,7 +179,21 @@ typedef struct js_eval {
 	 * additions the derive ops gave (js_derive_out), and the geometry's
 	 * radius comes from that volume. */
 	const double *const *derived;
+	/* ABI 2.2, several jets (read only when ev->size reaches them): the
+	 * jets of an all-jets evaluation (js_force_ops.scope): jet k holds
+	 * the beads jet_start[k] .. jet_start[k+1]-1 (jet_start[njets] == n).
+	 * njets is 1 and jet_start NULL for one chain (a run of one jet, or a
+	 * chain force's call). */
+	size_t njets;
+	const size_t *jet_start;
 } js_eval;
+
+/* the number of jets of an evaluation, 1 from an older core */
+#define JS_EVAL_NJETS(ev)                                                      \
+	((ev)->size >= offsetof(js_eval, jet_start) + sizeof(size_t *) &&      \
+		 (ev)->jet_start && (ev)->njets > 1                            \
+	     ? (ev)->njets                                                     \
+	     : (size_t)1)
 
 /* ABI 2.1: what a force's derive op writes, for every row 0..n-1 (not a
  * rank's rows only: every force may read any row). The core sets the
@@ -375,6 +389,15 @@ typedef struct js_nozzle_site {
 	double y, z;	     /* centre of the needle, internal length */
 	double phase;	     /* rad, when has_phase */
 	int has_phase;
+	/* [nozzle_array] mirror: this nozzle is the image of nozzle
+	 * image_of (< index) across the plane y = 0 (image = 1) or z = 0
+	 * (image = 2), 0 if none. Its position is exactly the other's with
+	 * that coordinate negated and its phase the other's; a perturbing
+	 * nozzle computes the other's displacement and negates that
+	 * component (and turns the other way), so that the two jets are
+	 * mirror images bit for bit. */
+	int image;
+	size_t image_of;
 } js_nozzle_site;
 
 typedef struct js_collector_ops {

@@ -90,6 +90,17 @@ typedef struct coulomb {
 	js_tile *lt;
 	size_t *src;
 	size_t lt_cap, src_cap;
+	/* several jets, jet_sum = symmetric: where jet k's beads start in
+	 * the workspace (a multiple of W), the radii in the run's bead
+	 * order, the scratch the cross-jet rows hand their terms to */
+	int merged; /* jet_sum = merged */
+	size_t *pstart;
+	size_t pstart_cap;
+	double *mrad, *scratch;
+	size_t mrad_cap, scratch_cap;
+	void (*cross)(const struct coulomb *c, size_t i0, size_t i1, size_t ja,
+		      size_t jb, int dim3, int soften, int mscale,
+		      double *const *s, double *const *h);
 	/* the tile loop of the instruction set chosen at create */
 	void (*tiles)(const struct coulomb *c, const js_tile *t, size_t nt,
 		      size_t bsize, size_t n, size_t w, int dim3, int soften,
@@ -101,6 +112,14 @@ static const js_param_decl params[] = {
 			  "and not after dynamic refinement (reproduces the "
 			  "case-5 log; the same vector kernel, with both terms "
 			  "of a pair scaled by 1/m_i)"),
+    {"jet_sum", JS_PT_CHOICE, "symmetric", JS_DIM_NONE, 0, 0, 0,
+     "symmetric|merged",
+     "several jets ([nozzle_array]): symmetric: each bead sums its own "
+     "jet's terms as one jet does, then every other jet's in ascending jet "
+     "order, row by row (mirror-image jets stay bitwise mirror images; "
+     "cross-jet pairs are computed twice); merged: all beads as one chain "
+     "of every jet, each pair once (cheaper, rounding differs between the "
+     "jets). No effect with one jet"},
 };
 
 static void free_ws(coulomb *c)
@@ -165,6 +184,17 @@ static int grow(double **buf, size_t *cap, size_t count)
 typedef void (*tiles_fn)(const coulomb *c, const js_tile *t, size_t nt,
 			 size_t bsize, size_t n, size_t w, int dim3, int soften,
 			 int mscale, double *part, size_t len);
+typedef void (*cross_fn)(const coulomb *c, size_t i0, size_t i1, size_t ja,
+			 size_t jb, int dim3, int soften, int mscale,
+			 double *const *s, double *const *h);
+
+static const cross_fn cross_of[JS_SIMD_NVARIANTS] = {
+#if JS_SIMD_DISPATCH
+    [JS_SIMD_AVX512] = cross_avx512,
+    [JS_SIMD_AVX2] = cross_avx2,
+#endif
+    [JS_SIMD_SSE2] = cross_sse2,
+};
 
 /* the kernel of each variant, by js_simd_choose's index */
 static const tiles_fn tiles_of[JS_SIMD_NVARIANTS] = {
@@ -197,6 +227,8 @@ static int create(const js_host *host, js_ctx *ctx, const js_params *p,
 		return rc;
 	}
 	c->tiles = tiles_of[v];
+	c->cross = cross_of[v];
+	c->merged = host->param(p, "jet_sum")->str[0] == 'm';
 	*self = c;
 	return JS_OK;
 }
@@ -255,6 +287,151 @@ static int local_tiles(coulomb *c, size_t n, size_t w, size_t lo, size_t hi,
 	return 0;
 }
 
+/* Row sums of rows [r0, r1) of a chain whose beads start at c->x + p0 (a
+ * multiple of W), over that chain alone, as the one-jet sum without the
+ * host's tiles gives them: into sum[m * nr + i - r0]. */
+static int chain_rows(coulomb *c, size_t p0, size_t n, size_t r0, size_t r1,
+		      int dim3, double *sum, size_t nr)
+{
+	const size_t w =
+	    c->window >= 0 && (size_t)c->window < n ? (size_t)c->window : n;
+	const size_t nc = dim3 ? 3 : 1;
+	size_t nt, len;
+	if (local_tiles(c, n, w, r0, r1, &nt, &len) != 0 ||
+	    grow(&c->part, &c->part_cap, 3 * len + W))
+		return -1;
+	coulomb ck = *c; /* the chain's beads from index 0 */
+	ck.x += p0;
+	ck.y += p0;
+	ck.z += p0;
+	ck.qc += p0;
+	ck.rad += p0;
+	ck.im += p0;
+	size_t bs = js_tile_size(n), nb = js_tile_blocks(n);
+	c->tiles(&ck, c->lt, nt, bs, n, w, dim3, c->soften, c->downstream_mass,
+		 c->part, len);
+	for (size_t m = 0; m < nc; m++)
+		memset(sum + m * nr, 0, (r1 - r0) * sizeof(double));
+	size_t Ia = r0 / bs;
+	for (size_t I = Ia; I * bs < r1; I++) {
+		size_t a = I * bs > r0 ? I * bs : r0;
+		size_t b = (I + 1) * bs < r1 ? (I + 1) * bs : r1;
+		for (size_t K = 0; K < nb; K++) {
+			size_t off = c->src[(I - Ia) * nb + K];
+			if (off == SIZE_MAX)
+				continue;
+			for (size_t m = 0; m < nc; m++) {
+				const double *pp = c->part + m * len + off;
+				double *sm = sum + m * nr;
+				for (size_t i = a; i < b; i++)
+					sm[i - r0] += pp[i - I * bs];
+			}
+		}
+	}
+	return 0;
+}
+
+/* Several jets, jet_sum = symmetric (docs/model.md, "Several jets"): row
+ * i of jet k is its own jet's sum, computed as if jet k were alone (the
+ * tiles of that jet, from +0 in ascending block), plus, for every other
+ * jet m in ascending m, that jet's terms summed row-wise with lanes
+ * counted from m's first bead. Every jet stands in the workspace from a
+ * multiple of W, so the lanes, blocks and order of a row depend only on
+ * the two jets' own beads: two jets that are mirror images give sums that
+ * are mirror images bit for bit, and the rows [lo, hi) change nothing. */
+static int accel_jets(coulomb *c, const js_eval *ev, js_state_view *d,
+		      size_t lo, size_t hi)
+{
+	const js_host *h = c->host;
+	const size_t K = ev->njets, *js = ev->jet_start, n = ev->n;
+	if (lo >= hi)
+		return JS_OK;
+	const int dim3 = ev->dim != 1;
+	const size_t nc = dim3 ? 3 : 1;
+	if (K + 1 > c->pstart_cap) {
+		free(c->pstart);
+		c->pstart_cap = K + 1;
+		c->pstart = malloc(c->pstart_cap * sizeof *c->pstart);
+		if (!c->pstart) {
+			c->pstart_cap = 0;
+			return h->error(c->ctx, JS_ERR_NOMEM, "out of memory");
+		}
+	}
+	size_t *ps = c->pstart, nmax = 0;
+	ps[0] = 0;
+	for (size_t k = 0; k < K; k++) {
+		size_t nk = js[k + 1] - js[k];
+		ps[k + 1] = ps[k] + (nk + W - 1) / W * W + W;
+		nmax = nk > nmax ? nk : nmax;
+	}
+	size_t hl = (nmax + W - 1) / W * W + W;
+	if (reserve(c, ps[K]) != 0 ||
+	    grow(&c->sum, &c->sum_cap, nc * (hi - lo) + 1) ||
+	    grow(&c->mrad, &c->mrad_cap, n + 1) ||
+	    grow(&c->scratch, &c->scratch_cap, 3 * hl))
+		return h->error(c->ctx, JS_ERR_NOMEM, "out of memory");
+	memset(c->scratch, 0, 3 * hl * sizeof(double));
+	/* the radii in the run's order, nozzle_element per jet */
+	const double *rad = c->soften ? ev->g->radius : NULL;
+	if (c->soften && c->opt.a0_last) {
+		memcpy(c->mrad, rad, n * sizeof(double));
+		for (size_t k = 0; k < K; k++)
+			if (js[k + 1] - js[k] >= 2)
+				c->mrad[js[k + 1] - 2] = rad[js[k + 1] - 1];
+		rad = c->mrad;
+	}
+	for (size_t k = 0; k < K; k++) {
+		size_t b = js[k], nk = js[k + 1] - b, p = ps[k];
+		memcpy(c->x + p, ev->s.x + b, nk * sizeof(double));
+		memcpy(c->qc + p, ev->qc + b, nk * sizeof(double));
+		if (dim3) {
+			memcpy(c->y + p, ev->s.y + b, nk * sizeof(double));
+			memcpy(c->z + p, ev->s.z + b, nk * sizeof(double));
+		}
+		if (rad)
+			memcpy(c->rad + p, rad + b, nk * sizeof(double));
+		for (size_t j = 0; j < nk; j++)
+			c->im[p + j] =
+			    c->downstream_mass ? 1.0 / ev->m[b + j] : 0.0;
+		for (size_t j = p + nk; j < ps[k + 1]; j++) {
+			c->x[j] = c->y[j] = c->z[j] = 1e10;
+			c->qc[j] = 0.0;
+			c->rad[j] = 0.0;
+			c->im[j] = 0.0;
+		}
+	}
+	const size_t nr = hi - lo;
+	double *hs[3] = {c->scratch, c->scratch + hl, c->scratch + 2 * hl};
+	for (size_t k = 0; k < K; k++) {
+		size_t b = js[k], nk = js[k + 1] - b;
+		size_t r0 = lo > b ? lo - b : 0;
+		size_t r1 = hi < b + nk ? hi - b : nk;
+		if (r0 >= r1 || hi <= b)
+			continue;
+		double *sum = c->sum + (b + r0 - lo);
+		if (chain_rows(c, ps[k], nk, r0, r1, dim3, sum, nr) != 0)
+			return h->error(c->ctx, JS_ERR_NOMEM, "out of memory");
+		double *s3[3] = {sum, sum + nr, sum + 2 * nr};
+		for (size_t m = 0; m < K; m++) {
+			size_t nm = js[m + 1] - js[m];
+			if (m == k || nm == 0)
+				continue;
+			c->cross(c, ps[k] + r0, ps[k] + r1, ps[m], ps[m] + nm,
+				 dim3, c->soften, c->downstream_mass, s3, hs);
+		}
+	}
+	for (size_t i = lo; i < hi; i++) {
+		double k = c->downstream_mass ? c->Q * ev->q[i]
+					      : c->Q * ev->q[i] / ev->m[i];
+		d->vx[i] += k * c->sum[i - lo];
+		if (dim3) {
+			d->vy[i] += k * c->sum[nr + i - lo];
+			d->vz[i] += k * c->sum[2 * nr + i - lo];
+		}
+	}
+	return JS_OK;
+}
+
 static int accel(void *self, const js_eval *ev, js_state_view *d, size_t lo,
 		 size_t hi)
 {
@@ -262,6 +439,8 @@ static int accel(void *self, const js_eval *ev, js_state_view *d, size_t lo,
 	const size_t n = ev->n;
 	if (hi > n)
 		hi = n;
+	if (!c->merged && JS_EVAL_NJETS(ev) > 1)
+		return accel_jets(c, ev, d, lo, hi);
 	const size_t w =
 	    c->window >= 0 && (size_t)c->window < n ? (size_t)c->window : n;
 	const js_host *h = c->host;
@@ -371,6 +550,9 @@ static void destroy(void *self)
 		free(c->sum);
 		free(c->lt);
 		free(c->src);
+		free(c->pstart);
+		free(c->mrad);
+		free(c->scratch);
 	}
 	free(c);
 }

@@ -271,6 +271,47 @@ static void KNAME(tiles)(const coulomb *c, const js_tile *t, size_t nt,
 }
 #undef TILE_CASE
 
+/* Several jets (jet_sum = symmetric): rows [i0, i1) of one jet against
+ * every bead of another, [ja, jb) with ja a multiple of W, row-wise (the
+ * terms handed over land in the scratch h and are never read): row i adds
+ * to s[k][i - i0] its lanes over j in ascending j, lane (j - ja) mod W,
+ * so the order depends on the two jets alone, never on where they stand
+ * in the run's bead order. */
+#define CROSS_CASE(d3, so, ms)                                                 \
+	case (d3)*4 + (so)*2 + (ms):                                           \
+		for (size_t i = i0; i < i1; i++) {                             \
+			vn ax[G], ay[G], az[G];                                \
+			for (int g = 0; g < G; g++)                            \
+				ax[g] = ay[g] = az[g] = zero;                  \
+			KNAME(pass)                                            \
+			(c, i, ja, jb, d3, so, ms, ax, ay, az, h[0], h[1],     \
+			 h[2], ja);                                            \
+			s[0][i - i0] = LANESUM(s[0][i - i0], ax);              \
+			if (d3) {                                              \
+				s[1][i - i0] = LANESUM(s[1][i - i0], ay);      \
+				s[2][i - i0] = LANESUM(s[2][i - i0], az);      \
+			}                                                      \
+		}                                                              \
+		break
+static void KNAME(cross)(const coulomb *c, size_t i0, size_t i1, size_t ja,
+			 size_t jb, int dim3, int soften, int mscale,
+			 double *const *s, double *const *h)
+{
+	const vn zero = VSPLAT(0.0);
+	const int which = (dim3 != 0) * 4 + (soften != 0) * 2 + (mscale != 0);
+	switch (which) {
+		CROSS_CASE(0, 0, 0);
+		CROSS_CASE(0, 0, 1);
+		CROSS_CASE(0, 1, 0);
+		CROSS_CASE(0, 1, 1);
+		CROSS_CASE(1, 0, 0);
+		CROSS_CASE(1, 0, 1);
+		CROSS_CASE(1, 1, 0);
+		CROSS_CASE(1, 1, 1);
+	}
+}
+#undef CROSS_CASE
+
 #undef LANESUM
 #undef VSEL
 #undef VSPLAT

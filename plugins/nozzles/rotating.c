@@ -24,6 +24,7 @@ typedef struct rotating {
 	js_ctx *ctx;
 	js_insertion ins;
 	double Ks, A, phase;
+	double sy, sz; /* -1 for the mirrored component of an image nozzle */
 	double yc, zc; /* the needle's centre (host->nozzle_site) */
 	int original_velocity;
 } rotating;
@@ -105,6 +106,17 @@ static int create(const js_host *host, js_ctx *ctx, const js_params *p,
 	ro->original_velocity =
 		strcmp(host->param(p, "velocity")->str, "original") == 0;
 	host->report_group(ctx, "Ks", ro->Ks, NAN);
+	/* an image nozzle ([nozzle_array] mirror): the other's displacement
+	 * with one component negated, turning the other way (-Ks) */
+	ro->sy = ro->sz = 1.0;
+	if (site->size >= offsetof(js_nozzle_site, image_of) + sizeof(size_t) &&
+	    site->image) {
+		if (site->image == 1)
+			ro->sy = -1.0;
+		else
+			ro->sz = -1.0;
+		ro->Ks = -ro->Ks;
+	}
 	*self = ro;
 	return JS_OK;
 }
@@ -114,8 +126,9 @@ static int init(void *self, js_jet *jet)
 	rotating *ro = self;
 	js_state_view v = js_jet_view(jet);
 	size_t z = jet->n - 1;
-	v.y[z] = ro->yc + ro->A * cos(ro->phase);
-	v.z[z] = ro->zc + ro->A * sin(ro->phase);
+	/* -1.0 * u is -u exactly, and -yc + -u is -(yc + u) */
+	v.y[z] = ro->yc + ro->sy * (ro->A * cos(ro->phase));
+	v.z[z] = ro->zc + ro->sz * (ro->A * sin(ro->phase));
 	if (!ro->original_velocity) {
 		v.vy[z] = -ro->Ks * (v.z[z] - ro->zc);
 		v.vz[z] = ro->Ks * (v.y[z] - ro->yc);

@@ -3,12 +3,12 @@
 1. Symmetry: two jets of case 3 from needles at y = -0.5 and +0.5 cm with
    rotating nozzles half a turn apart (tests/data/multijet-pair.ini) are
    images of each other under the half turn about the x axis, (x, y, z) ->
-   (x, -y, -z), to 5e-13 relative at 0.5, 1 and 1.5 ms (achieved: 0 at 0.5
-   and 1 ms, 6.0e-14 at 1.5 ms, at the frames' resolution of 1e-13 cm).
-   Later the difference grows about 100-fold every 0.5 ms (3.8e-5 at
-   4.5 ms): the Coulomb sum of a bead adds its own jet's terms and the
-   other's in one order for both jets, so the two differ by rounding, and
-   the whipping instability amplifies it (see docs/model.md).
+   (x, -y, -z), to 5e-13 relative at 0.5, 1 and 1.5 ms (achieved: 0 at
+   every frame with the jet-symmetric Coulomb order, at the frames'
+   resolution of 1e-13 cm; 6.0e-14 at 1.5 ms with jet_sum = merged). The
+   phases 0.3 and 0.3 + pi are not a half turn bit for bit (cos(x + pi) is
+   not -cos(x) in floating point), so later the difference grows; exact
+   images are declared with [nozzle_array] mirror (check_multijet_mirror.py).
 2. Ranks: two jets of 250 beads (rows and Coulomb tiles split between
    ranks) give byte-identical statistics and trajectories on 1, 2 and 3
    MPI ranks, with the state hashed at every step (run.check_ranks = 1).
@@ -17,6 +17,9 @@
    their needle's offset by more than 5e-3 cm (achieved: 0.0145 and 0.0139
    cm further out), the middle one within 1e-3 cm of the single jet's
    (achieved 5.1e-4 cm).
+4. dp54 (adaptive steps, each chain's events located) agrees with Heun.
+5. Checkpoints: a restarted run of three jets writes the same bytes as the
+   run without restart (Heun and dp54).
 """
 import glob
 import os
@@ -110,4 +113,38 @@ if len(starts) == 3:
     t.check(y[0] < single - 1.0 - 5e-3, "jet 1 bent outward (%.5f < %.5f)" % (y[0], single - 1.005))
     t.check(y[2] > single + 1.0 + 5e-3, "jet 3 bent outward (%.5f > %.5f)" % (y[2], single + 1.005))
     t.check(abs(y[1] - single) < 1e-3, "the middle jet as the single one (%.2e)" % abs(y[1] - single))
+
+# 4. an adaptive integrator: dp54 (its default tolerances) with the three jets, each chain's
+# insertion located by the step as for one jet, agrees with the Heun run above (1e-8 s steps)
+# at 1 ms: the same beads, positions within 5e-4 cm (achieved 6.3e-5 cm, about Heun's own
+# error at that step)
+d = tmpdir("mj-dp54")
+code, out, err = run(["--config", LINE3, "--set", "integrator.plugin=dp54", "--set", "run.final_time=1e-3",
+                      "--set", "run.print_time=1e-4", "--set", "output.xyz.every=1e-3",
+                      "--set", "output.frames.every=1e-3", "--set", "output.frames.rescale=1e8",
+                      "--set", "run.output_dir=" + d, "--quiet"])
+t.check(code == 0, "line3 with dp54 runs: %s" % err[-800:])
+if code == 0:
+    A = frames(d)[-1]
+    t.check(len(A) == len(P), "dp54 and heun: the same beads (%d, %d)" % (len(A), len(P)))
+    if len(A) == len(P):
+        e = max(abs(a - b) for p, q in zip(A, P) for a, b in zip(p, q)) / 1e8
+        print("dp54 against heun at 1 ms: max position difference %.2e cm" % e)
+        t.check(e < 5e-4, "dp54 agrees with heun to 5e-4 cm (%.2e)" % e)
+
+# 5. checkpoints of several jets: three jets to 0.6 ms, and to 0.3 ms + restart from its
+# checkpoint + 0.3 ms, write the same bytes (fixed steps and dp54's adaptive ones)
+for integ in ("heun", "dp54"):
+    base = ["--config", LINE3, "--set", "integrator.plugin=" + integ, "--set", "run.print_time=1e-4",
+            "--set", "output.xyz.every=2e-4", "--set", "output.checkpoint.every=1.5e-4", "--quiet"]
+    full, half = tmpdir("mj-ck-full-" + integ), tmpdir("mj-ck-half-" + integ)
+    c1, _, e1 = run(base + ["--set", "run.final_time=6e-4", "--set", "run.output_dir=" + full])
+    c2, _, e2 = run(base + ["--set", "run.final_time=3e-4", "--set", "run.output_dir=" + half])
+    c3, _, e3 = run(["--restart", os.path.join(half, "checkpoint.jsck"), "--set", "run.final_time=6e-4",
+                     "--quiet"])
+    t.check(c1 == 0 and c2 == 0 and c3 == 0, "%s: runs and restart: %s" % (integ, (e1 + e2 + e3)[-800:]))
+    for f in ("statout.dat", "traj.xyz"):
+        a, b = os.path.join(full, f), os.path.join(half, f)
+        ok = os.path.exists(a) and os.path.exists(b) and open(a, "rb").read() == open(b, "rb").read()
+        t.check(ok, "%s: %s of the restarted run identical to the run without restart" % (integ, f))
 t.finish()
