@@ -8,7 +8,8 @@
 #   INTEGRATOR=dp54 nice -n 10 bash bench/multijet/speed.sh
 # env: BUILD (build dir, default ./build), T_END (0.05 s), T_WIN (0.03 s),
 # DT (2e-7 s, fixed-step integrators), RUNS (1), OUT (/tmp/mj-speed),
-# INTEGRATOR (heun), PLUGINS ("coulomb_tree coulomb_direct").
+# INTEGRATOR (heun), PLUGINS ("coulomb_tree coulomb_direct
+# coulomb_direct:merged"; a ":x" suffix sets coulomb_direct's jet_sum = x).
 set -euo pipefail
 SRC=$(cd "$(dirname "$0")/../.." && pwd)
 BUILD=${BUILD:-$SRC/build}
@@ -18,7 +19,7 @@ DT=${DT:-2e-7}
 RUNS=${RUNS:-1}
 OUT=${OUT:-/tmp/mj-speed}
 INTEGRATOR=${INTEGRATOR:-heun}
-PLUGINS=${PLUGINS:-coulomb_tree coulomb_direct}
+PLUGINS=${PLUGINS:-coulomb_tree coulomb_direct coulomb_direct:merged}
 mkdir -p "$OUT"
 echo "load before: $(uptime)"
 python3 - "$BUILD/jetspin" "$SRC/configs/multijet-hex7.ini" "$OUT" "$T_END" \
@@ -35,10 +36,12 @@ for r in range(runs):
                 "--set", "run.final_time=%g" % t_end,
                 "--set", "run.print_time=1e-3",
                 "--set", "integrator.plugin=" + integ,
-                "--set", "force.coulomb.plugin=" + p,
+                "--set", "force.coulomb.plugin=" + p.split(":")[0],
                 "--set", "output.xyz.every=%g" % t_end, "--set", "output.xyz.maxnum=1000000",
                 "--set", "output.log.keys=t x vn vc yz n angl lp rc",
                 "--set", "run.output_dir=" + d]
+        if ":" in p:  # coulomb_direct:merged -> jet_sum = merged
+            args += ["--set", "force.coulomb.jet_sum=" + p.split(":")[1]]
         if integ in ("heun", "rk4", "euler"):
             args += ["--set", "run.timestep=" + dt]
         before = resource.getrusage(resource.RUSAGE_CHILDREN)
@@ -76,13 +79,17 @@ def window_means(rows):
 for p in plugins:
     print("%-15s best CPU %.1f s over %d run(s), %d beads (all jets) at %g s"
           % (p, best[p], runs, beads[p], t_end))
-if "coulomb_tree" in means and "coulomb_direct" in means:
-    mt, nw = window_means(means["coulomb_tree"][1])
-    md, _ = window_means(means["coulomb_direct"][1])
-    print("steady-state means over %g..%g s (%d rows), jet 1 (the log's keys):" % (t_win, t_end, nw))
+ref = "coulomb_direct"
+for p in plugins:
+    if p == ref or ref not in means:
+        continue
+    mt, nw = window_means(means[p][1])
+    md, _ = window_means(means[ref][1])
+    print("steady-state means over %g..%g s (%d rows), jet 1 (the log's keys), %s against %s:"
+          % (t_win, t_end, nw, p, ref))
     for c in range(2, len(cols)):
         rel = abs(mt[c] - md[c]) / abs(md[c]) if md[c] else float("nan")
-        print("  %-5s direct %.6g  tree %.6g  rel. diff %.2e" % (cols[c], md[c], mt[c], rel))
-    print("CPU tree / direct: %.3f" % (best["coulomb_tree"] / best["coulomb_direct"]))
+        print("  %-5s %s %.6g  %s %.6g  rel. diff %.2e" % (cols[c], ref, md[c], p, mt[c], rel))
+    print("CPU %s / %s: %.3f" % (p, ref, best[p] / best[ref]))
 PY
 echo "load after: $(uptime)"
