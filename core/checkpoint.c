@@ -202,6 +202,9 @@ int js_checkpoint_write(js_run *r, const char *name)
 		}
 	}
 	obs_io(&b, &r->obs, 1);
+	if (r->multi && r->multi->jo) /* the per-jet sums of keys KEY.J */
+		for (size_t k = 0; k < r->multi->K; k++)
+			obs_io(&b, &r->multi->jo[k], 1);
 	for (size_t k = 0; k < r->nbeads; k++)
 		put_f64(&b, r->beads[k].removed);
 	put_f64(&b, r->h_next);
@@ -460,6 +463,9 @@ int js_checkpoint_apply(js_run *r)
 	if (r->multi && (chains_ok = read_chains(r, b)) < 0)
 		return r->d->status;
 	obs_io(b, &r->obs, 0);
+	if (r->multi && r->multi->jo)
+		for (size_t k = 0; k < r->multi->K; k++)
+			obs_io(b, &r->multi->jo[k], 0);
 	for (size_t k = 0; k < r->nbeads; k++)
 		r->beads[k].removed = get_f64(b);
 	r->h_next = get_f64(b);

@@ -136,7 +136,10 @@ if code == 0:
 # checkpoint + 0.3 ms, write the same bytes (fixed steps and dp54's adaptive ones)
 for integ in ("heun", "dp54"):
     base = ["--config", LINE3, "--set", "integrator.plugin=" + integ, "--set", "run.print_time=1e-4",
-            "--set", "output.xyz.every=2e-4", "--set", "output.checkpoint.every=1.5e-4", "--quiet"]
+            "--set", "output.xyz.every=2e-4", "--set", "output.checkpoint.every=1.5e-4", "--quiet",
+            # interval means and counters per jet (KEY.J) as well as over all jets: the
+            # checkpoint carries both sets of sums
+            "--set", "output.statdat.keys=t x n vn lp curn mins x.2 n.2 vn.2 lp.2 vn.3 curn.3 mins.3"]
     full, half = tmpdir("mj-ck-full-" + integ), tmpdir("mj-ck-half-" + integ)
     c1, _, e1 = run(base + ["--set", "run.final_time=6e-4", "--set", "run.output_dir=" + full])
     c2, _, e2 = run(base + ["--set", "run.final_time=3e-4", "--set", "run.output_dir=" + half])
