@@ -14,9 +14,9 @@ typedef struct js_run js_run;
 typedef struct js_bead_slot {
 	const js_bead_decl *decl;
 	js_ctx *owner;
-	int column;	/* nbase + index */
-	double initial; /* internal units */
-	char label[64]; /* column header: "name (unit)" */
+	int column;	 /* nbase + index */
+	double initial;	 /* internal units */
+	char label[64];	 /* column header: "name (unit)" */
 	char clabel[80]; /* the same of NAME_collected */
 	double removed; /* extensive: sum removed at the collector (internal) */
 } js_bead_slot;

@@ -121,10 +121,12 @@ static char *get_str(buf *b)
 /* The interval sums and counters that a continued run must not lose. */
 static void obs_io(buf *b, js_obs *o, int write)
 {
-	double *d[] = {&o->ins_q, &o->ins_m, &o->rem_q, &o->rem_m, &o->rem_v,
-		       &o->rem_sv, &o->rem_r, &o->sum_vn, &o->sum_lp, &o->sum_w, &o->mxst,
-		       &o->mxsx, &o->t_last_print, &o->rel_v, &o->rel_v_prev,
-		       &o->lp_prev, &o->mass_in, &o->mass_out};
+	double *d[] = {&o->ins_q,	 &o->ins_m,   &o->rem_q,
+		       &o->rem_m,	 &o->rem_v,   &o->rem_sv,
+		       &o->rem_r,	 &o->sum_vn,  &o->sum_lp,
+		       &o->sum_w,	 &o->mxst,    &o->mxsx,
+		       &o->t_last_print, &o->rel_v,   &o->rel_v_prev,
+		       &o->lp_prev,	 &o->mass_in, &o->mass_out};
 	unsigned long long *u[] = {&o->nrem, &o->nsteps, &o->removed_total,
 				   &o->nref, &o->nprints};
 	for (size_t k = 0; k < sizeof d / sizeof d[0]; k++) {
@@ -251,8 +253,9 @@ int js_checkpoint_write(js_run *r, const char *name)
 	snprintf(tmp, sizeof tmp, "%s.tmp", path);
 	int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC, 0644);
 	if (fd < 0) {
-		rc = js_diag_set(r->d, JS_ERR_IO, "checkpoint: cannot create %s: %s",
-				 tmp, strerror(errno));
+		rc = js_diag_set(r->d, JS_ERR_IO,
+				 "checkpoint: cannot create %s: %s", tmp,
+				 strerror(errno));
 	} else {
 		size_t off = 0;
 		while (off < b.n) {
@@ -263,7 +266,8 @@ int js_checkpoint_write(js_run *r, const char *name)
 				break;
 			off += (size_t)w;
 		}
-		/* the rename makes the new file visible only once it is whole */
+		/* the rename makes the new file visible only once it is whole
+		 */
 		if (off != b.n || fsync(fd) != 0)
 			rc = js_diag_set(r->d, JS_ERR_IO,
 					 "checkpoint: cannot write %s (disk "
@@ -272,8 +276,8 @@ int js_checkpoint_write(js_run *r, const char *name)
 		close(fd);
 		if (rc == JS_OK && rename(tmp, path) != 0)
 			rc = js_diag_set(r->d, JS_ERR_IO,
-					 "checkpoint: cannot rename %s: %s", tmp,
-					 strerror(errno));
+					 "checkpoint: cannot rename %s: %s",
+					 tmp, strerror(errno));
 		if (rc != JS_OK)
 			unlink(tmp);
 	}
@@ -285,8 +289,8 @@ int js_checkpoint_load(js_run *r, const char *path, js_diag *d)
 {
 	FILE *f = fopen(path, "rb");
 	if (!f)
-		return js_diag_set(d, JS_ERR_CONFIG, "%s: cannot open: %s", path,
-				   strerror(errno));
+		return js_diag_set(d, JS_ERR_CONFIG, "%s: cannot open: %s",
+				   path, strerror(errno));
 	buf *b = calloc(1, sizeof *b);
 	if (!b) {
 		fclose(f);
@@ -320,14 +324,14 @@ int js_checkpoint_load(js_run *r, const char *path, js_diag *d)
 	if (version < JS_CKPT_VERSION) {
 		free(b->p);
 		free(b);
-		return js_diag_set(d, JS_ERR_CONFIG,
-				   "%s: checkpoint format %llu was written by an "
-				   "older jetspin; this one reads format %u only "
-				   "(format 2 added the plugins' own state): "
-				   "continue it with the jetspin that wrote it, "
-				   "or start the run again",
-				   path, (unsigned long long)version,
-				   JS_CKPT_VERSION);
+		return js_diag_set(
+		    d, JS_ERR_CONFIG,
+		    "%s: checkpoint format %llu was written by an "
+		    "older jetspin; this one reads format %u only "
+		    "(format 2 added the plugins' own state): "
+		    "continue it with the jetspin that wrote it, "
+		    "or start the run again",
+		    path, (unsigned long long)version, JS_CKPT_VERSION);
 	}
 	if (version != JS_CKPT_VERSION ||
 	    abi != (((uint64_t)JS_ABI_MAJOR << 32) | JS_ABI_FLAGS)) {
@@ -364,8 +368,7 @@ int js_checkpoint_load(js_run *r, const char *path, js_diag *d)
 	return JS_OK;
 }
 
-static void add_resume(js_run *r, const char *name, long size,
-		       uint64_t hash);
+static void add_resume(js_run *r, const char *name, long size, uint64_t hash);
 static int streams_verify(js_run *r);
 static int records_apply(js_run *r, buf *b, const int *known);
 static void schedule_new_outputs(js_run *r, const int *known);
@@ -384,12 +387,13 @@ static int check_components(js_run *r, buf *b)
 	for (size_t k = 0; k < r->nbeads; k++) {
 		char *name = get_str(b);
 		int same = name && !strcmp(name, r->beads[k].decl->name);
-		int rc = same ? JS_OK
-			      : js_diag_set(r->d, JS_ERR_CONFIG,
-					    "checkpoint: per-bead component %zu "
-					    "is '%s' there and '%s' in this run",
-					    k, name ? name : "?",
-					    r->beads[k].decl->name);
+		int rc = same
+			     ? JS_OK
+			     : js_diag_set(r->d, JS_ERR_CONFIG,
+					   "checkpoint: per-bead component %zu "
+					   "is '%s' there and '%s' in this run",
+					   k, name ? name : "?",
+					   r->beads[k].decl->name);
 		free(name);
 		if (rc != JS_OK)
 			return rc;
@@ -535,7 +539,8 @@ static void schedule_new_outputs(js_run *r, const int *known)
 	}
 }
 
-/* ---- plugin records -------------------------------------------------------- */
+/* ---- plugin records --------------------------------------------------------
+ */
 
 struct js_ckpt {
 	js_ctx *ctx;
@@ -548,17 +553,17 @@ static void ctx_ck_ops(const js_ctx *c, ck_fn *save, ck_fn *load)
 {
 	*save = *load = NULL;
 	switch (c->plugin->kind) {
-#define CK_OPS(KIND, T)                                                       \
-	case KIND:                                                            \
-		*save = ((const T *)c->plugin->ops)->save;                    \
-		*load = ((const T *)c->plugin->ops)->load;                    \
+#define CK_OPS(KIND, T)                                                        \
+	case KIND:                                                             \
+		*save = ((const T *)c->plugin->ops)->save;                     \
+		*load = ((const T *)c->plugin->ops)->load;                     \
 		break;
-	CK_OPS(JS_PLUGIN_FORCE, js_force_ops)
-	CK_OPS(JS_PLUGIN_INTEGRATOR, js_integrator_ops)
-	CK_OPS(JS_PLUGIN_NOZZLE, js_nozzle_ops)
-	CK_OPS(JS_PLUGIN_COLLECTOR, js_collector_ops)
-	CK_OPS(JS_PLUGIN_REMESHER, js_remesher_ops)
-	CK_OPS(JS_PLUGIN_OUTPUT, js_output_ops)
+		CK_OPS(JS_PLUGIN_FORCE, js_force_ops)
+		CK_OPS(JS_PLUGIN_INTEGRATOR, js_integrator_ops)
+		CK_OPS(JS_PLUGIN_NOZZLE, js_nozzle_ops)
+		CK_OPS(JS_PLUGIN_COLLECTOR, js_collector_ops)
+		CK_OPS(JS_PLUGIN_REMESHER, js_remesher_ops)
+		CK_OPS(JS_PLUGIN_OUTPUT, js_output_ops)
 #undef CK_OPS
 	default: break;
 	}
@@ -642,7 +647,8 @@ static int records_write(js_run *r, buf *out)
 		js_ckpt ck = {list[k], &rec};
 		rc = save(list[k]->self, &ck);
 		if (rc != JS_OK && r->d->status == JS_OK)
-			js_diag_set(r->d, rc, "[%s] %s: saving its state failed",
+			js_diag_set(r->d, rc,
+				    "[%s] %s: saving its state failed",
 				    list[k]->section, list[k]->plugin->name);
 		put_str(out, list[k]->section);
 		put_str(out, list[k]->plugin->name);
@@ -652,7 +658,8 @@ static int records_write(js_run *r, buf *out)
 	}
 	free(list);
 	if (rc == JS_OK && out->bad)
-		rc = js_diag_set(r->d, JS_ERR_NOMEM, "checkpoint: out of memory");
+		rc = js_diag_set(r->d, JS_ERR_NOMEM,
+				 "checkpoint: out of memory");
 	return rc == JS_OK ? JS_OK : r->d->status ? r->d->status : rc;
 }
 
@@ -676,23 +683,24 @@ static int load_one(js_run *r, js_ctx *c, const char *plugin, buf *rec)
 	ck_fn save, load;
 	ctx_ck_ops(c, &save, &load);
 	if (strcmp(plugin, c->plugin->name) != 0 || !load)
-		return js_diag_set(r->d, JS_ERR_CONFIG,
-				   "checkpoint: its record of [%s] was saved by "
-				   "plugin '%s', which this run's %s %s cannot "
-				   "load",
-				   c->section, plugin, c->plugin->name,
-				   load ? "(another plugin)" : "(no load op)");
+		return js_diag_set(
+		    r->d, JS_ERR_CONFIG,
+		    "checkpoint: its record of [%s] was saved by "
+		    "plugin '%s', which this run's %s %s cannot "
+		    "load",
+		    c->section, plugin, c->plugin->name,
+		    load ? "(another plugin)" : "(no load op)");
 	js_ckpt ck = {c, rec};
 	int rc = load(c->self, &ck);
 	if (rc != JS_OK)
 		return r->d->status ? r->d->status : rc;
 	if (rec->pos != rec->n)
-		return js_diag_set(r->d, JS_ERR_CONFIG,
-				   "[%s] %s: checkpoint record: %zu of its %zu "
-				   "bytes left unread: the checkpoint was written "
-				   "by another version of this plugin",
-				   c->section, c->plugin->name,
-				   rec->n - rec->pos, rec->n);
+		return js_diag_set(
+		    r->d, JS_ERR_CONFIG,
+		    "[%s] %s: checkpoint record: %zu of its %zu "
+		    "bytes left unread: the checkpoint was written "
+		    "by another version of this plugin",
+		    c->section, c->plugin->name, rec->n - rec->pos, rec->n);
 	return JS_OK;
 }
 
@@ -716,14 +724,16 @@ static int records_apply(js_run *r, buf *b, const int *known)
 					 "checkpoint: truncated plugin record");
 		} else {
 			js_ctx *c = ctx_of_section(list, n, sec, done);
-			buf rec = {b->p + b->pos, (size_t)len, (size_t)len, 0, 0};
+			buf rec = {b->p + b->pos, (size_t)len, (size_t)len, 0,
+				   0};
 			b->pos += (size_t)len;
 			if (!c)
-				rc = js_diag_set(r->d, JS_ERR_CONFIG,
-						 "checkpoint: it holds the state "
-						 "of [%s] (plugin %s), a section "
-						 "this run does not have",
-						 sec, plugin);
+				rc = js_diag_set(
+				    r->d, JS_ERR_CONFIG,
+				    "checkpoint: it holds the state "
+				    "of [%s] (plugin %s), a section "
+				    "this run does not have",
+				    sec, plugin);
 			else
 				rc = load_one(r, c, plugin, &rec);
 			for (size_t i = 0; c && i < n; i++)
@@ -751,14 +761,16 @@ static int records_apply(js_run *r, buf *b, const int *known)
 					 "(plugin %s), which this run needs to "
 					 "continue exactly; it was written by "
 					 "another configuration",
-					 list[i]->section, list[i]->plugin->name);
+					 list[i]->section,
+					 list[i]->plugin->name);
 	}
 	free(list);
 	free(done);
 	return rc;
 }
 
-/* ---- streams ---------------------------------------------------------------- */
+/* ---- streams ----------------------------------------------------------------
+ */
 
 static js_stream *find_stream(js_run *r, const char *name)
 {
@@ -787,8 +799,7 @@ static js_stream *push_stream(js_run *r, const char *name)
 	return s;
 }
 
-static void add_resume(js_run *r, const char *name, long size,
-		       uint64_t hash)
+static void add_resume(js_run *r, const char *name, long size, uint64_t hash)
 {
 	js_stream *s = find_stream(r, name);
 	if (!s)
@@ -812,8 +823,8 @@ static int hash_file(const char *path, js_stream *s, long size, long *got)
 	long at = s->hashed;
 	while (ok && at < size) {
 		size_t want = (size_t)(size - at) < sizeof chunk
-				      ? (size_t)(size - at)
-				      : sizeof chunk;
+				  ? (size_t)(size - at)
+				  : sizeof chunk;
 		size_t n = fread(chunk, 1, want, f);
 		if (n == 0)
 			break;
@@ -838,11 +849,12 @@ static int stream_hash_to(js_run *r, js_stream *s, long size)
 	long got = 0;
 	if (size < s->hashed || hash_file(path, s, size, &got) != 0 ||
 	    got != size)
-		return js_diag_set(r->d, JS_ERR_IO,
-				   "checkpoint: output file %s is shorter than "
-				   "the %ld bytes written to it, or unreadable: "
-				   "was it changed while the run went?",
-				   path, size);
+		return js_diag_set(
+		    r->d, JS_ERR_IO,
+		    "checkpoint: output file %s is shorter than "
+		    "the %ld bytes written to it, or unreadable: "
+		    "was it changed while the run went?",
+		    path, size);
 	return JS_OK;
 }
 
@@ -865,39 +877,42 @@ static int streams_verify(js_run *r)
 				  "it is";
 		struct stat st;
 		if (stat(path, &st) != 0)
-			return js_diag_set(r->d, JS_ERR_CONFIG,
-					   "restart: output file %s: %s; the "
-					   "checkpoint expects %ld bytes (FNV-1a "
-					   "%016llx)%s",
-					   path, strerror(errno), s->resume_size,
-					   (unsigned long long)s->hash, fix);
+			return js_diag_set(
+			    r->d, JS_ERR_CONFIG,
+			    "restart: output file %s: %s; the "
+			    "checkpoint expects %ld bytes (FNV-1a "
+			    "%016llx)%s",
+			    path, strerror(errno), s->resume_size,
+			    (unsigned long long)s->hash, fix);
 		if ((long)st.st_size < s->resume_size)
-			return js_diag_set(r->d, JS_ERR_CONFIG,
-					   "restart: output file %s has %lld "
-					   "bytes, fewer than the %ld the "
-					   "checkpoint expects (FNV-1a %016llx): "
-					   "it was truncated after the "
-					   "checkpoint%s",
-					   path, (long long)st.st_size,
-					   s->resume_size,
-					   (unsigned long long)s->hash, fix);
+			return js_diag_set(
+			    r->d, JS_ERR_CONFIG,
+			    "restart: output file %s has %lld "
+			    "bytes, fewer than the %ld the "
+			    "checkpoint expects (FNV-1a %016llx): "
+			    "it was truncated after the "
+			    "checkpoint%s",
+			    path, (long long)st.st_size, s->resume_size,
+			    (unsigned long long)s->hash, fix);
 		js_stream probe = {.hash = FNV_BASIS, .hashed = 0};
 		long got = 0;
 		if (hash_file(path, &probe, s->resume_size, &got) != 0 ||
 		    got != s->resume_size)
-			return js_diag_set(r->d, JS_ERR_CONFIG,
-					   "restart: output file %s: cannot read "
-					   "its first %ld bytes: %s",
-					   path, s->resume_size, strerror(errno));
+			return js_diag_set(
+			    r->d, JS_ERR_CONFIG,
+			    "restart: output file %s: cannot read "
+			    "its first %ld bytes: %s",
+			    path, s->resume_size, strerror(errno));
 		if (probe.hash != s->hash)
-			return js_diag_set(r->d, JS_ERR_CONFIG,
-					   "restart: output file %s was changed "
-					   "after the checkpoint: its first %ld "
-					   "bytes have FNV-1a checksum %016llx, "
-					   "the checkpoint expects %016llx%s",
-					   path, s->resume_size,
-					   (unsigned long long)probe.hash,
-					   (unsigned long long)s->hash, fix);
+			return js_diag_set(
+			    r->d, JS_ERR_CONFIG,
+			    "restart: output file %s was changed "
+			    "after the checkpoint: its first %ld "
+			    "bytes have FNV-1a checksum %016llx, "
+			    "the checkpoint expects %016llx%s",
+			    path, s->resume_size,
+			    (unsigned long long)probe.hash,
+			    (unsigned long long)s->hash, fix);
 	}
 	return JS_OK;
 }
@@ -934,8 +949,8 @@ int js_stream_open(js_run *r, const char *name, FILE **out, int *resumed)
 		if (truncate(path, s->resume_size) != 0 ||
 		    !(s->f = fopen(path, "a")) || fseek(s->f, 0, SEEK_END) != 0)
 			return js_diag_set(r->d, JS_ERR_IO,
-					   "restart: cannot resume %s: %s", path,
-					   strerror(errno));
+					   "restart: cannot resume %s: %s",
+					   path, strerror(errno));
 		if (resumed)
 			*resumed = 1;
 	} else if (!(s->f = fopen(path, "w"))) {

@@ -10,8 +10,8 @@
 
 typedef struct js_comm {
 	int rank, size;
-	int world;        /* 1 for MPI_COMM_WORLD (not freed) */
-	void *impl;       /* MPI communicator, or NULL */
+	int world;  /* 1 for MPI_COMM_WORLD (not freed) */
+	void *impl; /* MPI communicator, or NULL */
 	int *counts, *displs;
 	size_t cap;
 	double *buf;

@@ -146,7 +146,7 @@ int js_comm_any(js_comm *c, int flag)
 int js_comm_bcast(js_comm *c, void *data, size_t n)
 {
 	return MPI_Bcast(data, (int)n, MPI_BYTE, 0, mpi(c)) == MPI_SUCCESS ? 0
-									 : -1;
+									   : -1;
 }
 
 void js_comm_barrier(js_comm *c)

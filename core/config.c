@@ -193,12 +193,13 @@ int js_config_copy(js_config *dst, const js_config *src, const char *skip,
 	return JS_OK;
 }
 
-/* ---- INI reading ---------------------------------------------------------- */
+/* ---- INI reading ----------------------------------------------------------
+ */
 
 typedef struct ini_reader_state {
 	FILE *fp;
-	int line;          /* lines handed to inih so far */
-	int too_long;      /* first line longer than inih accepts */
+	int line;     /* lines handed to inih so far */
+	int too_long; /* first line longer than inih accepts */
 	js_config *cfg;
 	const char *file;
 	js_diag *d;
@@ -264,8 +265,8 @@ static int on_value(void *user, const char *raw_section, const char *name,
 			    st->file, st->line, section, name, name);
 		return 0;
 	}
-	return js_config_set(st->cfg, section, name, value, st->file,
-			     st->line, st->d) == JS_OK;
+	return js_config_set(st->cfg, section, name, value, st->file, st->line,
+			     st->d) == JS_OK;
 }
 
 /* "run]": a header that lost its '[' (no '=', not a comment, ends in
@@ -317,10 +318,11 @@ static int scan_headers(js_config *c, FILE *fp, const char *file, js_diag *d)
 					   line);
 		/* inih keeps 49 characters of a section name */
 		if (len >= 50)
-			return js_diag_set(d, JS_ERR_CONFIG,
-					   "%s:%d: [%.20s...]: section name "
-					   "longer than 49 characters; shorten it",
-					   file, line, name);
+			return js_diag_set(
+			    d, JS_ERR_CONFIG,
+			    "%s:%d: [%.20s...]: section name "
+			    "longer than 49 characters; shorten it",
+			    file, line, name);
 		if (js_config_add_section(c, name, file, line, d) != JS_OK)
 			return d->status;
 	}

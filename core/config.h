@@ -18,7 +18,7 @@ typedef struct js_cfg_entry {
 	char *value;
 	const char *file; /* owned by the config (files[]) */
 	int line;
-	int used;         /* claimed by a section's validation */
+	int used; /* claimed by a section's validation */
 } js_cfg_entry;
 
 typedef struct js_cfg_section {

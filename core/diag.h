@@ -11,7 +11,7 @@
 #include "jetspin/plugin.h"
 
 typedef struct js_diag {
-	int status;      /* js_status; JS_OK when nothing went wrong */
+	int status; /* js_status; JS_OK when nothing went wrong */
 	char msg[2048];
 } js_diag;
 
@@ -23,11 +23,11 @@ static inline void js_diag_clear(js_diag *d)
 
 /* Sets the message (the first error wins) and returns st. */
 int js_diag_set(js_diag *d, int st, const char *fmt, ...)
-	__attribute__((format(printf, 3, 4)));
+    __attribute__((format(printf, 3, 4)));
 int js_diag_vset(js_diag *d, int st, const char *fmt, va_list ap);
 
 /* Appends more text to an existing message (hints, lists). */
 void js_diag_append(js_diag *d, const char *fmt, ...)
-	__attribute__((format(printf, 2, 3)));
+    __attribute__((format(printf, 2, 3)));
 
 #endif

@@ -38,12 +38,13 @@ int js_geom_reserve(js_geom_ws *w, size_t n)
 	size_t cap = w->cap ? w->cap : 16;
 	while (cap < n)
 		cap *= 2;
-	double **arr[] = {&w->len, &w->tx, &w->ty, &w->tz, &w->dv,
-			  &w->radius, &w->k, &w->cx, &w->cy, &w->cz, &w->ut};
+	double **arr[] = {&w->len, &w->tx, &w->ty, &w->tz, &w->dv, &w->radius,
+			  &w->k,   &w->cx, &w->cy, &w->cz, &w->ut};
 	for (size_t a = 0; a < sizeof arr / sizeof arr[0]; a++) {
 		double *p = realloc(*arr[a], cap * sizeof(double));
 		if (!p)
-			return JS_ERR_NOMEM; /* w->cap unchanged: retry is safe */
+			return JS_ERR_NOMEM; /* w->cap unchanged: retry is safe
+					      */
 		*arr[a] = p;
 	}
 	double *z = calloc(cap, sizeof(double));
@@ -218,8 +219,8 @@ double js_geom_compute(js_geom_ws *w, const js_geom_in *in,
 	 * not. up(i) = i+1, except that the last element runs to the nozzle:
 	 * with no blocked bead that is i+1 anyway, with one it is the skip. */
 	const size_t ne = (in->blocked != JS_NONE && in->blocked < n - 1)
-				  ? in->blocked
-				  : n - 1;
+			      ? in->blocked
+			      : n - 1;
 	const double *x = s->x, *vx = s->vx;
 	const unsigned needs = in->needs;
 
@@ -242,9 +243,9 @@ double js_geom_compute(js_geom_ws *w, const js_geom_in *in,
 		}
 		if (needs & JS_NEED_AIR_VELOCITY)
 			for (size_t i = 0; i < ne; i++)
-				w->ut[i] = proj3(vx[i] - in->air_vx, vy[i],
-						 vz[i], w->tx[i], w->ty[i],
-						 w->tz[i]);
+				w->ut[i] =
+				    proj3(vx[i] - in->air_vx, vy[i], vz[i],
+					  w->tx[i], w->ty[i], w->tz[i]);
 		if (needs & JS_NEED_CURVATURE) {
 			w->k[0] = w->cx[0] = w->cy[0] = w->cz[0] = 0.0;
 			for (size_t i = 1; i + 1 < n; i++) {
@@ -256,7 +257,7 @@ double js_geom_compute(js_geom_ws *w, const js_geom_in *in,
 					     &w->cy[i], &w->cz[i]);
 			}
 			w->k[n - 1] = w->cx[n - 1] = w->cy[n - 1] =
-				w->cz[n - 1] = 0.0;
+			    w->cz[n - 1] = 0.0;
 		}
 	} else {
 		for (size_t i = 0; i < ne; i++) {
@@ -286,8 +287,8 @@ double js_geom_compute(js_geom_ws *w, const js_geom_in *in,
 	}
 
 	if (needs & JS_NEED_RADIUS) {
-		/* While a bead is blocked, element n-3 (to the nozzle) also gets
-		 * a0, like the blocked bead and the nozzle (spec §3). */
+		/* While a bead is blocked, element n-3 (to the nozzle) also
+		 * gets a0, like the blocked bead and the nozzle (spec §3). */
 		size_t nr = ne < n - 1 && ne > 0 ? ne - 1 : ne;
 		for (size_t i = 0; i < nr; i++)
 			w->radius[i] = sqrt(in->vol[i] / (M_PI * w->len[i]));

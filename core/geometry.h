@@ -23,11 +23,11 @@ void js_geom_free(js_geom_ws *w);
 typedef struct js_geom_in {
 	int dim;
 	size_t n;
-	size_t blocked;    /* JS_NONE or n-2 */
+	size_t blocked;	   /* JS_NONE or n-2 */
 	const double *vol; /* element volumes */
-	double a0;         /* dimensionless nozzle radius */
-	double air_vx;     /* dimensionless air velocity along x (for ut) */
-	unsigned needs;    /* JS_NEED_* */
+	double a0;	   /* dimensionless nozzle radius */
+	double air_vx;	   /* dimensionless air velocity along x (for ut) */
+	unsigned needs;	   /* JS_NEED_* */
 } js_geom_in;
 
 /* Fills g from the stage state s. Element rules (jet.h): element i joins

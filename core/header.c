@@ -13,8 +13,9 @@ void js_run_print_header(js_run *r)
 	if (!out)
 		return;
 	const js_units *u = &r->units;
-	fprintf(out, "jetspin %s - electrospinning jet simulation (plugin ABI "
-		     "%d.%d)\n",
+	fprintf(out,
+		"jetspin %s - electrospinning jet simulation (plugin ABI "
+		"%d.%d)\n",
 		JS_VERSION, JS_ABI_MAJOR, JS_ABI_MINOR);
 	if (r->comm.size > 1)
 		fprintf(out, "running in parallel on %d MPI ranks\n",
@@ -26,8 +27,9 @@ void js_run_print_header(js_run *r)
 		r->integrator->plugin->name);
 	if (r->nsites > 1) {
 		/* the jets' numbers of the print keys KEY.J (docs/config.md) */
-		fprintf(out, "%zu jets ([nozzle_array]; print keys KEY.J are "
-			     "of jet J), needles at (y, z) in cm:\n",
+		fprintf(out,
+			"%zu jets ([nozzle_array]; print keys KEY.J are "
+			"of jet J), needles at (y, z) in cm:\n",
 			r->nsites);
 		for (size_t k = 0; k < r->nsites; k++)
 			fprintf(out, "  jet %zu  (%.6g, %.6g)%s", k + 1,
@@ -72,7 +74,8 @@ void js_run_print_header(js_run *r)
 		if (isnan(g->reneker))
 			fprintf(out, "  %-5s = %.10g\n", g->name, g->value);
 		else
-			fprintf(out, "  %-5s = %.10g = %.10g in Reneker model\n",
+			fprintf(out,
+				"  %-5s = %.10g = %.10g in Reneker model\n",
 				g->name, g->value, g->reneker);
 	}
 	int any = 0;

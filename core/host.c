@@ -113,8 +113,7 @@ static void h_report_group(js_ctx *ctx, const char *name, double value,
 	g->reneker = reneker;
 }
 
-static int h_open_output(js_ctx *ctx, const char *name, FILE **f,
-			 int *resumed)
+static int h_open_output(js_ctx *ctx, const char *name, FILE **f, int *resumed)
 {
 	return js_stream_open(ctx->run, name, f, resumed);
 }
@@ -192,8 +191,8 @@ static int h_jet_remove_leading(js_ctx *ctx, js_jet *jet)
 		o->removed_total++;
 	}
 	return js_jet_erase_first(jet) == JS_OK
-		       ? JS_OK
-		       : h_error(ctx, JS_ERR, "cannot remove the leading bead");
+		   ? JS_OK
+		   : h_error(ctx, JS_ERR, "cannot remove the leading bead");
 }
 
 static int h_jet_resize(js_ctx *ctx, js_jet *jet, size_t n)
@@ -437,7 +436,8 @@ static double h_obs_value(js_ctx *ctx, js_obs_key k)
 		return js_beads_collected(ctx->run,
 					  (size_t)k.id - JS_OBS_COUNT - nb);
 	if (k.id >= JS_OBS_COUNT)
-		return js_beads_observe(ctx->run, (size_t)(k.id - JS_OBS_COUNT));
+		return js_beads_observe(ctx->run,
+					(size_t)(k.id - JS_OBS_COUNT));
 	return js_obs_value(ctx->run, k.id);
 }
 
@@ -453,8 +453,8 @@ static int h_gather_rows(js_ctx *ctx, double *a, size_t n)
 	if (c->size < 2)
 		return JS_OK;
 	return js_comm_gather_rows(c, &a, 1, n) == 0
-		       ? JS_OK
-		       : h_error(ctx, JS_ERR, "gathering rows failed");
+		   ? JS_OK
+		   : h_error(ctx, JS_ERR, "gathering rows failed");
 }
 
 static const char *h_obs_label(js_ctx *ctx, js_obs_key k)
@@ -520,7 +520,8 @@ static int h_bead_set_initial(js_ctx *ctx, js_bead_comp b, double value)
 {
 	js_run *r = ctx->run;
 	for (size_t k = 0; k < r->nbeads; k++)
-		if (r->beads[k].column == b.column && r->beads[k].owner == ctx) {
+		if (r->beads[k].column == b.column &&
+		    r->beads[k].owner == ctx) {
 			r->beads[k].initial = value;
 			return JS_OK;
 		}
@@ -542,8 +543,9 @@ static const js_tiles *h_tiles(js_ctx *ctx, size_t n, size_t window)
 	const js_tiles *t =
 	    js_tile_plan_get(&ctx->tiles, &ctx->run->comm, n, window);
 	if (!t)
-		h_error(ctx, JS_ERR_NOMEM, "out of memory (pair tiles of %zu "
-					   "beads)",
+		h_error(ctx, JS_ERR_NOMEM,
+			"out of memory (pair tiles of %zu "
+			"beads)",
 			n);
 	return t;
 }
@@ -553,8 +555,9 @@ static int h_tiles_reduce(js_ctx *ctx, const js_tiles *t, const double *part,
 {
 	if (!ctx->tiles || t != js_tile_plan_get(&ctx->tiles, &ctx->run->comm,
 						 t->n, t->window))
-		return h_error(ctx, JS_ERR, "tiles_reduce: not the tiles of "
-					    "this instance");
+		return h_error(ctx, JS_ERR,
+			       "tiles_reduce: not the tiles of "
+			       "this instance");
 	if (js_tile_plan_reduce(ctx->tiles, &ctx->run->comm, part, ncomp,
 				sum) != 0)
 		return h_error(ctx, JS_ERR_NOMEM,
@@ -596,57 +599,57 @@ static size_t h_jet_count(js_ctx *ctx)
 }
 
 const js_host js_host_table = {
-	.abi_major = JS_ABI_MAJOR,
-	.abi_minor = JS_ABI_MINOR,
-	.size = sizeof(js_host),
-	.register_plugin = h_register,
-	.error = h_error,
-	.warn = h_warn,
-	.info = h_info,
-	.param = h_param,
-	.units = h_units,
-	.dim = h_dim,
-	.output_dir = h_output_dir,
-	.is_root = h_is_root,
-	.seed = h_seed,
-	.log_stream = h_log_stream,
-	.report_group = h_report_group,
-	.open_output = h_open_output,
-	.close_output = h_close_output,
-	.write_checkpoint = h_write_checkpoint,
-	.jet_insert = h_jet_insert,
-	.jet_remove_leading = h_jet_remove_leading,
-	.jet_resize = h_jet_resize,
-	.note_release = h_note_release,
-	.note_refinement = h_note_refinement,
-	.sys_size = h_sys_size,
-	.sys_state = h_sys_state,
-	.sys_kinds = h_sys_kinds,
-	.sys_rhs = js_system_rhs,
-	.sys_noise = js_system_noise,
-	.sys_constrain = js_system_constrain,
-	.sys_normals = js_system_normals,
-	.note_rejected = h_note_rejected,
-	.obs_find = h_obs_find,
-	.obs_value = h_obs_value,
-	.obs_label = h_obs_label,
-	.obs_wanted = h_obs_wanted,
-	.gather_rows = h_gather_rows,
-	.tiles = h_tiles,
-	.tiles_reduce = h_tiles_reduce,
-	.bead_find = h_bead_find,
-	.bead_count = h_bead_count,
-	.bead_info = h_bead_info,
-	.bead_set_initial = h_bead_set_initial,
-	.sys_beads = h_sys_beads,
-	.groups = h_groups,
-	.air = h_air,
-	.ckpt_write = h_ckpt_write,
-	.ckpt_read = h_ckpt_read,
-	.derived_find = h_derived_find,
-	.landings = h_landings,
-	.nozzle_site = h_nozzle_site,
-	.jet_count = h_jet_count,
+    .abi_major = JS_ABI_MAJOR,
+    .abi_minor = JS_ABI_MINOR,
+    .size = sizeof(js_host),
+    .register_plugin = h_register,
+    .error = h_error,
+    .warn = h_warn,
+    .info = h_info,
+    .param = h_param,
+    .units = h_units,
+    .dim = h_dim,
+    .output_dir = h_output_dir,
+    .is_root = h_is_root,
+    .seed = h_seed,
+    .log_stream = h_log_stream,
+    .report_group = h_report_group,
+    .open_output = h_open_output,
+    .close_output = h_close_output,
+    .write_checkpoint = h_write_checkpoint,
+    .jet_insert = h_jet_insert,
+    .jet_remove_leading = h_jet_remove_leading,
+    .jet_resize = h_jet_resize,
+    .note_release = h_note_release,
+    .note_refinement = h_note_refinement,
+    .sys_size = h_sys_size,
+    .sys_state = h_sys_state,
+    .sys_kinds = h_sys_kinds,
+    .sys_rhs = js_system_rhs,
+    .sys_noise = js_system_noise,
+    .sys_constrain = js_system_constrain,
+    .sys_normals = js_system_normals,
+    .note_rejected = h_note_rejected,
+    .obs_find = h_obs_find,
+    .obs_value = h_obs_value,
+    .obs_label = h_obs_label,
+    .obs_wanted = h_obs_wanted,
+    .gather_rows = h_gather_rows,
+    .tiles = h_tiles,
+    .tiles_reduce = h_tiles_reduce,
+    .bead_find = h_bead_find,
+    .bead_count = h_bead_count,
+    .bead_info = h_bead_info,
+    .bead_set_initial = h_bead_set_initial,
+    .sys_beads = h_sys_beads,
+    .groups = h_groups,
+    .air = h_air,
+    .ckpt_write = h_ckpt_write,
+    .ckpt_read = h_ckpt_read,
+    .derived_find = h_derived_find,
+    .landings = h_landings,
+    .nozzle_site = h_nozzle_site,
+    .jet_count = h_jet_count,
 };
 
 /* ---- one table per plugin kind ------------------------------------------- */

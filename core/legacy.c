@@ -112,84 +112,84 @@ enum slot {
 
 /* Names used in messages about a slot (duplicates, missing directives). */
 static const char *const slot_name[S_COUNT] = {
-	[S_SYSTEM] = "system",
-	[S_INTEGRATOR] = "integrator",
-	[S_UNITS] = "units",
-	[S_SEED] = "seed",
-	[S_RESOLUTION] = "resolution",
-	[S_POINTS] = "points",
-	[S_INSERTING] = "inserting",
-	[S_REMOVING] = "removing",
-	[S_GRAVITY] = "gravity",
-	[S_DENSITY_MASS] = "density mass",
-	[S_DENSITY_CHARGE] = "density charge",
-	[S_INITIAL_LENGTH] = "initial length",
-	[S_NOZZLE_CROSS] = "nozzle cross",
-	[S_NOZZLE_STRESS] = "nozzle stress",
-	[S_NOZZLE_VELOCITY] = "nozzle velocity",
-	[S_PERTURB] = "perturbation",
-	[S_PERTURB_FREQ] = "perturbation frequency",
-	[S_PERTURB_AMPL] = "perturbation amplitude",
-	[S_AIRDRAG] = "airdrag",
-	[S_AIRDRAG_AMPL] = "airdrag amplitude",
-	[S_AIRDRAG_DENSITY] = "airdrag airdensity",
-	[S_AIRDRAG_VISCOSITY] = "airdrag airviscosity",
-	[S_AIRDRAG_VELOCITY] = "airdrag airvelocity",
-	[S_VISCOSITY] = "viscosity",
-	[S_ELASTIC] = "elastic modulus",
-	[S_YIELD] = "yield stress",
-	[S_COLLECTOR] = "collector distance",
-	[S_POTENTIAL] = "external potential",
-	[S_POTENTIAL_TYPE] = "external potential type",
-	[S_POTENTIAL_FREQ] = "external potential frequency",
-	[S_POTENTIAL_TIME] = "external potential time",
-	[S_POTENTIAL_VECTOR] = "external potential vector",
-	[S_POTENTIAL_PHASE] = "external potential phase",
-	[S_LORENTZ] = "lorentz",
-	[S_MAGNETIC] = "magnetic field",
-	[S_JOB_TIME] = "job time",
-	[S_CLOSE_TIME] = "close time",
-	[S_SURFACE] = "surface tension",
-	[S_TIMESTEP] = "timestep",
-	[S_FINAL_TIME] = "final time",
-	[S_PRINTSTAT_LIST] = "printstat list",
-	[S_PRINT_TIME] = "print time",
-	[S_XYZ] = "print xyz",
-	[S_XYZ_MAXNUM] = "print xyz maxnumber",
-	[S_XYZ_FRAME] = "print xyz frame",
-	[S_XYZ_RESCALE] = "print xyz rescalexyz",
-	[S_PDB_FRAME] = "print pdb frame",
-	[S_PDB_RESCALE] = "print pdb rescalepdb",
-	[S_PRINT_LIST] = "print list",
-	[S_HB] = "hbfluid",
-	[S_HB_CONSISTENCY] = "hbfluid consistency",
-	[S_HB_INDEX] = "hbfluid index",
-	[S_KV] = "kvfluid",
-	[S_REFINE] = "dynamic refinement",
-	[S_REFINE_THRESHOLD] = "dynamic refinement threshold",
-	[S_REFINE_EVERY] = "dynamic refinement every",
-	[S_REFINE_START] = "dynamic refinement start",
-	[S_REFINE_ANCHOR] = "dynamic refinement anchor",
-	[S_EVAP] = "evaporation",
-	[S_EVAP_POLYMER] = "evaporation polymer frac",
-	[S_EVAP_AIRVISC] = "evaporation airviscosity",
-	[S_EVAP_TEMP] = "evaporation temperature",
-	[S_EVAP_HUMIDITY] = "evaporation umidity",
-	[S_EVAP_B] = "evaporation bconstant",
-	[S_EVAP_M] = "evaporation mconstant",
-	[S_EVAP_TEV] = "evaporation tconstant",
-	[S_EVAP_DIFF] = "evaporation diffusivity",
-	[S_EVAP_CEQ] = "evaporation relumidity",
-	[S_VM] = "variable mass",
-	[S_VM_DIST] = "variable mass npdist",
-	[S_VM_RADIUS] = "variable mass npradius",
-	[S_VM_DENSITY] = "variable mass npmass",
-	[S_DRAGVEL] = "dragvel",
-	[S_MULTISTEP] = "multiple step",
-	[S_MULTISTEP_EVERY] = "multiple step every",
-	[S_PRIMARY_CUTOFF] = "primary cutoff",
-	[S_MAX_DISPL] = "maximum displacement",
-	[S_CUTOFF] = "cutoff",
+    [S_SYSTEM] = "system",
+    [S_INTEGRATOR] = "integrator",
+    [S_UNITS] = "units",
+    [S_SEED] = "seed",
+    [S_RESOLUTION] = "resolution",
+    [S_POINTS] = "points",
+    [S_INSERTING] = "inserting",
+    [S_REMOVING] = "removing",
+    [S_GRAVITY] = "gravity",
+    [S_DENSITY_MASS] = "density mass",
+    [S_DENSITY_CHARGE] = "density charge",
+    [S_INITIAL_LENGTH] = "initial length",
+    [S_NOZZLE_CROSS] = "nozzle cross",
+    [S_NOZZLE_STRESS] = "nozzle stress",
+    [S_NOZZLE_VELOCITY] = "nozzle velocity",
+    [S_PERTURB] = "perturbation",
+    [S_PERTURB_FREQ] = "perturbation frequency",
+    [S_PERTURB_AMPL] = "perturbation amplitude",
+    [S_AIRDRAG] = "airdrag",
+    [S_AIRDRAG_AMPL] = "airdrag amplitude",
+    [S_AIRDRAG_DENSITY] = "airdrag airdensity",
+    [S_AIRDRAG_VISCOSITY] = "airdrag airviscosity",
+    [S_AIRDRAG_VELOCITY] = "airdrag airvelocity",
+    [S_VISCOSITY] = "viscosity",
+    [S_ELASTIC] = "elastic modulus",
+    [S_YIELD] = "yield stress",
+    [S_COLLECTOR] = "collector distance",
+    [S_POTENTIAL] = "external potential",
+    [S_POTENTIAL_TYPE] = "external potential type",
+    [S_POTENTIAL_FREQ] = "external potential frequency",
+    [S_POTENTIAL_TIME] = "external potential time",
+    [S_POTENTIAL_VECTOR] = "external potential vector",
+    [S_POTENTIAL_PHASE] = "external potential phase",
+    [S_LORENTZ] = "lorentz",
+    [S_MAGNETIC] = "magnetic field",
+    [S_JOB_TIME] = "job time",
+    [S_CLOSE_TIME] = "close time",
+    [S_SURFACE] = "surface tension",
+    [S_TIMESTEP] = "timestep",
+    [S_FINAL_TIME] = "final time",
+    [S_PRINTSTAT_LIST] = "printstat list",
+    [S_PRINT_TIME] = "print time",
+    [S_XYZ] = "print xyz",
+    [S_XYZ_MAXNUM] = "print xyz maxnumber",
+    [S_XYZ_FRAME] = "print xyz frame",
+    [S_XYZ_RESCALE] = "print xyz rescalexyz",
+    [S_PDB_FRAME] = "print pdb frame",
+    [S_PDB_RESCALE] = "print pdb rescalepdb",
+    [S_PRINT_LIST] = "print list",
+    [S_HB] = "hbfluid",
+    [S_HB_CONSISTENCY] = "hbfluid consistency",
+    [S_HB_INDEX] = "hbfluid index",
+    [S_KV] = "kvfluid",
+    [S_REFINE] = "dynamic refinement",
+    [S_REFINE_THRESHOLD] = "dynamic refinement threshold",
+    [S_REFINE_EVERY] = "dynamic refinement every",
+    [S_REFINE_START] = "dynamic refinement start",
+    [S_REFINE_ANCHOR] = "dynamic refinement anchor",
+    [S_EVAP] = "evaporation",
+    [S_EVAP_POLYMER] = "evaporation polymer frac",
+    [S_EVAP_AIRVISC] = "evaporation airviscosity",
+    [S_EVAP_TEMP] = "evaporation temperature",
+    [S_EVAP_HUMIDITY] = "evaporation umidity",
+    [S_EVAP_B] = "evaporation bconstant",
+    [S_EVAP_M] = "evaporation mconstant",
+    [S_EVAP_TEV] = "evaporation tconstant",
+    [S_EVAP_DIFF] = "evaporation diffusivity",
+    [S_EVAP_CEQ] = "evaporation relumidity",
+    [S_VM] = "variable mass",
+    [S_VM_DIST] = "variable mass npdist",
+    [S_VM_RADIUS] = "variable mass npradius",
+    [S_VM_DENSITY] = "variable mass npmass",
+    [S_DRAGVEL] = "dragvel",
+    [S_MULTISTEP] = "multiple step",
+    [S_MULTISTEP_EVERY] = "multiple step every",
+    [S_PRIMARY_CUTOFF] = "primary cutoff",
+    [S_MAX_DISPL] = "maximum displacement",
+    [S_CUTOFF] = "cutoff",
 };
 
 enum kind {
@@ -201,14 +201,14 @@ enum kind {
 	K_KEYS, /* one or more observable keys */
 	K_REST, /* anything: the line is ignored */
 	K_VEC3, /* three numbers */
-	K_SPAN  /* a wall time: seconds, or a number and s|m|h|d, or indef */
+	K_SPAN	/* a wall time: seconds, or a number and s|m|h|d, or indef */
 };
 
 enum {
-	F_IGNORE = 1,         /* accepted, warned about, not mapped */
+	F_IGNORE = 1,	      /* accepted, warned about, not mapped */
 	F_CUTOFF_POINTS = 2,  /* `cutoff points n`: v1.20's reading */
 	F_RESCALE_MANUAL = 4, /* the manual's `print xyz rescale f` */
-	F_DRAG_TYPE = 8       /* `dragvel yes type i` (developer build) */
+	F_DRAG_TYPE = 8	      /* `dragvel yes type i` (developer build) */
 };
 
 typedef struct form {
@@ -225,120 +225,115 @@ typedef struct form {
 /* Longest match wins, so `perturbation frequency 1e4` is the frequency and
  * not `perturbation` with a bad flag; table order does not matter. */
 static const form forms[] = {
-	{"system", S_SYSTEM, K_INT, 0, NULL, NULL},
-	{"integrator", S_INTEGRATOR, K_INT, 0, NULL, NULL},
-	{"units", S_UNITS, K_WORD, 0, NULL, "cgs|real"},
-	{"seed", S_SEED, K_INT, 0, NULL, NULL},
-	{"resolution", S_RESOLUTION, K_REAL, 0, NULL, NULL},
-	{"points", S_POINTS, K_INT, 0, NULL, NULL},
-	{"inserting", S_INSERTING, K_FLAG, 0, NULL, NULL},
-	{"removing", S_REMOVING, K_FLAG, 0, NULL, NULL},
-	{"gravity", S_GRAVITY, K_FLAG, 0, NULL, NULL},
-	{"density mass", S_DENSITY_MASS, K_REAL, 0, NULL, NULL},
-	{"density charge", S_DENSITY_CHARGE, K_REAL, 0, NULL, NULL},
-	{"initial length", S_INITIAL_LENGTH, K_REAL, 0, NULL, NULL},
-	{"nozzle cross", S_NOZZLE_CROSS, K_REAL, 0, NULL, NULL},
-	{"nozzle cross section", S_NOZZLE_CROSS, K_REAL, 0, NULL, NULL},
-	{"nozzle stress", S_NOZZLE_STRESS, K_REAL, 0, NULL, NULL},
-	{"nozzle velocity", S_NOZZLE_VELOCITY, K_REAL, 0, NULL, NULL},
-	{"perturb|perturbation", S_PERTURB, K_FLAG, 0, NULL, NULL},
-	{"perturb|perturbation freq|frequency", S_PERTURB_FREQ, K_REAL, 0,
-	 NULL, NULL},
-	{"perturb|perturbation ampl|amplitude", S_PERTURB_AMPL, K_REAL, 0,
-	 NULL, NULL},
-	{"airdrag", S_AIRDRAG, K_FLAG, 0, NULL, NULL},
-	{"airdrag amplitude", S_AIRDRAG_AMPL, K_REAL, 0, NULL, NULL},
-	{"airdrag airdensity", S_AIRDRAG_DENSITY, K_REAL, 0, NULL, NULL},
-	{"airdrag airviscosity", S_AIRDRAG_VISCOSITY, K_REAL, 0, NULL, NULL},
-	{"airdrag airvelocity", S_AIRDRAG_VELOCITY, K_REAL, 0, NULL, NULL},
-	{"viscosity", S_VISCOSITY, K_REAL, 0, NULL, NULL},
-	{"elastic modulus", S_ELASTIC, K_REAL, 0, NULL, NULL},
-	{"yield stress", S_YIELD, K_REAL, 0, NULL, NULL},
-	{"collector distance", S_COLLECTOR, K_REAL, 0, NULL, NULL},
-	{"external potential", S_POTENTIAL, K_REAL, 0, NULL, NULL},
-	{"external potential type", S_POTENTIAL_TYPE, K_INT, 0, NULL, NULL},
-	{"external potential freq|frequency", S_POTENTIAL_FREQ, K_REAL, 0,
-	 NULL, NULL},
-	{"external potential time", S_POTENTIAL_TIME, K_REAL, 0, NULL, NULL},
-	{"external potential vector", S_POTENTIAL_VECTOR, K_VEC3, 0, NULL,
-	 NULL},
-	{"external potential phase", S_POTENTIAL_PHASE, K_REAL, 0, NULL, NULL},
-	{"lorentz", S_LORENTZ, K_FLAG, 0, NULL, NULL},
-	{"magnetic field", S_MAGNETIC, K_VEC3, 0, NULL, NULL},
-	{"job time", S_JOB_TIME, K_SPAN, 0, NULL, NULL},
-	{"close time", S_CLOSE_TIME, K_REAL, 0, NULL, NULL},
-	{"surface tension", S_SURFACE, K_REAL, 0, NULL, NULL},
-	{"timestep", S_TIMESTEP, K_REAL, 0, NULL, NULL},
-	{"final time", S_FINAL_TIME, K_REAL, 0, NULL, NULL},
-	{"printstat list", S_PRINTSTAT_LIST, K_KEYS, 0, NULL, NULL},
-	{"printstat binary", S_NONE, K_NONE, F_IGNORE,
-	 "binary statistics file statdat.dat", NULL},
-	{"print time", S_PRINT_TIME, K_REAL, 0, NULL, NULL},
-	{"print xyz", S_XYZ, K_REAL, 0, NULL, NULL},
-	{"print xyz maxnum|maxnumber", S_XYZ_MAXNUM, K_INT, 0, NULL, NULL},
-	{"print xyz frame", S_XYZ_FRAME, K_REAL, 0, NULL, NULL},
-	{"print xyz rescalexyz", S_XYZ_RESCALE, K_REAL, 0, NULL, NULL},
-	{"print xyz rescale", S_XYZ_RESCALE, K_REAL, F_RESCALE_MANUAL, NULL,
-	 NULL},
-	{"print pdb frame", S_PDB_FRAME, K_REAL, 0, NULL, NULL},
-	{"print pdb rescalepdb", S_PDB_RESCALE, K_REAL, 0, NULL, NULL},
-	{"print pdb tagbead", S_NONE, K_REST, F_IGNORE,
-	 "developer-only anchor tags in the pdb files", NULL},
-	{"print binary", S_NONE, K_REST, F_IGNORE, "developer binary dumps",
-	 NULL},
-	{"print list", S_PRINT_LIST, K_KEYS, 0, NULL, NULL},
-	{"hbfluid", S_HB, K_FLAG, 0, NULL, NULL},
-	{"hbfluid consistency", S_HB_CONSISTENCY, K_REAL, 0, NULL, NULL},
-	{"hbfluid index", S_HB_INDEX, K_REAL, 0, NULL, NULL},
-	{"kvfluid", S_KV, K_FLAG, 0, NULL, NULL},
-	{"dynam|dynamic refin|refinement", S_REFINE, K_FLAG, 0, NULL, NULL},
-	{"dynam|dynamic refin|refinement threshold", S_REFINE_THRESHOLD,
-	 K_REAL, 0, NULL, NULL},
-	{"dynam|dynamic refin|refinement every", S_REFINE_EVERY, K_REAL, 0,
-	 NULL, NULL},
-	{"dynam|dynamic refin|refinement start", S_REFINE_START, K_REAL, 0,
-	 NULL, NULL},
-	{"dynam|dynamic refin|refinement anchor", S_REFINE_ANCHOR, K_REAL, 0,
-	 NULL, NULL},
-	{"evaporation", S_EVAP, K_FLAG, 0, NULL, NULL},
-	{"evaporation polymer frac|fraction", S_EVAP_POLYMER, K_REAL, 0, NULL,
-	 NULL},
-	{"evaporation airviscosity", S_EVAP_AIRVISC, K_REAL, 0, NULL, NULL},
-	{"evaporation temperature", S_EVAP_TEMP, K_REAL, 0, NULL, NULL},
-	{"evaporation umidity", S_EVAP_HUMIDITY, K_REAL, 0, NULL, NULL},
-	{"evaporation bconstant", S_EVAP_B, K_REAL, 0, NULL, NULL},
-	{"evaporation mconstant", S_EVAP_M, K_REAL, 0, NULL, NULL},
-	{"evaporation tconstant", S_EVAP_TEV, K_REAL, 0, NULL, NULL},
-	{"evaporation diffusivity", S_EVAP_DIFF, K_REAL, 0, NULL, NULL},
-	{"evaporation relumidity", S_EVAP_CEQ, K_REAL, 0, NULL, NULL},
-	{"restart", S_NONE, K_WORD, F_IGNORE, "restart from restart.dat",
-	 "yes|reset|no"},
-	{"dragvel", S_DRAGVEL, K_FLAG, 0, NULL, NULL},
-	{"dragvel yes type", S_DRAGVEL, K_REST, F_DRAG_TYPE, NULL, NULL},
-	{"multiple step", S_MULTISTEP, K_FLAG, 0, NULL, NULL},
-	{"multiple step every", S_MULTISTEP_EVERY, K_INT, 0, NULL, NULL},
-	{"primary cutoff", S_PRIMARY_CUTOFF, K_REAL, 0, NULL, NULL},
-	{"maximum displ|displacement", S_MAX_DISPL, K_REAL, 0, NULL, NULL},
-	{"cutoff", S_CUTOFF, K_REAL, 0, NULL, NULL},
-	{"cutoff points", S_CUTOFF, K_REAL, F_CUTOFF_POINTS, NULL, NULL},
-	/* Developer-build directives: the released original refuses them. */
-	{"variable mass", S_VM, K_FLAG, 0, NULL, NULL},
-	{"variable mass npdist", S_VM_DIST, K_REAL, 0, NULL, NULL},
-	{"variable mass npradius", S_VM_RADIUS, K_REAL, 0, NULL, NULL},
-	{"variable mass npmass", S_VM_DENSITY, K_REAL, 0, NULL, NULL},
-	{"variable mass deviation|correlation|typemass|lenprobmassa", S_NONE,
-	 K_REST, F_IGNORE, "version 1.20's random bead masses", NULL},
-	{"variable charge", S_NONE, K_REST, F_IGNORE,
-	 "developer-only variable bead charge", NULL},
-	{"wall", S_NONE, K_REST, F_IGNORE,
-	 "developer-only soft wall behind the nozzle", NULL},
-	{"mirror", S_NONE, K_REST, F_IGNORE, "developer-only image charges",
-	 NULL},
-	{"breakup", S_NONE, K_REST, F_IGNORE, "developer-only jet break-up",
-	 NULL},
-	{"ultimate strength", S_NONE, K_REST, F_IGNORE,
-	 "developer-only jet break-up", NULL},
-	{"finish", S_NONE, K_NONE, 0, NULL, NULL},
+    {"system", S_SYSTEM, K_INT, 0, NULL, NULL},
+    {"integrator", S_INTEGRATOR, K_INT, 0, NULL, NULL},
+    {"units", S_UNITS, K_WORD, 0, NULL, "cgs|real"},
+    {"seed", S_SEED, K_INT, 0, NULL, NULL},
+    {"resolution", S_RESOLUTION, K_REAL, 0, NULL, NULL},
+    {"points", S_POINTS, K_INT, 0, NULL, NULL},
+    {"inserting", S_INSERTING, K_FLAG, 0, NULL, NULL},
+    {"removing", S_REMOVING, K_FLAG, 0, NULL, NULL},
+    {"gravity", S_GRAVITY, K_FLAG, 0, NULL, NULL},
+    {"density mass", S_DENSITY_MASS, K_REAL, 0, NULL, NULL},
+    {"density charge", S_DENSITY_CHARGE, K_REAL, 0, NULL, NULL},
+    {"initial length", S_INITIAL_LENGTH, K_REAL, 0, NULL, NULL},
+    {"nozzle cross", S_NOZZLE_CROSS, K_REAL, 0, NULL, NULL},
+    {"nozzle cross section", S_NOZZLE_CROSS, K_REAL, 0, NULL, NULL},
+    {"nozzle stress", S_NOZZLE_STRESS, K_REAL, 0, NULL, NULL},
+    {"nozzle velocity", S_NOZZLE_VELOCITY, K_REAL, 0, NULL, NULL},
+    {"perturb|perturbation", S_PERTURB, K_FLAG, 0, NULL, NULL},
+    {"perturb|perturbation freq|frequency", S_PERTURB_FREQ, K_REAL, 0, NULL,
+     NULL},
+    {"perturb|perturbation ampl|amplitude", S_PERTURB_AMPL, K_REAL, 0, NULL,
+     NULL},
+    {"airdrag", S_AIRDRAG, K_FLAG, 0, NULL, NULL},
+    {"airdrag amplitude", S_AIRDRAG_AMPL, K_REAL, 0, NULL, NULL},
+    {"airdrag airdensity", S_AIRDRAG_DENSITY, K_REAL, 0, NULL, NULL},
+    {"airdrag airviscosity", S_AIRDRAG_VISCOSITY, K_REAL, 0, NULL, NULL},
+    {"airdrag airvelocity", S_AIRDRAG_VELOCITY, K_REAL, 0, NULL, NULL},
+    {"viscosity", S_VISCOSITY, K_REAL, 0, NULL, NULL},
+    {"elastic modulus", S_ELASTIC, K_REAL, 0, NULL, NULL},
+    {"yield stress", S_YIELD, K_REAL, 0, NULL, NULL},
+    {"collector distance", S_COLLECTOR, K_REAL, 0, NULL, NULL},
+    {"external potential", S_POTENTIAL, K_REAL, 0, NULL, NULL},
+    {"external potential type", S_POTENTIAL_TYPE, K_INT, 0, NULL, NULL},
+    {"external potential freq|frequency", S_POTENTIAL_FREQ, K_REAL, 0, NULL,
+     NULL},
+    {"external potential time", S_POTENTIAL_TIME, K_REAL, 0, NULL, NULL},
+    {"external potential vector", S_POTENTIAL_VECTOR, K_VEC3, 0, NULL, NULL},
+    {"external potential phase", S_POTENTIAL_PHASE, K_REAL, 0, NULL, NULL},
+    {"lorentz", S_LORENTZ, K_FLAG, 0, NULL, NULL},
+    {"magnetic field", S_MAGNETIC, K_VEC3, 0, NULL, NULL},
+    {"job time", S_JOB_TIME, K_SPAN, 0, NULL, NULL},
+    {"close time", S_CLOSE_TIME, K_REAL, 0, NULL, NULL},
+    {"surface tension", S_SURFACE, K_REAL, 0, NULL, NULL},
+    {"timestep", S_TIMESTEP, K_REAL, 0, NULL, NULL},
+    {"final time", S_FINAL_TIME, K_REAL, 0, NULL, NULL},
+    {"printstat list", S_PRINTSTAT_LIST, K_KEYS, 0, NULL, NULL},
+    {"printstat binary", S_NONE, K_NONE, F_IGNORE,
+     "binary statistics file statdat.dat", NULL},
+    {"print time", S_PRINT_TIME, K_REAL, 0, NULL, NULL},
+    {"print xyz", S_XYZ, K_REAL, 0, NULL, NULL},
+    {"print xyz maxnum|maxnumber", S_XYZ_MAXNUM, K_INT, 0, NULL, NULL},
+    {"print xyz frame", S_XYZ_FRAME, K_REAL, 0, NULL, NULL},
+    {"print xyz rescalexyz", S_XYZ_RESCALE, K_REAL, 0, NULL, NULL},
+    {"print xyz rescale", S_XYZ_RESCALE, K_REAL, F_RESCALE_MANUAL, NULL, NULL},
+    {"print pdb frame", S_PDB_FRAME, K_REAL, 0, NULL, NULL},
+    {"print pdb rescalepdb", S_PDB_RESCALE, K_REAL, 0, NULL, NULL},
+    {"print pdb tagbead", S_NONE, K_REST, F_IGNORE,
+     "developer-only anchor tags in the pdb files", NULL},
+    {"print binary", S_NONE, K_REST, F_IGNORE, "developer binary dumps", NULL},
+    {"print list", S_PRINT_LIST, K_KEYS, 0, NULL, NULL},
+    {"hbfluid", S_HB, K_FLAG, 0, NULL, NULL},
+    {"hbfluid consistency", S_HB_CONSISTENCY, K_REAL, 0, NULL, NULL},
+    {"hbfluid index", S_HB_INDEX, K_REAL, 0, NULL, NULL},
+    {"kvfluid", S_KV, K_FLAG, 0, NULL, NULL},
+    {"dynam|dynamic refin|refinement", S_REFINE, K_FLAG, 0, NULL, NULL},
+    {"dynam|dynamic refin|refinement threshold", S_REFINE_THRESHOLD, K_REAL, 0,
+     NULL, NULL},
+    {"dynam|dynamic refin|refinement every", S_REFINE_EVERY, K_REAL, 0, NULL,
+     NULL},
+    {"dynam|dynamic refin|refinement start", S_REFINE_START, K_REAL, 0, NULL,
+     NULL},
+    {"dynam|dynamic refin|refinement anchor", S_REFINE_ANCHOR, K_REAL, 0, NULL,
+     NULL},
+    {"evaporation", S_EVAP, K_FLAG, 0, NULL, NULL},
+    {"evaporation polymer frac|fraction", S_EVAP_POLYMER, K_REAL, 0, NULL,
+     NULL},
+    {"evaporation airviscosity", S_EVAP_AIRVISC, K_REAL, 0, NULL, NULL},
+    {"evaporation temperature", S_EVAP_TEMP, K_REAL, 0, NULL, NULL},
+    {"evaporation umidity", S_EVAP_HUMIDITY, K_REAL, 0, NULL, NULL},
+    {"evaporation bconstant", S_EVAP_B, K_REAL, 0, NULL, NULL},
+    {"evaporation mconstant", S_EVAP_M, K_REAL, 0, NULL, NULL},
+    {"evaporation tconstant", S_EVAP_TEV, K_REAL, 0, NULL, NULL},
+    {"evaporation diffusivity", S_EVAP_DIFF, K_REAL, 0, NULL, NULL},
+    {"evaporation relumidity", S_EVAP_CEQ, K_REAL, 0, NULL, NULL},
+    {"restart", S_NONE, K_WORD, F_IGNORE, "restart from restart.dat",
+     "yes|reset|no"},
+    {"dragvel", S_DRAGVEL, K_FLAG, 0, NULL, NULL},
+    {"dragvel yes type", S_DRAGVEL, K_REST, F_DRAG_TYPE, NULL, NULL},
+    {"multiple step", S_MULTISTEP, K_FLAG, 0, NULL, NULL},
+    {"multiple step every", S_MULTISTEP_EVERY, K_INT, 0, NULL, NULL},
+    {"primary cutoff", S_PRIMARY_CUTOFF, K_REAL, 0, NULL, NULL},
+    {"maximum displ|displacement", S_MAX_DISPL, K_REAL, 0, NULL, NULL},
+    {"cutoff", S_CUTOFF, K_REAL, 0, NULL, NULL},
+    {"cutoff points", S_CUTOFF, K_REAL, F_CUTOFF_POINTS, NULL, NULL},
+    /* Developer-build directives: the released original refuses them. */
+    {"variable mass", S_VM, K_FLAG, 0, NULL, NULL},
+    {"variable mass npdist", S_VM_DIST, K_REAL, 0, NULL, NULL},
+    {"variable mass npradius", S_VM_RADIUS, K_REAL, 0, NULL, NULL},
+    {"variable mass npmass", S_VM_DENSITY, K_REAL, 0, NULL, NULL},
+    {"variable mass deviation|correlation|typemass|lenprobmassa", S_NONE,
+     K_REST, F_IGNORE, "version 1.20's random bead masses", NULL},
+    {"variable charge", S_NONE, K_REST, F_IGNORE,
+     "developer-only variable bead charge", NULL},
+    {"wall", S_NONE, K_REST, F_IGNORE,
+     "developer-only soft wall behind the nozzle", NULL},
+    {"mirror", S_NONE, K_REST, F_IGNORE, "developer-only image charges", NULL},
+    {"breakup", S_NONE, K_REST, F_IGNORE, "developer-only jet break-up", NULL},
+    {"ultimate strength", S_NONE, K_REST, F_IGNORE,
+     "developer-only jet break-up", NULL},
+    {"finish", S_NONE, K_NONE, 0, NULL, NULL},
 };
 
 #define NFORMS (sizeof forms / sizeof forms[0])
@@ -346,11 +341,11 @@ static const form forms[] = {
 /* The observables of spec §7.1, matched whole (the original's prefix
  * matching turned `time` into `t` and `stress` into `st`). */
 static const char *const known_keys[] = {
-	"t",    "ts",   "x",    "y",   "z",    "xs",   "ys",   "zs",  "st",
-	"sts",  "vx",   "vy",   "vz",  "vxs",  "vys",  "vzs",  "yz",  "yzs",
-	"mass", "q",    "cpu",  "cpur", "cpue", "n",   "f",    "l",   "curn",
-	"curc", "vn",   "vc",   "svc", "mfn",  "mfc",  "rc",   "rrr", "lp",
-	"rlp",  "nref", "angl", "mxst", "mxsx", "nms", "erms", "v",
+    "t",    "ts",   "x",    "y",    "z",    "xs",  "ys",   "zs",  "st",
+    "sts",  "vx",   "vy",   "vz",   "vxs",  "vys", "vzs",  "yz",  "yzs",
+    "mass", "q",    "cpu",  "cpur", "cpue", "n",   "f",	   "l",	  "curn",
+    "curc", "vn",   "vc",   "svc",  "mfn",  "mfc", "rc",   "rrr", "lp",
+    "rlp",  "nref", "angl", "mxst", "mxsx", "nms", "erms", "v",
 };
 
 #define NKEYS (sizeof known_keys / sizeof known_keys[0])
@@ -358,15 +353,15 @@ static const char *const known_keys[] = {
 #define NUM_TEXT 128
 
 typedef struct slot_val {
-	int line;            /* 0: not given */
-	int flags;           /* form flags of the line that set it */
-	int yes;             /* K_FLAG */
-	long i;              /* K_INT */
-	double x;            /* K_REAL */
+	int line;	     /* 0: not given */
+	int flags;	     /* form flags of the line that set it */
+	int yes;	     /* K_FLAG */
+	long i;		     /* K_INT */
+	double x;	     /* K_REAL */
 	char text[NUM_TEXT]; /* the value as C number text, or the word */
-	double vec[3];       /* K_VEC3 */
+	double vec[3];	     /* K_VEC3 */
 	char vtext[3][NUM_TEXT];
-	char *list;          /* K_KEYS: space-separated, owned */
+	char *list; /* K_KEYS: space-separated, owned */
 } slot_val;
 
 typedef struct reader {
@@ -379,7 +374,7 @@ typedef struct reader {
 } reader;
 
 static void warnf(reader *r, int line, const char *fmt, ...)
-	__attribute__((format(printf, 3, 4)));
+    __attribute__((format(printf, 3, 4)));
 
 static void warnf(reader *r, int line, const char *fmt, ...)
 {
@@ -394,7 +389,7 @@ static void warnf(reader *r, int line, const char *fmt, ...)
 }
 
 static void notef(reader *r, int line, const char *fmt, ...)
-	__attribute__((format(printf, 3, 4)));
+    __attribute__((format(printf, 3, 4)));
 
 static void notef(reader *r, int line, const char *fmt, ...)
 {
@@ -408,7 +403,8 @@ static void notef(reader *r, int line, const char *fmt, ...)
 	fputc('\n', r->warn);
 }
 
-/* ---- numbers -------------------------------------------------------------- */
+/* ---- numbers --------------------------------------------------------------
+ */
 
 /* Converts a Fortran or C real ("1.d-8", "10000.d", "1.d+4", "2.5e3") to C
  * number text ("1e-8", "10000", "1e+4", "2.5e3") that strtod reads to the
@@ -519,7 +515,8 @@ static void double_text(char *out, size_t n, double x)
 	}
 }
 
-/* ---- matching ------------------------------------------------------------- */
+/* ---- matching -------------------------------------------------------------
+ */
 
 /* Both sides cut to 63 characters: a hint needs no more. */
 static size_t edit_distance(const char *a, const char *b)
@@ -572,9 +569,9 @@ static size_t pick_spelling(const char *w, size_t len, const char *tok,
 		size_t al = bar ? (size_t)(bar - p) : (size_t)(end - p);
 		if (al > 63)
 			al = 63;
-		size_t score = tok ? js_edit_distance_n(p, al, tok,
-							tl > 63 ? 63 : tl)
-				   : (size_t)(64 - al);
+		size_t score =
+		    tok ? js_edit_distance_n(p, al, tok, tl > 63 ? 63 : tl)
+			: (size_t)(64 - al);
 		if (score < best || (score == best && al > bestlen)) {
 			best = score;
 			bestlen = al;
@@ -616,8 +613,7 @@ static int form_match(const form *f, char **tok, int ntok)
 }
 
 /* The form's words, spelled like the user's words where they are close. */
-static void form_name(const form *f, char **tok, int ntok, char *out,
-		      size_t n)
+static void form_name(const form *f, char **tok, int ntok, char *out, size_t n)
 {
 	size_t k = 0;
 	const char *p = f->words;
@@ -625,7 +621,8 @@ static void form_name(const form *f, char **tok, int ntok, char *out,
 		const char *end = strchr(p, ' ');
 		size_t len = end ? (size_t)(end - p) : strlen(p);
 		const char *sp;
-		size_t sl = pick_spelling(p, len, i < ntok ? tok[i] : NULL, &sp);
+		size_t sl =
+		    pick_spelling(p, len, i < ntok ? tok[i] : NULL, &sp);
 		if (i)
 			out[k++] = ' ';
 		if (sl > n - 1 - k)
@@ -652,8 +649,8 @@ static void join(char **tok, int n, char *out, size_t size)
 		return;
 	out[0] = '\0';
 	for (int i = 0; i < n && k + 1 < size; i++) {
-		int m = snprintf(out + k, size - k, "%s%s", i ? " " : "",
-				 tok[i]);
+		int m =
+		    snprintf(out + k, size - k, "%s%s", i ? " " : "", tok[i]);
 		if (m < 0)
 			break;
 		k += (size_t)m;
@@ -712,22 +709,18 @@ static int unknown_directive(reader *r, int line, char **tok, int ntok)
 			   r->file, line, typed, best);
 }
 
-/* ---- one line ------------------------------------------------------------- */
+/* ---- one line -------------------------------------------------------------
+ */
 
 /* What the form takes, for messages; buf holds K_WORD's "a, b or c". */
 static const char *expected(const form *f, char *buf, size_t n)
 {
 	switch (f->kind) {
-	case K_REAL:
-		return "one number";
-	case K_INT:
-		return "one integer";
-	case K_FLAG:
-		return "yes or no";
-	case K_KEYS:
-		return "a list of observable keys";
-	case K_VEC3:
-		return "three numbers";
+	case K_REAL: return "one number";
+	case K_INT: return "one integer";
+	case K_FLAG: return "yes or no";
+	case K_KEYS: return "a list of observable keys";
+	case K_VEC3: return "three numbers";
 	case K_SPAN:
 		return "a time in seconds, optionally followed by m, h or d, "
 		       "or indef";
@@ -747,8 +740,7 @@ static const char *expected(const form *f, char *buf, size_t n)
 		buf[k] = '\0';
 		return buf;
 	}
-	default:
-		return "no value";
+	default: return "no value";
 	}
 }
 
@@ -777,8 +769,7 @@ static int has_sub_forms(const form *f, int k)
 	return 0;
 }
 
-static void append_sub_forms(reader *r, const form *f, int k,
-			     const char *name)
+static void append_sub_forms(reader *r, const form *f, int k, const char *name)
 {
 	char sub[128], exp[64];
 	js_diag_append(r->d, " ('%s' takes %s, or is one of:", name,
@@ -812,9 +803,8 @@ static int bad_value(reader *r, int line, const form *f, int k,
 			    "%s:%d: '%s': '%s' is out of range", r->file, line,
 			    name, bad);
 	else
-		js_diag_set(r->d, JS_ERR_CONFIG,
-			    "%s:%d: '%s': '%s' is not %s", r->file, line, name,
-			    bad,
+		js_diag_set(r->d, JS_ERR_CONFIG, "%s:%d: '%s': '%s' is not %s",
+			    r->file, line, name, bad,
 			    f->kind == K_REAL  ? "a number"
 			    : f->kind == K_INT ? "an integer"
 					       : expected(f, exp, sizeof exp));
@@ -900,8 +890,8 @@ static int read_vec3(reader *r, int line, const form *f, int k,
 					   r->file, line, name,
 					   expected(f, exp, sizeof exp), c);
 		}
-		int rc = real_text(tok[k + c], sv->vtext[c], NUM_TEXT,
-				   &sv->vec[c]);
+		int rc =
+		    real_text(tok[k + c], sv->vtext[c], NUM_TEXT, &sv->vec[c]);
 		if (rc != 1)
 			return bad_value(r, line, f, k + c, name, tok, ntok,
 					 rc < 0);
@@ -933,8 +923,7 @@ static int read_span(reader *r, int line, const form *f, int k,
 		const char *word;
 		double s;
 	} units[] = {{"s", 1.0}, {"m", 60.0}, {"h", 3600.0}, {"d", 86400.0}};
-	for (size_t u = 0; nval > 1 && u < sizeof units / sizeof units[0];
-	     u++)
+	for (size_t u = 0; nval > 1 && u < sizeof units / sizeof units[0]; u++)
 		if (strcmp(val[1], units[u].word) == 0) {
 			sv->x *= units[u].s;
 			*nused = 2;
@@ -959,18 +948,15 @@ static int read_value(reader *r, int line, const form *f, int k,
 	int nval = ntok - k;
 	*nused = 1;
 	switch (f->kind) {
-	case K_NONE:
-		*nused = 0;
-		break;
-	case K_REST:
-		*nused = nval;
-		break;
+	case K_NONE: *nused = 0; break;
+	case K_REST: *nused = nval; break;
 	case K_REAL: {
 		if (!nval)
 			return bad_value(r, line, f, k, name, tok, ntok, 0);
 		int rc = real_text(val[0], sv->text, sizeof sv->text, &sv->x);
 		if (rc != 1)
-			return bad_value(r, line, f, k, name, tok, ntok, rc < 0);
+			return bad_value(r, line, f, k, name, tok, ntok,
+					 rc < 0);
 		break;
 	}
 	case K_INT: {
@@ -978,7 +964,8 @@ static int read_value(reader *r, int line, const form *f, int k,
 			return bad_value(r, line, f, k, name, tok, ntok, 0);
 		int rc = int_text(val[0], sv->text, sizeof sv->text, &sv->i);
 		if (rc != 1)
-			return bad_value(r, line, f, k, name, tok, ntok, rc < 0);
+			return bad_value(r, line, f, k, name, tok, ntok,
+					 rc < 0);
 		break;
 	}
 	case K_FLAG:
@@ -1006,16 +993,16 @@ static int read_value(reader *r, int line, const form *f, int k,
 
 /* The model numbers the original accepts (system, integrator, potential
  * type). */
-static int check_choice(reader *r, int line, const form *f,
-			const slot_val *sv)
+static int check_choice(reader *r, int line, const form *f, const slot_val *sv)
 {
 	if (f->slot == S_SYSTEM && sv->i == 2) {
-		return js_diag_set(r->d, JS_ERR_CONFIG,
-				   "%s:%d: 'system 2' is not a working model "
-				   "(the original stores it as 1-D and stops at "
-				   "the first force call); use system 1 (1-D), "
-				   "3 (3-D) or 4 (3-D with air drag)",
-				   r->file, line);
+		return js_diag_set(
+		    r->d, JS_ERR_CONFIG,
+		    "%s:%d: 'system 2' is not a working model "
+		    "(the original stores it as 1-D and stops at "
+		    "the first force call); use system 1 (1-D), "
+		    "3 (3-D) or 4 (3-D with air drag)",
+		    r->file, line);
 	}
 	if (f->slot == S_SYSTEM && sv->i != 1 && sv->i != 3 && sv->i != 4)
 		return js_diag_set(r->d, JS_ERR_CONFIG,
@@ -1023,17 +1010,19 @@ static int check_choice(reader *r, int line, const form *f,
 				   "or 4 (3-D with air drag); found %ld",
 				   r->file, line, sv->i);
 	if (f->slot == S_INTEGRATOR && (sv->i < 1 || sv->i > 4))
-		return js_diag_set(r->d, JS_ERR_CONFIG,
-				   "%s:%d: 'integrator' must be 1 (Euler), 2 "
-				   "(Heun), 3 (Runge-Kutta) or 4 (Platen); found "
-				   "%ld",
-				   r->file, line, sv->i);
+		return js_diag_set(
+		    r->d, JS_ERR_CONFIG,
+		    "%s:%d: 'integrator' must be 1 (Euler), 2 "
+		    "(Heun), 3 (Runge-Kutta) or 4 (Platen); found "
+		    "%ld",
+		    r->file, line, sv->i);
 	if (f->slot == S_POTENTIAL_TYPE && (sv->i < 0 || sv->i > 3))
-		return js_diag_set(r->d, JS_ERR_CONFIG,
-				   "%s:%d: 'external potential type' must be 0 "
-				   "(constant), 1 (square wave), 2 (RC-filtered "
-				   "square wave) or 3 (rotating field); found %ld",
-				   r->file, line, sv->i);
+		return js_diag_set(
+		    r->d, JS_ERR_CONFIG,
+		    "%s:%d: 'external potential type' must be 0 "
+		    "(constant), 1 (square wave), 2 (RC-filtered "
+		    "square wave) or 3 (rotating field); found %ld",
+		    r->file, line, sv->i);
 	return JS_OK;
 }
 
@@ -1052,15 +1041,17 @@ static int store_value(reader *r, int line, const form *f, const char *name,
 				   old->line);
 	}
 	if (f->flags & F_CUTOFF_POINTS)
-		warnf(r, line, "'%s %s' read as version 1.20 reads it: Coulomb "
-			       "cutoff = %s cm, and 'points' is not set "
-			       "(version 1.21 reads it as 'points %s')",
+		warnf(r, line,
+		      "'%s %s' read as version 1.20 reads it: Coulomb "
+		      "cutoff = %s cm, and 'points' is not set "
+		      "(version 1.21 reads it as 'points %s')",
 		      name, val[0], sv->text, sv->text);
 	if (f->flags & F_RESCALE_MANUAL)
-		warnf(r, line, "'%s' read as the manual means it (rescale "
-			       "factor %s); the original reads it as 'print xyz "
-			       "%s' (traj.xyz every %s s); write 'print xyz "
-			       "rescalexyz'",
+		warnf(r, line,
+		      "'%s' read as the manual means it (rescale "
+		      "factor %s); the original reads it as 'print xyz "
+		      "%s' (traj.xyz every %s s); write 'print xyz "
+		      "rescalexyz'",
 		      name, sv->text, sv->text, sv->text);
 	*old = *sv;
 	return JS_OK;
@@ -1104,8 +1095,9 @@ static int read_directive(reader *r, int line, char **tok, int ntok)
 	if (f->flags & F_DRAG_TYPE) {
 		sv.yes = 1;
 		snprintf(sv.text, sizeof sv.text, "yes");
-		warnf(r, line, "'%s' (developer-only dragging-velocity type) "
-			       "is not implemented; read as 'dragvel yes'",
+		warnf(r, line,
+		      "'%s' (developer-only dragging-velocity type) "
+		      "is not implemented; read as 'dragvel yes'",
 		      name);
 	}
 	return store_value(r, line, f, name, val, &sv);
@@ -1125,8 +1117,8 @@ static int split_line(char *buf, char ***tok, size_t *cap)
 	     t = strtok_r(NULL, " \t\r\n\v\f", &save)) {
 		if (n == *cap) {
 			size_t c = *cap ? 2 * *cap : 64;
-			char **g = c <= INT_MAX ? realloc(*tok, c * sizeof *g)
-						: NULL;
+			char **g =
+			    c <= INT_MAX ? realloc(*tok, c * sizeof *g) : NULL;
 			if (!g)
 				return -1;
 			*tok = g;
@@ -1188,7 +1180,8 @@ static int read_file(reader *r, FILE *fp)
 	return JS_OK;
 }
 
-/* ---- checks across lines -------------------------------------------------- */
+/* ---- checks across lines --------------------------------------------------
+ */
 
 static int given(const reader *r, int s)
 {
@@ -1226,14 +1219,13 @@ static int check_field_3d(reader *r)
 {
 	long sys = r->v[S_SYSTEM].i;
 	if (given(r, S_POTENTIAL_VECTOR) && !rotating_field(r))
-		return js_diag_set(r->d, JS_ERR_CONFIG,
-				   "%s:%d: 'external potential vector' is read "
-				   "only with 'external potential type 3' (the "
-				   "rotating field); found type %ld",
-				   r->file, r->v[S_POTENTIAL_VECTOR].line,
-				   given(r, S_POTENTIAL_TYPE)
-					   ? r->v[S_POTENTIAL_TYPE].i
-					   : 0L);
+		return js_diag_set(
+		    r->d, JS_ERR_CONFIG,
+		    "%s:%d: 'external potential vector' is read "
+		    "only with 'external potential type 3' (the "
+		    "rotating field); found type %ld",
+		    r->file, r->v[S_POTENTIAL_VECTOR].line,
+		    given(r, S_POTENTIAL_TYPE) ? r->v[S_POTENTIAL_TYPE].i : 0L);
 	if (rotating_field(r) && sys == 1)
 		return js_diag_set(r->d, JS_ERR_CONFIG,
 				   "%s:%d: 'external potential type 3' (field "
@@ -1254,33 +1246,32 @@ static int check_field_3d(reader *r)
 static int check_input(reader *r)
 {
 	static const int mandatory[] = {
-		S_SYSTEM,	S_INTEGRATOR,	  S_TIMESTEP,
-		S_FINAL_TIME,	S_INITIAL_LENGTH, S_NOZZLE_CROSS,
-		S_DENSITY_MASS, S_DENSITY_CHARGE, S_VISCOSITY,
-		S_ELASTIC,	S_COLLECTOR,
+	    S_SYSTEM,	      S_INTEGRATOR,   S_TIMESTEP,     S_FINAL_TIME,
+	    S_INITIAL_LENGTH, S_NOZZLE_CROSS, S_DENSITY_MASS, S_DENSITY_CHARGE,
+	    S_VISCOSITY,      S_ELASTIC,      S_COLLECTOR,
 	};
 	/* Sub-directives a switch needs, as the original checks them. */
 	static const int needs[][2] = {
-		{S_PERTURB, S_PERTURB_FREQ},
-		{S_PERTURB, S_PERTURB_AMPL},
-		{S_AIRDRAG, S_AIRDRAG_AMPL},
-		{S_AIRDRAG, S_AIRDRAG_DENSITY},
-		{S_AIRDRAG, S_AIRDRAG_VISCOSITY},
-		{S_HB, S_HB_CONSISTENCY},
-		{S_HB, S_HB_INDEX},
-		{S_MULTISTEP, S_MULTISTEP_EVERY},
-		{S_MULTISTEP, S_PRIMARY_CUTOFF},
-		{S_REFINE, S_REFINE_EVERY},
-		{S_REFINE, S_REFINE_THRESHOLD},
-		{S_EVAP, S_EVAP_POLYMER},
-		{S_EVAP, S_EVAP_AIRVISC},
-		{S_EVAP, S_EVAP_TEMP},
-		{S_EVAP, S_EVAP_HUMIDITY},
-		{S_EVAP, S_EVAP_B},
-		{S_EVAP, S_EVAP_M},
-		{S_VM, S_VM_DIST},
-		{S_VM, S_VM_RADIUS},
-		{S_VM, S_VM_DENSITY},
+	    {S_PERTURB, S_PERTURB_FREQ},
+	    {S_PERTURB, S_PERTURB_AMPL},
+	    {S_AIRDRAG, S_AIRDRAG_AMPL},
+	    {S_AIRDRAG, S_AIRDRAG_DENSITY},
+	    {S_AIRDRAG, S_AIRDRAG_VISCOSITY},
+	    {S_HB, S_HB_CONSISTENCY},
+	    {S_HB, S_HB_INDEX},
+	    {S_MULTISTEP, S_MULTISTEP_EVERY},
+	    {S_MULTISTEP, S_PRIMARY_CUTOFF},
+	    {S_REFINE, S_REFINE_EVERY},
+	    {S_REFINE, S_REFINE_THRESHOLD},
+	    {S_EVAP, S_EVAP_POLYMER},
+	    {S_EVAP, S_EVAP_AIRVISC},
+	    {S_EVAP, S_EVAP_TEMP},
+	    {S_EVAP, S_EVAP_HUMIDITY},
+	    {S_EVAP, S_EVAP_B},
+	    {S_EVAP, S_EVAP_M},
+	    {S_VM, S_VM_DIST},
+	    {S_VM, S_VM_RADIUS},
+	    {S_VM, S_VM_DENSITY},
 	};
 	int n = 0;
 	char what[128];
@@ -1336,8 +1327,7 @@ static int check_input(reader *r)
 	long sys = r->v[S_SYSTEM].i;
 	if (check_field_3d(r) != JS_OK)
 		return r->d->status;
-	if (on(r, S_AIRDRAG) &&
-	    (sys != 4 || r->v[S_INTEGRATOR].i != 4))
+	if (on(r, S_AIRDRAG) && (sys != 4 || r->v[S_INTEGRATOR].i != 4))
 		return js_diag_set(r->d, JS_ERR_CONFIG,
 				   "%s:%d: 'airdrag yes' needs 'system 4' and "
 				   "'integrator 4' (Platen); found system %ld "
@@ -1362,7 +1352,8 @@ static int check_input(reader *r)
 		return js_diag_set(r->d, JS_ERR_CONFIG,
 				   "%s:%d: 'kvfluid yes' works with system 1 "
 				   "or 3, not with system 4 (line %d)",
-				   r->file, r->v[S_KV].line, r->v[S_SYSTEM].line);
+				   r->file, r->v[S_KV].line,
+				   r->v[S_SYSTEM].line);
 	return JS_OK;
 }
 
@@ -1374,20 +1365,22 @@ static void warn_unused(reader *r, int sw, const int *sub, size_t nsub,
 		return;
 	for (size_t i = 0; i < nsub; i++)
 		if (given(r, sub[i]))
-			warnf(r, r->v[sub[i]].line, "'%s' has no effect %s; "
-						    "ignored",
+			warnf(r, r->v[sub[i]].line,
+			      "'%s' has no effect %s; "
+			      "ignored",
 			      slot_name[sub[i]], why);
 }
 
-/* ---- writing the config --------------------------------------------------- */
+/* ---- writing the config ---------------------------------------------------
+ */
 
 typedef struct emitter {
 	reader *r;
 	int rc;
 } emitter;
 
-static void put(emitter *e, const char *sec, const char *key,
-		const char *value, int line)
+static void put(emitter *e, const char *sec, const char *key, const char *value,
+		int line)
 {
 	if (e->rc != JS_OK)
 		return;
@@ -1405,8 +1398,8 @@ static void put_section(emitter *e, const char *sec, int line)
 {
 	if (e->rc != JS_OK || js_config_find_section(e->r->cfg, sec))
 		return;
-	e->rc = js_config_add_section(e->r->cfg, sec, e->r->file, line,
-				      e->r->d);
+	e->rc =
+	    js_config_add_section(e->r->cfg, sec, e->r->file, line, e->r->d);
 }
 
 /* Section sec at the line of the first given slot of the list (ending
@@ -1533,13 +1526,15 @@ static void emit_coulomb(reader *r, emitter *e)
 	/* multiple step yes: version 1.21's multiple-time-step Coulomb
 	 * (spec 6.6), with its bugs fixed (see plugins/forces/coulomb_mts.c) */
 	int mts = on(r, S_MULTISTEP);
-	put(e, "force.coulomb", "plugin", mts ? "coulomb_mts" : "coulomb_direct",
+	put(e, "force.coulomb", "plugin",
+	    mts ? "coulomb_mts" : "coulomb_direct",
 	    mts ? r->v[S_MULTISTEP].line
 		: line_of(r, S_CUTOFF, S_DENSITY_CHARGE));
 	put_slot(e, "force.coulomb", "cutoff", S_CUTOFF);
 	if (mts) {
 		put_slot(e, "force.coulomb", "every", S_MULTISTEP_EVERY);
-		put_slot(e, "force.coulomb", "primary_cutoff", S_PRIMARY_CUTOFF);
+		put_slot(e, "force.coulomb", "primary_cutoff",
+			 S_PRIMARY_CUTOFF);
 		put_slot(e, "force.coulomb", "max_displacement", S_MAX_DISPL);
 	}
 }
@@ -1788,8 +1783,7 @@ static void warn_dropped(reader *r)
 	warn_unused(r, S_AIRDRAG, air, 4, "without 'airdrag yes'");
 	warn_unused(r, S_HB, hb, 2, "without 'hbfluid yes'");
 	warn_unused(r, S_MULTISTEP, ms, 3, "without 'multiple step yes'");
-	warn_unused(r, S_REFINE, ref, 4,
-		    "without 'dynamic refinement yes'");
+	warn_unused(r, S_REFINE, ref, 4, "without 'dynamic refinement yes'");
 	warn_dropped_devline(r);
 	static const int evap[] = {S_EVAP_POLYMER,  S_EVAP_AIRVISC, S_EVAP_TEMP,
 				   S_EVAP_HUMIDITY, S_EVAP_B,	    S_EVAP_M,

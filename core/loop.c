@@ -15,7 +15,7 @@ static int after_change(js_run *r)
 	    JS_OK)
 		return js_diag_set(r->d, JS_ERR_NOMEM, "out of memory");
 	((const js_integrator_ops *)r->integrator->plugin->ops)
-		->reset(r->integrator->self);
+	    ->reset(r->integrator->self);
 	return JS_OK;
 }
 
@@ -24,8 +24,8 @@ static int force_updates(js_run *r);
 static const char *comp_name(const js_run *r, size_t c)
 {
 	static const char *const n1[] = {"x", "vx", "stress"};
-	static const char *const n3[] = {"x", "y", "z", "vx", "vy", "vz",
-					 "stress"};
+	static const char *const n3[] = {"x",  "y",  "z",     "vx",
+					 "vy", "vz", "stress"};
 	if (c >= (size_t)r->jet.nbase)
 		return r->beads[c - (size_t)r->jet.nbase].decl->name;
 	return r->jet.dim == 1 ? n1[c] : n3[c];
@@ -42,45 +42,43 @@ static int check_stable_chain(js_run *r, const js_jet *j)
 		for (size_t i = 0; i < n; i++)
 			if (!isfinite(y[c * n + i]))
 				return js_diag_set(
-					r->d, JS_ERR_UNSTABLE,
-					"numerical instability at t = %.10g s "
-					"(step %llu): bead %llu (of %zu) has "
-					"%s = %g; reduce run.timestep (now %g "
-					"s) or choose an adaptive integrator",
-					t_s, j->nstep,
-					r->obs.removed_total + i, n - 1,
-					comp_name(r, c), y[c * n + i],
-					r->dt * r->units.t0);
+				    r->d, JS_ERR_UNSTABLE,
+				    "numerical instability at t = %.10g s "
+				    "(step %llu): bead %llu (of %zu) has "
+				    "%s = %g; reduce run.timestep (now %g "
+				    "s) or choose an adaptive integrator",
+				    t_s, j->nstep, r->obs.removed_total + i,
+				    n - 1, comp_name(r, c), y[c * n + i],
+				    r->dt * r->units.t0);
 	js_state_view v = js_jet_view(j);
 	for (size_t i = 0; i + 1 < n; i++) {
 		if (v.x[i] < v.x[n - 1] && i != j->blocked)
 			return js_diag_set(
-				r->d, JS_ERR_UNSTABLE,
-				"instability at t = %.10g s (step %llu): bead "
-				"%llu went behind the nozzle (x = %g cm); "
-				"reduce run.timestep (now %g s) or check the "
-				"applied potential and viscosity (the bead is "
-				"%g cm off the axis, the jet %g cm long: if a "
-				"smaller step stops the same way, the jet "
-				"loops back past the nozzle, docs/model.md, "
-				"Run-away guard)",
-				t_s, j->nstep, r->obs.removed_total + i,
-				v.x[i] * r->units.L0, r->dt * r->units.t0,
-				j->dim == 3 ? hypot(v.y[i], v.z[i]) *
-						  r->units.L0
-					    : 0.0,
-				js_obs_path_length(j) * r->units.L0);
+			    r->d, JS_ERR_UNSTABLE,
+			    "instability at t = %.10g s (step %llu): bead "
+			    "%llu went behind the nozzle (x = %g cm); "
+			    "reduce run.timestep (now %g s) or check the "
+			    "applied potential and viscosity (the bead is "
+			    "%g cm off the axis, the jet %g cm long: if a "
+			    "smaller step stops the same way, the jet "
+			    "loops back past the nozzle, docs/model.md, "
+			    "Run-away guard)",
+			    t_s, j->nstep, r->obs.removed_total + i,
+			    v.x[i] * r->units.L0, r->dt * r->units.t0,
+			    j->dim == 3 ? hypot(v.y[i], v.z[i]) * r->units.L0
+					: 0.0,
+			    js_obs_path_length(j) * r->units.L0);
 		if (j->dim == 1 && !j->frozen[i] && i != j->blocked &&
 		    i + 1 != j->blocked && !(v.x[i] > v.x[i + 1]))
 			return js_diag_set(
-				r->d, JS_ERR_UNSTABLE,
-				"instability at t = %.10g s (step %llu): bead "
-				"%llu overtook its upstream neighbour (element "
-				"length %g cm <= 0); reduce run.timestep (now "
-				"%g s)",
-				t_s, j->nstep, r->obs.removed_total + i,
-				(v.x[i] - v.x[i + 1]) * r->units.L0,
-				r->dt * r->units.t0);
+			    r->d, JS_ERR_UNSTABLE,
+			    "instability at t = %.10g s (step %llu): bead "
+			    "%llu overtook its upstream neighbour (element "
+			    "length %g cm <= 0); reduce run.timestep (now "
+			    "%g s)",
+			    t_s, j->nstep, r->obs.removed_total + i,
+			    (v.x[i] - v.x[i + 1]) * r->units.L0,
+			    r->dt * r->units.t0);
 	}
 	return JS_OK;
 }
@@ -204,8 +202,8 @@ static void summary(js_run *r, double wall)
 	for (size_t k = 0; k < r->noutputs; k++)
 		total += js_ctx_seconds(r->outputs[k]);
 	for (size_t k = 0; k < r->nforces + r->noutputs; k++) {
-		js_ctx *c = k < r->nforces ? r->forces[k]
-					   : r->outputs[k - r->nforces];
+		js_ctx *c =
+		    k < r->nforces ? r->forces[k] : r->outputs[k - r->nforces];
 		char name[64];
 		snprintf(name, sizeof name, "%s [%s]", c->plugin->name,
 			 c->section);
@@ -213,8 +211,8 @@ static void summary(js_run *r, double wall)
 		fprintf(out, "  %-28s %10llu %12.4f %6.1f%%\n", name, c->calls,
 			sec, wall > 0 ? 100.0 * sec / wall : 0.0);
 	}
-	fprintf(out, "  %-28s %10s %12.4f %6.1f%%\n", "core and integrator",
-		"", wall - total, wall > 0 ? 100.0 * (wall - total) / wall : 0.0);
+	fprintf(out, "  %-28s %10s %12.4f %6.1f%%\n", "core and integrator", "",
+		wall - total, wall > 0 ? 100.0 * (wall - total) / wall : 0.0);
 	fflush(out);
 }
 
@@ -224,8 +222,8 @@ volatile int js_stop_signal = 0;
  * `jetspin --restart` continues it where it stopped. */
 static int stop_on_signal(js_run *r)
 {
-	const char *name = r->checkpoint_name ? r->checkpoint_name
-					      : "checkpoint.jsck";
+	const char *name =
+	    r->checkpoint_name ? r->checkpoint_name : "checkpoint.jsck";
 	int rc = js_checkpoint_write(r, name);
 	if (rc != JS_OK)
 		return rc;
@@ -233,9 +231,8 @@ static int stop_on_signal(js_run *r)
 			   "stopped by signal %d at t = %.10g s (step %llu); "
 			   "checkpoint written to %s/%s: continue with "
 			   "jetspin --restart %s/%s",
-			   js_stop_signal, r->jet.t * r->units.t0,
-			   r->jet.nstep, r->output_dir, name, r->output_dir,
-			   name);
+			   js_stop_signal, r->jet.t * r->units.t0, r->jet.nstep,
+			   r->output_dir, name, r->output_dir, name);
 }
 
 /* The batch job's time is up: less than run.close_time is left of
@@ -251,8 +248,8 @@ static int time_is_up(const js_run *r)
  * with a checkpoint to continue from in the next job. */
 static int stop_on_time(js_run *r)
 {
-	const char *name = r->checkpoint_name ? r->checkpoint_name
-					      : "checkpoint.jsck";
+	const char *name =
+	    r->checkpoint_name ? r->checkpoint_name : "checkpoint.jsck";
 	int rc = js_checkpoint_write(r, name);
 	if (rc != JS_OK)
 		return rc;
@@ -289,8 +286,8 @@ static int stop_requested(js_run *r)
 		return 0;
 	int stop = js_comm_any(&r->comm, js_stop_signal != 0);
 	if (!stop && r->job_limit > 0.0)
-		r->time_up = js_comm_any(&r->comm,
-					 r->comm.rank == 0 && time_is_up(r));
+		r->time_up =
+		    js_comm_any(&r->comm, r->comm.rank == 0 && time_is_up(r));
 	double now = js_wall_seconds();
 	/* the first poll is followed by one a step later, which measures
 	 * the step time: slow steps are polled every 0.1 s from the start,
@@ -300,7 +297,8 @@ static int stop_requested(js_run *r)
 		double per = (now - r->last_poll_wall) /
 			     (double)(step - r->last_poll_step);
 		if (per * 256.0 > 0.1)
-			every = per > 0.1 ? 1 : (unsigned long long)(0.1 / per) + 1;
+			every =
+			    per > 0.1 ? 1 : (unsigned long long)(0.1 / per) + 1;
 	}
 	unsigned long long next = step + every;
 	js_comm_bcast(&r->comm, &next, sizeof next);
@@ -313,9 +311,9 @@ static int stop_requested(js_run *r)
 /* Where the loop stands between steps. */
 typedef struct loop_state {
 	int adaptive;
-	long long next_print_step;  /* fixed steps: step of the next print */
-	unsigned long long nprint;  /* adaptive: index of the next print */
-	double eps;                 /* time tolerance of the end */
+	long long next_print_step; /* fixed steps: step of the next print */
+	unsigned long long nprint; /* adaptive: index of the next print */
+	double eps;		   /* time tolerance of the end */
 	double wall0;
 } loop_state;
 
@@ -335,9 +333,9 @@ static int loop_start(js_run *r, loop_state *ls)
 	int rc = JS_OK;
 	if (r->restarted) {
 		ls->next_print_step =
-			((long long)j->nstep / r->print_every + 1) * r->print_every;
-		ls->nprint = (unsigned long long)floor(j->t / r->print_time +
-						       1e-9) + 1;
+		    ((long long)j->nstep / r->print_every + 1) * r->print_every;
+		ls->nprint =
+		    (unsigned long long)floor(j->t / r->print_time + 1e-9) + 1;
 		io->reset(r->integrator->self);
 	} else {
 		js_obs_reset_interval(r);
@@ -395,17 +393,16 @@ static int advance(js_run *r, loop_state *ls, double *h_done, int *at_print)
 	const js_integrator_ops *io = r->integrator->plugin->ops;
 	double t_print = fmin((double)ls->nprint * r->print_time, r->t_end);
 	double t_target = ls->adaptive
-				  ? next_write_time(r, t_print)
-				  : fmin((double)(j->nstep + 1) * r->dt, r->t_end);
-	double h = ls->adaptive ? fmin(r->h_next, t_target - j->t)
-				: t_target - j->t;
+			      ? next_write_time(r, t_print)
+			      : fmin((double)(j->nstep + 1) * r->dt, r->t_end);
+	double h =
+	    ls->adaptive ? fmin(r->h_next, t_target - j->t) : t_target - j->t;
 	*h_done = h;
 	if (r->multi)
 		js_multi_pack(r);
-	int rc = ls->adaptive
-			 ? js_step_located(r, j->t, h, h_done, &r->h_next)
-			 : io->step(r->integrator->self, &r->sys, j->t, h, h_done,
-				    &r->h_next);
+	int rc = ls->adaptive ? js_step_located(r, j->t, h, h_done, &r->h_next)
+			      : io->step(r->integrator->self, &r->sys, j->t, h,
+					 h_done, &r->h_next);
 	if (rc != JS_OK) {
 		if (r->d->status == JS_OK)
 			js_diag_set(r->d, rc,
@@ -497,8 +494,7 @@ static int chain_events(js_run *r)
 
 /* The statistics of the step, then the outputs that are due and a
  * checkpoint some output asked for. */
-static int record_step(js_run *r, loop_state *ls, double h_done,
-		       int at_print)
+static int record_step(js_run *r, loop_state *ls, double h_done, int at_print)
 {
 	js_obs_accumulate(r, ls->adaptive ? h_done : 1.0);
 	if (at_print) {

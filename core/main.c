@@ -67,8 +67,7 @@ static int apply_set(js_config *cfg, const char *arg, int restart, js_diag *d)
 			dot = p;
 	if (!eq || !dot || dot == arg || dot + 1 == eq)
 		return js_diag_set(d, JS_ERR_CONFIG,
-				   "--set %s: expected section.key=value",
-				   arg);
+				   "--set %s: expected section.key=value", arg);
 	char sec[256], key[256];
 	snprintf(sec, sizeof sec, "%.*s", (int)(dot - arg), arg);
 	snprintf(key, sizeof key, "%.*s", (int)(eq - dot - 1), dot + 1);
@@ -169,11 +168,11 @@ int main(int argc, char **argv)
 		if (rc == JS_OK && config)
 			rc = js_run_load_modules(&run.reg, &run.cfg, &d);
 		if (rc == JS_OK && run.comm.rank == 0)
-			rc = list	? js_print_plugin_list(&run.reg, stdout)
-			     : describe ? js_print_describe(&run.reg, describe,
-							     stdout, &d)
-					: js_print_config_reference(&run.reg,
-								    stdout);
+			rc = list ? js_print_plugin_list(&run.reg, stdout)
+			     : describe
+				 ? js_print_describe(&run.reg, describe, stdout,
+						     &d)
+				 : js_print_config_reference(&run.reg, stdout);
 		goto done;
 	}
 	if (!config && !legacy && !restart && !profile) {
@@ -262,8 +261,9 @@ int main(int argc, char **argv)
 				 "before the first step: nothing was "
 				 "computed, no checkpoint written");
 	else if (rc == JS_OK && failed)
-		rc = js_diag_set(&d, JS_ERR_CONFIG, "set-up failed on another "
-						    "rank");
+		rc = js_diag_set(&d, JS_ERR_CONFIG,
+				 "set-up failed on another "
+				 "rank");
 	if (rc == JS_OK) {
 		js_run_print_header(&run);
 		rc = js_run_loop(&run);

@@ -8,65 +8,101 @@
 #define I 1 /* interval key */
 
 const js_obs_info js_obs_table[JS_OBS_COUNT] = {
-	[JS_OBS_T] = {"t", "t (s)", "time", 0},
-	[JS_OBS_TS] = {"ts", "ts", "scaled time", 0},
-	[JS_OBS_X] = {"x", "x (cm)", "x of the leading bead", 0},
-	[JS_OBS_Y] = {"y", "y (cm)", "y of the leading bead", 0},
-	[JS_OBS_Z] = {"z", "z (cm)", "z of the leading bead", 0},
-	[JS_OBS_XS] = {"xs", "xs", "scaled x of the leading bead", 0},
-	[JS_OBS_YS] = {"ys", "ys", "scaled y of the leading bead", 0},
-	[JS_OBS_ZS] = {"zs", "zs", "scaled z of the leading bead", 0},
-	[JS_OBS_ST] = {"st", "st (g cm^-1 s^-2)", "stress of the leading element", 0},
-	[JS_OBS_STS] = {"sts", "sts", "scaled stress of the leading element", 0},
-	[JS_OBS_VX] = {"vx", "vx (cm s^-1)", "vx of the leading bead", 0},
-	[JS_OBS_VY] = {"vy", "vy (cm s^-1)", "vy of the leading bead", 0},
-	[JS_OBS_VZ] = {"vz", "vz (cm s^-1)", "vz of the leading bead", 0},
-	[JS_OBS_VXS] = {"vxs", "vxs", "scaled vx of the leading bead", 0},
-	[JS_OBS_VYS] = {"vys", "vys", "scaled vy of the leading bead", 0},
-	[JS_OBS_VZS] = {"vzs", "vzs", "scaled vz of the leading bead", 0},
-	[JS_OBS_YZ] = {"yz", "yz (cm)", "distance of the leading bead from the x axis", 0},
-	[JS_OBS_YZS] = {"yzs", "yzs", "scaled distance from the x axis", 0},
-	[JS_OBS_MASS] = {"mass", "mass (g)", "mass of the last inserted bead", 0},
-	[JS_OBS_Q] = {"q", "q (statC)", "charge of the last inserted bead", 0},
-	[JS_OBS_CPU] = {"cpu", "cpu (s)", "wall time of the last print interval", 0},
-	[JS_OBS_CPUR] = {"cpur", "cpur (s)", "estimated wall time to the end", 0},
-	[JS_OBS_CPUE] = {"cpue", "cpue (s)", "elapsed wall time", 0},
-	/* as the original counts; the frame files leave the held bead out */
-	[JS_OBS_N] = {"n", "n", "number of beads (nozzle excluded; includes a bead held at the nozzle, which frame files leave out)", 0},
-	[JS_OBS_F] = {"f", "f", "global index of the leading bead", 0},
-	[JS_OBS_L] = {"l", "l", "global index of the nozzle bead", 0},
-	[JS_OBS_CURN] = {"curn", "curn (statC s^-1)", "current at the nozzle", I},
-	[JS_OBS_CURC] = {"curc", "curc (statC s^-1)", "current at the collector", I},
-	[JS_OBS_VN] = {"vn", "vn (cm s^-1)", "speed of the jet released at the nozzle", I},
-	[JS_OBS_VC] = {"vc", "vc (cm s^-1)", "speed of the jet at the collector", I},
-	[JS_OBS_SVC] = {"svc", "svc (s^-1)", "strain velocity at the collector", I},
-	[JS_OBS_MFN] = {"mfn", "mfn (g s^-1)", "mass flux at the nozzle", I},
-	[JS_OBS_MFC] = {"mfc", "mfc (g s^-1)", "mass flux at the collector", I},
-	[JS_OBS_RC] = {"rc", "rc (cm)", "radius of the jet at the collector", I},
-	[JS_OBS_RRR] = {"rrr", "rrr", "radius reduction ratio rc/a0", I},
-	[JS_OBS_LP] = {"lp", "lp (cm)", "path length of the jet", I},
-	[JS_OBS_RLP] = {"rlp", "rlp", "path length over collector distance", I},
-	[JS_OBS_NREF] = {"nref", "nref", "number of refinements", 0},
-	[JS_OBS_ANGL] = {"angl", "angl (deg)", "opening angle of the leading bead", 0},
-	[JS_OBS_MXST] = {"mxst", "mxst (g cm^-1 s^-2)", "largest stress in the interval", I},
-	[JS_OBS_MXSX] = {"mxsx", "mxsx (cm)", "x where the largest stress was seen", I},
-	[JS_OBS_NMS] = {"nms", "nms", "steps per far-field Coulomb update", 0},
-	[JS_OBS_ERMS] = {"erms", "erms (dyne)", "error of the far-field Coulomb model", 0},
-	[JS_OBS_V] = {"v", "v (statV)", "applied potential", 0},
-	[JS_OBS_CPC] = {"cpc", "cpc", "mean polymer fraction of the beads on the collector (evaporation)", 0},
-	[JS_OBS_DRC] = {"drc", "drc (cm)", "mean dry radius of the beads on the collector (evaporation)", 0},
-	[JS_OBS_EVF] = {"evf", "evf", "evaporated fraction of the solvent in the jet (evaporation)", 0},
-	[JS_OBS_MJET] = {"mjet", "mjet (g)", "mass of the beads in the jet (nozzle excluded, as inserted: no evaporation)", 0},
-	[JS_OBS_MCOL] = {"mcol", "mcol (g)", "mass removed at the collector since t = 0", 0},
-	[JS_OBS_MINS] = {"mins", "mins (g)", "mass of the initial jet and of every inserted bead since t = 0", 0},
-	[JS_OBS_NPI] = {"npi", "npi", "particles placed in the jet since t = 0 (particles)", 0},
-	[JS_OBS_MPI] = {"mpi", "mpi (g)", "mass the placed particles added since t = 0 (particles)", 0},
-	[JS_OBS_MUT] = {"mut", "mut", "viscosity ratio mu/mu0 of the leading free bead (evaporation)", 0},
-	[JS_OBS_NLAND] = {"nland", "nland", "beads landed on the collector since t = 0", 0},
-	[JS_OBS_MATS] = {"mats", "mats", "alignment S = <cos 2 theta> of the landed segments", 0},
-	[JS_OBS_MATSE] = {"matse", "matse", "standard error of mats (batch means)", 0},
-	[JS_OBS_MATR] = {"matr", "matr (cm)", "mean radius of the landed beads", 0},
-	[JS_OBS_NMISS] = {"nmiss", "nmiss", "beads that missed the collector (drum: went past it)", 0},
+    [JS_OBS_T] = {"t", "t (s)", "time", 0},
+    [JS_OBS_TS] = {"ts", "ts", "scaled time", 0},
+    [JS_OBS_X] = {"x", "x (cm)", "x of the leading bead", 0},
+    [JS_OBS_Y] = {"y", "y (cm)", "y of the leading bead", 0},
+    [JS_OBS_Z] = {"z", "z (cm)", "z of the leading bead", 0},
+    [JS_OBS_XS] = {"xs", "xs", "scaled x of the leading bead", 0},
+    [JS_OBS_YS] = {"ys", "ys", "scaled y of the leading bead", 0},
+    [JS_OBS_ZS] = {"zs", "zs", "scaled z of the leading bead", 0},
+    [JS_OBS_ST] = {"st", "st (g cm^-1 s^-2)", "stress of the leading element",
+		   0},
+    [JS_OBS_STS] = {"sts", "sts", "scaled stress of the leading element", 0},
+    [JS_OBS_VX] = {"vx", "vx (cm s^-1)", "vx of the leading bead", 0},
+    [JS_OBS_VY] = {"vy", "vy (cm s^-1)", "vy of the leading bead", 0},
+    [JS_OBS_VZ] = {"vz", "vz (cm s^-1)", "vz of the leading bead", 0},
+    [JS_OBS_VXS] = {"vxs", "vxs", "scaled vx of the leading bead", 0},
+    [JS_OBS_VYS] = {"vys", "vys", "scaled vy of the leading bead", 0},
+    [JS_OBS_VZS] = {"vzs", "vzs", "scaled vz of the leading bead", 0},
+    [JS_OBS_YZ] = {"yz", "yz (cm)",
+		   "distance of the leading bead from the x axis", 0},
+    [JS_OBS_YZS] = {"yzs", "yzs", "scaled distance from the x axis", 0},
+    [JS_OBS_MASS] = {"mass", "mass (g)", "mass of the last inserted bead", 0},
+    [JS_OBS_Q] = {"q", "q (statC)", "charge of the last inserted bead", 0},
+    [JS_OBS_CPU] = {"cpu", "cpu (s)", "wall time of the last print interval",
+		    0},
+    [JS_OBS_CPUR] = {"cpur", "cpur (s)", "estimated wall time to the end", 0},
+    [JS_OBS_CPUE] = {"cpue", "cpue (s)", "elapsed wall time", 0},
+    /* as the original counts; the frame files leave the held bead out */
+    [JS_OBS_N] = {"n", "n",
+		  "number of beads (nozzle excluded; includes a bead held at "
+		  "the nozzle, which frame files leave out)",
+		  0},
+    [JS_OBS_F] = {"f", "f", "global index of the leading bead", 0},
+    [JS_OBS_L] = {"l", "l", "global index of the nozzle bead", 0},
+    [JS_OBS_CURN] = {"curn", "curn (statC s^-1)", "current at the nozzle", I},
+    [JS_OBS_CURC] = {"curc", "curc (statC s^-1)", "current at the collector",
+		     I},
+    [JS_OBS_VN] = {"vn", "vn (cm s^-1)",
+		   "speed of the jet released at the nozzle", I},
+    [JS_OBS_VC] = {"vc", "vc (cm s^-1)", "speed of the jet at the collector",
+		   I},
+    [JS_OBS_SVC] = {"svc", "svc (s^-1)", "strain velocity at the collector", I},
+    [JS_OBS_MFN] = {"mfn", "mfn (g s^-1)", "mass flux at the nozzle", I},
+    [JS_OBS_MFC] = {"mfc", "mfc (g s^-1)", "mass flux at the collector", I},
+    [JS_OBS_RC] = {"rc", "rc (cm)", "radius of the jet at the collector", I},
+    [JS_OBS_RRR] = {"rrr", "rrr", "radius reduction ratio rc/a0", I},
+    [JS_OBS_LP] = {"lp", "lp (cm)", "path length of the jet", I},
+    [JS_OBS_RLP] = {"rlp", "rlp", "path length over collector distance", I},
+    [JS_OBS_NREF] = {"nref", "nref", "number of refinements", 0},
+    [JS_OBS_ANGL] = {"angl", "angl (deg)", "opening angle of the leading bead",
+		     0},
+    [JS_OBS_MXST] = {"mxst", "mxst (g cm^-1 s^-2)",
+		     "largest stress in the interval", I},
+    [JS_OBS_MXSX] = {"mxsx", "mxsx (cm)", "x where the largest stress was seen",
+		     I},
+    [JS_OBS_NMS] = {"nms", "nms", "steps per far-field Coulomb update", 0},
+    [JS_OBS_ERMS] = {"erms", "erms (dyne)",
+		     "error of the far-field Coulomb model", 0},
+    [JS_OBS_V] = {"v", "v (statV)", "applied potential", 0},
+    [JS_OBS_CPC] =
+	{"cpc", "cpc",
+	 "mean polymer fraction of the beads on the collector (evaporation)",
+	 0},
+    [JS_OBS_DRC] =
+	{"drc", "drc (cm)",
+	 "mean dry radius of the beads on the collector (evaporation)", 0},
+    [JS_OBS_EVF] =
+	{"evf", "evf",
+	 "evaporated fraction of the solvent in the jet (evaporation)", 0},
+    [JS_OBS_MJET] = {"mjet", "mjet (g)",
+		     "mass of the beads in the jet (nozzle excluded, as "
+		     "inserted: no evaporation)",
+		     0},
+    [JS_OBS_MCOL] = {"mcol", "mcol (g)",
+		     "mass removed at the collector since t = 0", 0},
+    [JS_OBS_MINS] =
+	{"mins", "mins (g)",
+	 "mass of the initial jet and of every inserted bead since t = 0", 0},
+    [JS_OBS_NPI] = {"npi", "npi",
+		    "particles placed in the jet since t = 0 (particles)", 0},
+    [JS_OBS_MPI] = {"mpi", "mpi (g)",
+		    "mass the placed particles added since t = 0 (particles)",
+		    0},
+    [JS_OBS_MUT] =
+	{"mut", "mut",
+	 "viscosity ratio mu/mu0 of the leading free bead (evaporation)", 0},
+    [JS_OBS_NLAND] = {"nland", "nland",
+		      "beads landed on the collector since t = 0", 0},
+    [JS_OBS_MATS] = {"mats", "mats",
+		     "alignment S = <cos 2 theta> of the landed segments", 0},
+    [JS_OBS_MATSE] = {"matse", "matse", "standard error of mats (batch means)",
+		      0},
+    [JS_OBS_MATR] = {"matr", "matr (cm)", "mean radius of the landed beads", 0},
+    [JS_OBS_NMISS] = {"nmiss", "nmiss",
+		      "beads that missed the collector (drum: went past it)",
+		      0},
 };
 
 int js_obs_lookup(const char *key)
@@ -205,7 +241,8 @@ void js_obs_start(js_run *r)
 static double force_value(js_run *r, const char *key)
 {
 	for (size_t k = 0; k < r->nforces; k++) {
-		const js_force_ops *o = (const js_force_ops *)r->forces[k]->plugin->ops;
+		const js_force_ops *o =
+		    (const js_force_ops *)r->forces[k]->plugin->ops;
 		double v;
 		if (o && o->observe && o->observe(r->forces[k]->self, key, &v))
 			return v;
@@ -239,7 +276,8 @@ void js_obs_reset_interval(js_run *r)
 {
 	js_obs *o = &r->obs;
 	for (size_t k = 0; k < r->nforces; k++) {
-		const js_force_ops *fo = (const js_force_ops *)r->forces[k]->plugin->ops;
+		const js_force_ops *fo =
+		    (const js_force_ops *)r->forces[k]->plugin->ops;
 		if (fo && fo->interval_end)
 			fo->interval_end(r->forces[k]->self);
 	}
@@ -309,8 +347,8 @@ static double value_of(js_run *r, const js_jet *j, const js_obs *o, size_t site,
 	case JS_OBS_YZS: return rho;
 	case JS_OBS_MASS: return j->m[last] * u->m0;
 	case JS_OBS_Q: return j->q[last] * u->q0;
-	case JS_OBS_CPU: return o->nprints ? js_wall_seconds() - o->wall_last
-					   : 0.0;
+	case JS_OBS_CPU:
+		return o->nprints ? js_wall_seconds() - o->wall_last : 0.0;
 	case JS_OBS_CPUR: {
 		double done = j->t / r->t_end;
 		double el = js_wall_seconds() - o->wall_start;
@@ -334,8 +372,8 @@ static double value_of(js_run *r, const js_jet *j, const js_obs *o, size_t site,
 	case JS_OBS_NREF: return (double)o->nref;
 	case JS_OBS_ANGL:
 		return v.x[0] != 0.0
-			       ? 2.0 * atan(rho / fabs(v.x[0])) * 180.0 / M_PI
-			       : 0.0;
+			   ? 2.0 * atan(rho / fabs(v.x[0])) * 180.0 / M_PI
+			   : 0.0;
 	case JS_OBS_MXST: return o->mxst * u->G;
 	case JS_OBS_MXSX: return o->mxsx * L0;
 	case JS_OBS_NMS: return force_value(r, "nms");

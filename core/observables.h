@@ -13,16 +13,64 @@
 typedef struct js_run js_run_t;
 
 typedef enum js_obs_id {
-	JS_OBS_T, JS_OBS_TS, JS_OBS_X, JS_OBS_Y, JS_OBS_Z, JS_OBS_XS,
-	JS_OBS_YS, JS_OBS_ZS, JS_OBS_ST, JS_OBS_STS, JS_OBS_VX, JS_OBS_VY,
-	JS_OBS_VZ, JS_OBS_VXS, JS_OBS_VYS, JS_OBS_VZS, JS_OBS_YZ, JS_OBS_YZS,
-	JS_OBS_MASS, JS_OBS_Q, JS_OBS_CPU, JS_OBS_CPUR, JS_OBS_CPUE, JS_OBS_N,
-	JS_OBS_F, JS_OBS_L, JS_OBS_CURN, JS_OBS_CURC, JS_OBS_VN, JS_OBS_VC,
-	JS_OBS_SVC, JS_OBS_MFN, JS_OBS_MFC, JS_OBS_RC, JS_OBS_RRR, JS_OBS_LP,
-	JS_OBS_RLP, JS_OBS_NREF, JS_OBS_ANGL, JS_OBS_MXST, JS_OBS_MXSX,
-	JS_OBS_NMS, JS_OBS_ERMS, JS_OBS_V, JS_OBS_CPC, JS_OBS_DRC, JS_OBS_EVF,
-	JS_OBS_MUT, JS_OBS_MJET, JS_OBS_MCOL, JS_OBS_MINS, JS_OBS_NPI, JS_OBS_MPI,
-	JS_OBS_NLAND, JS_OBS_MATS, JS_OBS_MATSE, JS_OBS_MATR, JS_OBS_NMISS,
+	JS_OBS_T,
+	JS_OBS_TS,
+	JS_OBS_X,
+	JS_OBS_Y,
+	JS_OBS_Z,
+	JS_OBS_XS,
+	JS_OBS_YS,
+	JS_OBS_ZS,
+	JS_OBS_ST,
+	JS_OBS_STS,
+	JS_OBS_VX,
+	JS_OBS_VY,
+	JS_OBS_VZ,
+	JS_OBS_VXS,
+	JS_OBS_VYS,
+	JS_OBS_VZS,
+	JS_OBS_YZ,
+	JS_OBS_YZS,
+	JS_OBS_MASS,
+	JS_OBS_Q,
+	JS_OBS_CPU,
+	JS_OBS_CPUR,
+	JS_OBS_CPUE,
+	JS_OBS_N,
+	JS_OBS_F,
+	JS_OBS_L,
+	JS_OBS_CURN,
+	JS_OBS_CURC,
+	JS_OBS_VN,
+	JS_OBS_VC,
+	JS_OBS_SVC,
+	JS_OBS_MFN,
+	JS_OBS_MFC,
+	JS_OBS_RC,
+	JS_OBS_RRR,
+	JS_OBS_LP,
+	JS_OBS_RLP,
+	JS_OBS_NREF,
+	JS_OBS_ANGL,
+	JS_OBS_MXST,
+	JS_OBS_MXSX,
+	JS_OBS_NMS,
+	JS_OBS_ERMS,
+	JS_OBS_V,
+	JS_OBS_CPC,
+	JS_OBS_DRC,
+	JS_OBS_EVF,
+	JS_OBS_MUT,
+	JS_OBS_MJET,
+	JS_OBS_MCOL,
+	JS_OBS_MINS,
+	JS_OBS_NPI,
+	JS_OBS_MPI,
+	JS_OBS_NLAND,
+	JS_OBS_MATS,
+	JS_OBS_MATSE,
+	JS_OBS_MATR,
+	JS_OBS_NMISS,
 	JS_OBS_COUNT
 } js_obs_id;
 
@@ -30,7 +78,7 @@ typedef struct js_obs_info {
 	const char *key;
 	const char *label;  /* column header with unit */
 	const char *legend; /* one line for the log */
-	int interval;       /* averaged or summed over the print interval */
+	int interval;	    /* averaged or summed over the print interval */
 } js_obs_info;
 
 extern const js_obs_info js_obs_table[JS_OBS_COUNT];
@@ -38,15 +86,15 @@ extern const js_obs_info js_obs_table[JS_OBS_COUNT];
 typedef struct js_obs {
 	unsigned long long want; /* bit per js_obs_id requested by outputs */
 	/* interval sums, reset at every print */
-	double ins_q, ins_m;              /* inserted charge and mass */
-	double rem_q, rem_m;              /* removed charge and mass */
-	double rem_v, rem_sv, rem_r;      /* sums over removed beads */
-	unsigned long long nrem, nsteps;  /* removed beads, steps */
+	double ins_q, ins_m;			  /* inserted charge and mass */
+	double rem_q, rem_m;			  /* removed charge and mass */
+	double rem_v, rem_sv, rem_r;		  /* sums over removed beads */
+	unsigned long long nrem, nsteps;	  /* removed beads, steps */
 	double sum_vn, sum_lp, sum_w, mxst, mxsx; /* weighted step means */
-	double t_last_print;              /* internal time */
+	double t_last_print;			  /* internal time */
 	/* running values */
-	double rel_v;                     /* |v| of the last released bead */
-	double rel_v_prev, lp_prev;       /* at the end of the previous step */
+	double rel_v;		    /* |v| of the last released bead */
+	double rel_v_prev, lp_prev; /* at the end of the previous step */
 	double lp_end; /* this step's end, before its events (adaptive) */
 	unsigned long long removed_total; /* beads removed since t = 0 */
 	double mass_in, mass_out; /* since t = 0: initial jet + inserted,

@@ -271,25 +271,24 @@ static int convert_text(js_params *p, js_value *v, const js_param_decl *dc,
 	char range[128];
 	v->str = text;
 	switch (dc->type) {
-	case JS_PT_DOUBLE:
-	{
+	case JS_PT_DOUBLE: {
 		int why;
 		if (js_parse_double_why(text, &v->d, &why))
 			break;
 		static const char *const what[] = {
-			[JS_NUM_SYNTAX] = "is not a finite number",
-			[JS_NUM_OVERFLOW] = "is not a finite number (beyond "
-					    "the largest double, 1.8e308)",
-			[JS_NUM_UNDERFLOW] = "is below the smallest positive "
-					     "double (4.9e-324) and would "
-					     "read as 0",
+		    [JS_NUM_SYNTAX] = "is not a finite number",
+		    [JS_NUM_OVERFLOW] = "is not a finite number (beyond "
+					"the largest double, 1.8e308)",
+		    [JS_NUM_UNDERFLOW] = "is below the smallest positive "
+					 "double (4.9e-324) and would "
+					 "read as 0",
 		};
 		char ubuf[96];
 		const char *ut = js_dim_text(dc->dim, ubuf, sizeof ubuf);
-		return js_diag_set(d, JS_ERR_CONFIG,
-				   "%s: %s.%s: '%s' %s; expected a number in %s",
-				   where, sec, dc->key, text, what[why],
-				   *ut ? ut : "(dimensionless)");
+		return js_diag_set(
+		    d, JS_ERR_CONFIG,
+		    "%s: %s.%s: '%s' %s; expected a number in %s", where, sec,
+		    dc->key, text, what[why], *ut ? ut : "(dimensionless)");
 	}
 	case JS_PT_INT:
 		if (!parse_long(text, &v->i))
@@ -318,8 +317,7 @@ static int convert_text(js_params *p, js_value *v, const js_param_decl *dc,
 		if (split_words(p, v, text) != JS_OK)
 			return js_diag_set(d, JS_ERR_NOMEM, "out of memory");
 		break;
-	case JS_PT_STRING:
-		break;
+	case JS_PT_STRING: break;
 	}
 	if ((dc->type == JS_PT_DOUBLE || dc->type == JS_PT_INT) &&
 	    !in_range(dc, v->d)) {
@@ -338,9 +336,9 @@ static int convert_text(js_params *p, js_value *v, const js_param_decl *dc,
 static const struct {
 	const char *old_key, *section, *key;
 } moved[] = {
-	{"air_density", "air", "density"},
-	{"air_viscosity", "air", "viscosity"},
-	{"air_velocity", "air", "velocity"},
+    {"air_density", "air", "density"},
+    {"air_viscosity", "air", "viscosity"},
+    {"air_velocity", "air", "velocity"},
 };
 
 static int moved_key(const js_cfg_entry *e, const char *section, js_diag *d)
@@ -368,8 +366,8 @@ static int skipped(const char *key, const char *const *skip)
 }
 
 int js_params_build(js_params **out, const js_config *cfg, const char *section,
-		    const js_param_decl *decl, size_t n, const char *const *skip,
-		    const js_units *u, js_diag *d)
+		    const js_param_decl *decl, size_t n,
+		    const char *const *skip, const js_units *u, js_diag *d)
 {
 	*out = NULL;
 	js_params *p = calloc(1, sizeof *p);
@@ -383,7 +381,8 @@ int js_params_build(js_params **out, const js_config *cfg, const char *section,
 		js_params_free(p);
 		return js_diag_set(d, JS_ERR_NOMEM, "out of memory");
 	}
-	/* Unknown keys first: a typo is the likeliest cause of a missing key. */
+	/* Unknown keys first: a typo is the likeliest cause of a missing key.
+	 */
 	for (size_t i = 0; i < cfg->n; i++) {
 		js_cfg_entry *e = &cfg->e[i];
 		if (strcmp(e->section, section) != 0)
@@ -398,8 +397,8 @@ int js_params_build(js_params **out, const js_config *cfg, const char *section,
 			}
 			size_t best = (size_t)-1, bi = 0;
 			for (size_t j = 0; j < n; j++) {
-				size_t dist = js_edit_distance(e->key,
-							       decl[j].key);
+				size_t dist =
+				    js_edit_distance(e->key, decl[j].key);
 				if (dist < best) {
 					best = dist;
 					bi = j;
@@ -441,23 +440,25 @@ int js_params_build(js_params **out, const js_config *cfg, const char *section,
 		if (!decl[k].def) {
 			char ubuf[96];
 			const char *u_txt =
-				js_dim_text(decl[k].dim, ubuf, sizeof ubuf);
+			    js_dim_text(decl[k].dim, ubuf, sizeof ubuf);
 			/* no such section in a file: name the file that
 			 * lacks it, not a line 0 */
 			char where[512];
 			if (sec && sec->line > 0)
-				snprintf(where, sizeof where, "%s:%d", sec->file,
-					 sec->line);
+				snprintf(where, sizeof where, "%s:%d",
+					 sec->file, sec->line);
 			else
-				snprintf(where, sizeof where, "%s: no [%s] section",
-					 cfg->nfiles ? cfg->files[0] : "(config)",
-					 section);
+				snprintf(
+				    where, sizeof where, "%s: no [%s] section",
+				    cfg->nfiles ? cfg->files[0] : "(config)",
+				    section);
 			js_diag_set(d, JS_ERR_CONFIG,
 				    "%s: %s.%s: missing mandatory value "
 				    "(%s%s%s): %s",
 				    where, section, decl[k].key,
-				    type_text(decl[k].type), *u_txt ? " in " : "",
-				    u_txt, decl[k].doc ? decl[k].doc : "");
+				    type_text(decl[k].type),
+				    *u_txt ? " in " : "", u_txt,
+				    decl[k].doc ? decl[k].doc : "");
 			js_params_free(p);
 			return d->status;
 		}
@@ -480,7 +481,8 @@ void js_params_rescale(js_params *p, const js_units *u)
 {
 	for (size_t k = 0; k < p->n; k++)
 		if (p->v[k].set && (p->decl[k].type == JS_PT_DOUBLE))
-			p->v[k].s = p->v[k].d / js_units_scale(u, p->decl[k].dim);
+			p->v[k].s =
+			    p->v[k].d / js_units_scale(u, p->decl[k].dim);
 }
 
 void js_params_free(js_params *p)

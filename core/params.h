@@ -11,8 +11,8 @@ struct js_params {
 	char *section;
 	const js_param_decl *decl;
 	size_t n;
-	js_value *v;      /* one per declaration, in table order */
-	char ***lists;    /* NULL-terminated word arrays of list values */
+	js_value *v;   /* one per declaration, in table order */
+	char ***lists; /* NULL-terminated word arrays of list values */
 	size_t nlists;
 };
 
@@ -23,8 +23,8 @@ struct js_params {
  * without a declaration. u converts values to internal units; it may be NULL
  * while the units are not known yet (then s = d). Marks the entries used. */
 int js_params_build(js_params **out, const js_config *cfg, const char *section,
-		    const js_param_decl *decl, size_t n, const char *const *skip,
-		    const js_units *u, js_diag *d);
+		    const js_param_decl *decl, size_t n,
+		    const char *const *skip, const js_units *u, js_diag *d);
 
 /* Recomputes the internal values once the units are known. */
 void js_params_rescale(js_params *p, const js_units *u);

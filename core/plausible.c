@@ -133,7 +133,8 @@ int js_plausible_step(js_run *r)
 		if (j->n < 2)
 			continue;
 		if (K > 1)
-			snprintf(jet, sizeof jet, "jet %zu", k + 1); /* 1..K, as the print keys */
+			snprintf(jet, sizeof jet, "jet %zu",
+				 k + 1); /* 1..K, as the print keys */
 		if (r->max_beads > 0 && (long long)j->n > r->max_beads) {
 			snprintf(what, sizeof what,
 				 "%s has %zu beads (nozzle included), above "

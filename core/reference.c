@@ -29,8 +29,8 @@ static void range(const js_param_decl *p, char *buf, size_t n)
 		return;
 	}
 	if (p->flags & JS_PF_MIN)
-		snprintf(buf, n, "%s %g", p->flags & JS_PF_MIN_OPEN ? ">" : ">=",
-			 p->min);
+		snprintf(buf, n, "%s %g",
+			 p->flags & JS_PF_MIN_OPEN ? ">" : ">=", p->min);
 	if (p->flags & JS_PF_MAX) {
 		size_t l = strlen(buf);
 		snprintf(buf + l, n - l, "%s%s %g", l ? ", " : "",
@@ -66,7 +66,8 @@ static void table(const js_param_decl *p, size_t n, FILE *out, int md)
 			/* a '|' inside a cell would end it */
 			char cell[256];
 			size_t k = 0;
-			for (const char *c = rg; *c && k + 3 < sizeof cell; c++) {
+			for (const char *c = rg; *c && k + 3 < sizeof cell;
+			     c++) {
 				if (*c == '|')
 					cell[k++] = '\\';
 				cell[k++] = *c;
@@ -76,9 +77,9 @@ static void table(const js_param_decl *p, size_t n, FILE *out, int md)
 				p[i].key, type_name(p[i].type), def_text(&p[i]),
 				*u ? u : "-", *cell ? cell : "-",
 				p[i].doc ? p[i].doc : "");
-		}
-		else
-			fprintf(out, "  %-16s %-8s default %-14s %-14s %s%s%s\n",
+		} else
+			fprintf(out,
+				"  %-16s %-8s default %-14s %-14s %s%s%s\n",
 				p[i].key, type_name(p[i].type),
 				p[i].def ? (p[i].def[0] ? p[i].def : "(unset)")
 					 : "MANDATORY",
@@ -144,13 +145,13 @@ int js_print_describe(const js_registry *r, const char *name, FILE *out,
 				table(core[k].decl, *core[k].n, out, 0);
 				return JS_OK;
 			}
-		js_diag_set(d, JS_ERR_CONFIG, "--describe: no plugin named '%s'",
-			    name);
+		js_diag_set(d, JS_ERR_CONFIG,
+			    "--describe: no plugin named '%s'", name);
 		size_t best = (size_t)-1;
 		const char *near = NULL;
 		for (size_t i = 0; i < r->nent; i++) {
-			size_t dist = js_edit_distance(name,
-						       r->ent[i].plugin->name);
+			size_t dist =
+			    js_edit_distance(name, r->ent[i].plugin->name);
 			if (dist < best) {
 				best = dist;
 				near = r->ent[i].plugin->name;
@@ -160,9 +161,9 @@ int js_print_describe(const js_registry *r, const char *name, FILE *out,
 			js_diag_append(d, "; did you mean '%s'?", near);
 		return d->status;
 	}
-	fprintf(out, "%s (%s plugin, version %s, ABI %u.%u)\n  %s\n",
-		p->name, js_kind_name(p->kind), p->version, p->abi_major,
-		p->abi_minor, p->summary);
+	fprintf(out, "%s (%s plugin, version %s, ABI %u.%u)\n  %s\n", p->name,
+		js_kind_name(p->kind), p->version, p->abi_major, p->abi_minor,
+		p->summary);
 	table(p->params, p->nparams, out, 0);
 	return JS_OK;
 }
@@ -196,7 +197,8 @@ int js_print_config_reference(const js_registry *r, FILE *out)
 		const js_plugin *p = e[i].plugin;
 		if ((int)p->kind != kind) {
 			kind = (int)p->kind;
-			fprintf(out, "## %s plugins\n\n", js_kind_name(p->kind));
+			fprintf(out, "## %s plugins\n\n",
+				js_kind_name(p->kind));
 		}
 		fprintf(out, "### %s\n\n%s.\n\n", p->name, p->summary);
 		table(p->params, p->nparams, out, 1);

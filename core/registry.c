@@ -101,15 +101,16 @@ int js_registry_add(js_registry *r, const js_plugin *p)
 				   "%s: registers a plugin without a name",
 				   mod);
 	if (p->abi_major < JS_ABI_MAJOR)
-		return js_diag_set(r->d, JS_ERR_PLUGIN,
-				   "%s: plugin '%s' was built for plugin ABI "
-				   "%u.%u, this jetspin has ABI %d.%d: rebuild "
-				   "the module against this jetspin's headers "
-				   "(ABI %d changed the host table, the units "
-				   "and the ops tables; docs/writing-plugins.md, "
-				   "\"From ABI 1\")",
-				   mod, p->name, p->abi_major, p->abi_minor,
-				   JS_ABI_MAJOR, JS_ABI_MINOR, JS_ABI_MAJOR);
+		return js_diag_set(
+		    r->d, JS_ERR_PLUGIN,
+		    "%s: plugin '%s' was built for plugin ABI "
+		    "%u.%u, this jetspin has ABI %d.%d: rebuild "
+		    "the module against this jetspin's headers "
+		    "(ABI %d changed the host table, the units "
+		    "and the ops tables; docs/writing-plugins.md, "
+		    "\"From ABI 1\")",
+		    mod, p->name, p->abi_major, p->abi_minor, JS_ABI_MAJOR,
+		    JS_ABI_MINOR, JS_ABI_MAJOR);
 	if (p->abi_major != JS_ABI_MAJOR || p->abi_minor > JS_ABI_MINOR)
 		return js_diag_set(r->d, JS_ERR_PLUGIN,
 				   "%s: plugin '%s' was built for plugin ABI "
@@ -118,11 +119,12 @@ int js_registry_add(js_registry *r, const js_plugin *p)
 				   mod, p->name, p->abi_major, p->abi_minor,
 				   JS_ABI_MAJOR, JS_ABI_MINOR);
 	if (p->abi_flags != JS_ABI_FLAGS)
-		return js_diag_set(r->d, JS_ERR_PLUGIN,
-				   "%s: plugin '%s' was built with ABI flags "
-				   "0x%x, this jetspin uses 0x%x (floating-point "
-				   "precision differs); rebuild the plugin",
-				   mod, p->name, p->abi_flags, JS_ABI_FLAGS);
+		return js_diag_set(
+		    r->d, JS_ERR_PLUGIN,
+		    "%s: plugin '%s' was built with ABI flags "
+		    "0x%x, this jetspin uses 0x%x (floating-point "
+		    "precision differs); rebuild the plugin",
+		    mod, p->name, p->abi_flags, JS_ABI_FLAGS);
 	if (p->kind <= 0 || p->kind >= JS_PLUGIN_KIND_COUNT)
 		return js_diag_set(r->d, JS_ERR_PLUGIN,
 				   "%s: plugin '%s' has unknown kind %d", mod,
@@ -135,10 +137,10 @@ int js_registry_add(js_registry *r, const js_plugin *p)
 	for (size_t i = 0; i < r->nent; i++)
 		if (strcmp(r->ent[i].plugin->name, p->name) == 0)
 			return js_diag_set(
-				r->d, JS_ERR_PLUGIN,
-				"%s: plugin name '%s' is already registered by "
-				"%s; two plugins cannot share a name",
-				mod, p->name, r->mod[r->ent[i].module].path);
+			    r->d, JS_ERR_PLUGIN,
+			    "%s: plugin name '%s' is already registered by "
+			    "%s; two plugins cannot share a name",
+			    mod, p->name, r->mod[r->ent[i].module].path);
 	if (r->nent == r->capent) {
 		size_t cap = r->capent ? 2 * r->capent : 32;
 		js_entry *e = realloc(r->ent, cap * sizeof *e);
@@ -172,8 +174,8 @@ int js_registry_load_file(js_registry *r, const char *path, int strict,
 	int have_id = stat(path, &st) == 0;
 	for (size_t i = 0; i < r->nmod; i++)
 		if (strcmp(r->mod[i].path, path) == 0 ||
-		    (have_id && r->mod[i].have_id && r->mod[i].dev == st.st_dev &&
-		     r->mod[i].ino == st.st_ino))
+		    (have_id && r->mod[i].have_id &&
+		     r->mod[i].dev == st.st_dev && r->mod[i].ino == st.st_ino))
 			return JS_OK; /* the same file twice: once is enough */
 	int idx = push_module(r, path);
 	if (idx < 0)
@@ -187,7 +189,8 @@ int js_registry_load_file(js_registry *r, const char *path, int strict,
 	/* a name without a '/' is a file of the working folder, as documented;
 	 * dlopen would search the library path for it instead */
 	char here[4200];
-	snprintf(here, sizeof here, "%s%s", strchr(path, '/') ? "" : "./", path);
+	snprintf(here, sizeof here, "%s%s", strchr(path, '/') ? "" : "./",
+		 path);
 	void *h = dlopen(here, RTLD_NOW | RTLD_LOCAL);
 	if (!h) {
 		const char *why = dlerror();
@@ -305,8 +308,8 @@ int js_registry_discover(js_registry *r, const char *argv0, js_diag *d)
 		     tok = strtok_r(NULL, ":", &save)) {
 			size_t len = strlen(tok);
 			int rc = (len > 3 && strcmp(tok + len - 3, ".so") == 0)
-					 ? js_registry_load_file(r, tok, 0, d)
-					 : js_registry_load_dir(r, tok, d);
+				     ? js_registry_load_file(r, tok, 0, d)
+				     : js_registry_load_dir(r, tok, d);
 			if (rc != JS_OK) {
 				free(copy);
 				return rc;

@@ -33,8 +33,8 @@ struct js_registry {
 	size_t nmod, capmod;
 	js_entry *ent;
 	size_t nent, capent;
-	size_t loading;     /* module being initialised */
-	js_diag *d;         /* where register_plugin reports */
+	size_t loading; /* module being initialised */
+	js_diag *d;	/* where register_plugin reports */
 	const js_host *host;
 };
 

@@ -20,9 +20,8 @@
 #include "checkpoint.h"
 
 static const char *const run_allowed[] = {
-	"final_time", "print_time", "output_dir",     "check_ranks",
-	"job_time",   "close_time", "max_path_ratio", "max_beads",
-	"load",	      NULL};
+    "final_time", "print_time",	    "output_dir", "check_ranks", "job_time",
+    "close_time", "max_path_ratio", "max_beads",  "load",	 NULL};
 
 static int in_list(const char *const *list, const char *key)
 {

@@ -63,7 +63,8 @@ static int bind_section(js_run *r, const char *sec, js_ctx **out)
 	} else {
 		name = sk->def ? sk->def : sec + strlen(sk->name);
 	}
-	const js_plugin *p = js_registry_find(&r->reg, sk->kind, name, where, d);
+	const js_plugin *p =
+	    js_registry_find(&r->reg, sk->kind, name, where, d);
 	if (!p)
 		return JS_ERR_CONFIG;
 	js_ctx *c = calloc(1, sizeof *c);
@@ -91,25 +92,28 @@ static void free_ctx(js_ctx *c)
 	if (c->self) {
 		switch (c->plugin->kind) {
 		case JS_PLUGIN_FORCE:
-			((const js_force_ops *)c->plugin->ops)->destroy(c->self);
+			((const js_force_ops *)c->plugin->ops)
+			    ->destroy(c->self);
 			break;
 		case JS_PLUGIN_INTEGRATOR:
 			((const js_integrator_ops *)c->plugin->ops)
-				->destroy(c->self);
+			    ->destroy(c->self);
 			break;
 		case JS_PLUGIN_NOZZLE:
-			((const js_nozzle_ops *)c->plugin->ops)->destroy(c->self);
+			((const js_nozzle_ops *)c->plugin->ops)
+			    ->destroy(c->self);
 			break;
 		case JS_PLUGIN_COLLECTOR:
 			((const js_collector_ops *)c->plugin->ops)
-				->destroy(c->self);
+			    ->destroy(c->self);
 			break;
 		case JS_PLUGIN_REMESHER:
 			((const js_remesher_ops *)c->plugin->ops)
-				->destroy(c->self);
+			    ->destroy(c->self);
 			break;
 		case JS_PLUGIN_OUTPUT:
-			((const js_output_ops *)c->plugin->ops)->destroy(c->self);
+			((const js_output_ops *)c->plugin->ops)
+			    ->destroy(c->self);
 			break;
 		default: break;
 		}
@@ -157,13 +161,14 @@ static int create_ctx(js_run *r, js_ctx *c)
 		break;
 	default: break;
 	}
-	int rc = fn ? fn(js_host_for_kind(c->plugin->kind), c, c->params,
-			 &c->self)
-		    : JS_ERR;
+	int rc =
+	    fn ? fn(js_host_for_kind(c->plugin->kind), c, c->params, &c->self)
+	       : JS_ERR;
 	if (rc == JS_OK && r->host_misuse)
 		rc = r->d->status; /* a refused call without a status */
 	if (rc != JS_OK && r->d->status == JS_OK)
-		js_diag_set(r->d, rc, "[%s] %s: could not be created (status %d)",
+		js_diag_set(r->d, rc,
+			    "[%s] %s: could not be created (status %d)",
 			    c->section, c->plugin->name, rc);
 	return rc == JS_OK ? JS_OK : r->d->status;
 }
@@ -182,11 +187,12 @@ static int setup_time(js_run *r)
 				   "final_time",
 				   dt->file, dt->line, dt->d, te->d);
 	if (te->d / dt->d > 1e15)
-		return js_diag_set(d, JS_ERR_CONFIG,
-				   "%s:%d: run.final_time: %g s is more than 1e15 "
-				   "steps of %g s; expected a shorter run, a longer "
-				   "timestep or an adaptive integrator",
-				   te->file, te->line, te->d, dt->d);
+		return js_diag_set(
+		    d, JS_ERR_CONFIG,
+		    "%s:%d: run.final_time: %g s is more than 1e15 "
+		    "steps of %g s; expected a shorter run, a longer "
+		    "timestep or an adaptive integrator",
+		    te->file, te->line, te->d, dt->d);
 	if (pt->set && pt->d > te->d)
 		return js_diag_set(d, JS_ERR_CONFIG,
 				   "%s:%d: run.print_time: %g s is longer than "
@@ -195,11 +201,12 @@ static int setup_time(js_run *r)
 				   pt->file, pt->line, pt->d, te->d);
 	double ptime = pt->set ? pt->d : fmin(1000.0 * dt->d, te->d);
 	if (pt->set && pt->d < dt->d)
-		return js_diag_set(d, JS_ERR_CONFIG,
-				   "%s:%d: run.print_time: %g s is shorter than "
-				   "the timestep %g s; expected print_time >= "
-				   "timestep",
-				   pt->file, pt->line, pt->d, dt->d);
+		return js_diag_set(
+		    d, JS_ERR_CONFIG,
+		    "%s:%d: run.print_time: %g s is shorter than "
+		    "the timestep %g s; expected print_time >= "
+		    "timestep",
+		    pt->file, pt->line, pt->d, dt->d);
 	r->dt = dt->d / t0;
 	r->t_end = te->d / t0;
 	/* whole steps, the last one shortened to end exactly at final_time
@@ -332,11 +339,11 @@ int js_run_setup_model(js_run *r)
 	    js_params_build(&r->jet_p, &r->cfg, "jet", js_jet_decl,
 			    js_jet_ndecl, NULL, NULL, d) != JS_OK)
 		return d->status;
-	r->dim = strcmp(js_params_get(r->run_p, "model")->str, "1d") == 0 ? 1
-									   : 3;
+	r->dim =
+	    strcmp(js_params_get(r->run_p, "model")->str, "1d") == 0 ? 1 : 3;
 	r->seed = (unsigned long)js_params_get(r->run_p, "seed")->i;
 	r->check_ranks =
-		(unsigned long long)js_params_get(r->run_p, "check_ranks")->i;
+	    (unsigned long long)js_params_get(r->run_p, "check_ranks")->i;
 	if (js_units_from_jet(r, d) != JS_OK)
 		return d->status;
 	js_params_rescale(r->run_p, &r->units);
@@ -485,7 +492,8 @@ static int bind_all(js_run *r, js_ctx ***outs, size_t *nouts)
 		return js_diag_set(d, JS_ERR_CONFIG,
 				   "%s: missing mandatory section [integrator] "
 				   "with plugin = euler, heun, rk4, ...",
-				   r->cfg.nfiles ? r->cfg.files[0] : "(config)");
+				   r->cfg.nfiles ? r->cfg.files[0]
+						 : "(config)");
 	if (!r->nozzle && bind_section(r, "nozzle", &r->nozzle) != JS_OK)
 		return d->status;
 	return JS_OK;
@@ -499,13 +507,12 @@ static int check_noise_integrator(js_run *r)
 		const js_force_ops *fo = r->forces[k]->plugin->ops;
 		if (fo->noise && !(io->flags & JS_INT_STOCHASTIC))
 			return js_diag_set(
-				r->d, JS_ERR_CONFIG,
-				"[%s]: %s adds a random force, but integrator "
-				"'%s' is deterministic; choose a stochastic "
-				"integrator (platen, euler_maruyama)",
-				r->forces[k]->section,
-				r->forces[k]->plugin->name,
-				r->integrator->plugin->name);
+			    r->d, JS_ERR_CONFIG,
+			    "[%s]: %s adds a random force, but integrator "
+			    "'%s' is deterministic; choose a stochastic "
+			    "integrator (platen, euler_maruyama)",
+			    r->forces[k]->section, r->forces[k]->plugin->name,
+			    r->integrator->plugin->name);
 	}
 	return JS_OK;
 }
@@ -526,7 +533,8 @@ static int create_plugins(js_run *r)
 	}
 	js_ctx *seq[] = {r->nozzle, r->collector, r->remesher, r->integrator};
 	for (size_t k = 0; k < 4; k++)
-		if ((seq[k] && create_ctx(r, seq[k]) != JS_OK) || interrupted(r))
+		if ((seq[k] && create_ctx(r, seq[k]) != JS_OK) ||
+		    interrupted(r))
 			return r->d->status;
 	return check_noise_integrator(r);
 }
@@ -583,8 +591,10 @@ static int check_output_files(js_run *r, js_ctx **outs, size_t nouts)
 {
 	for (size_t a = 0; a < nouts; a++)
 		for (size_t b = a + 1; b < nouts; b++) {
-			const js_value *fa = js_params_get(outs[a]->params, "file");
-			const js_value *fb = js_params_get(outs[b]->params, "file");
+			const js_value *fa =
+			    js_params_get(outs[a]->params, "file");
+			const js_value *fb =
+			    js_params_get(outs[b]->params, "file");
 			if (!fa || !fb || !fa->set || !fb->set || !fa->str ||
 			    !fb->str || strcmp(fa->str, fb->str))
 				continue;
@@ -592,16 +602,19 @@ static int check_output_files(js_run *r, js_ctx **outs, size_t nouts)
 			const js_value *v = fb->line ? fb : fa;
 			const js_ctx *o = fb->line ? outs[b] : outs[a];
 			const js_cfg_section *cs =
-				js_config_find_section(&r->cfg, o->section);
+			    js_config_find_section(&r->cfg, o->section);
 			return js_diag_set(
-				r->d, JS_ERR_CONFIG,
-				"%s:%d: %s.file: '%s' is also the file of "
-				"[%s]; give each output its own file",
-				v->line ? v->file : cs ? cs->file : "(config)",
-				v->line ? v->line : cs ? cs->line : 0,
-				o->section, v->str,
-				o == outs[b] ? outs[a]->section
-					     : outs[b]->section);
+			    r->d, JS_ERR_CONFIG,
+			    "%s:%d: %s.file: '%s' is also the file of "
+			    "[%s]; give each output its own file",
+			    v->line ? v->file
+			    : cs    ? cs->file
+				    : "(config)",
+			    v->line ? v->line
+			    : cs    ? cs->line
+				    : 0,
+			    o->section, v->str,
+			    o == outs[b] ? outs[a]->section : outs[b]->section);
 		}
 	return JS_OK;
 }

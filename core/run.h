@@ -28,10 +28,10 @@ struct js_ctx {
 	const js_plugin *plugin;
 	js_params *params;
 	void *self;
-	double every;      /* outputs: period (internal time), 0 = print time */
+	double every;	   /* outputs: period (internal time), 0 = print time */
 	double next_write; /* outputs: next due time */
-	int prints_too;    /* outputs: at print times too (JS_PF_PRINTS_TOO) */
-	double seconds;    /* wall time measured in this instance */
+	int prints_too;	   /* outputs: at print times too (JS_PF_PRINTS_TOO) */
+	double seconds;	   /* wall time measured in this instance */
 	unsigned long long calls;
 	js_tile_plan *tiles; /* host->tiles of this instance, or NULL */
 	size_t site;	     /* nozzles: index into run->sites */
@@ -50,21 +50,22 @@ typedef struct js_group {
 /* The integrator's view of the jet: the packed state plus what rhs needs. */
 struct js_system {
 	js_run *run;
-	js_jet *jet;		/* the chain it evaluates: the run's jet, or one
-				   chain of several (multijet.c) */
-	js_ctx *nozzle;		/* that chain's nozzle */
-	size_t size;            /* ncomp * n */
-	unsigned char *kinds;   /* js_comp_kind per state entry */
+	js_jet *jet;	      /* the chain it evaluates: the run's jet, or one
+				 chain of several (multijet.c) */
+	js_ctx *nozzle;	      /* that chain's nozzle */
+	size_t size;	      /* ncomp * n */
+	unsigned char *kinds; /* js_comp_kind per state entry */
 	size_t kinds_cap;
 	unsigned long long nrhs;
 	double clock_cost; /* seconds per pair of clock reads */
 	js_geom_ws geom;
 	double *qc, *free_mask;
-	double *st_mask; /* free_mask, or 1 for stuck beads too (collector
-			    flag JS_COLLECT_STUCK_STRESS): the stress rows kept */
+	double
+	    *st_mask; /* free_mask, or 1 for stuck beads too (collector
+			 flag JS_COLLECT_STUCK_STRESS): the stress rows kept */
 	unsigned char *role;
 	size_t work_cap;
-	double *scratch; /* a stage copy for constraints, size cap */
+	double *scratch;	  /* a stage copy for constraints, size cap */
 	unsigned long long chain; /* js_eval.chain: resizes so far */
 	/* stage mass and volume and the derived quantities, when some force
 	 * derives (ABI 2.1): each cap long */
@@ -100,9 +101,9 @@ struct js_run {
 	int dry; /* set up to validate only (--convert): no folder made */
 
 	js_units units;
-	js_groups grp; /* host->groups */
-	js_air air;    /* [air], host->air */
-	size_t n0; /* initial number of beads including the nozzle */
+	js_groups grp;	     /* host->groups */
+	js_air air;	     /* [air], host->air */
+	size_t n0;	     /* initial number of beads including the nozzle */
 	double v_s, sigma_s; /* nozzle velocity and stress (internal) */
 
 	js_jet jet;
@@ -117,17 +118,17 @@ struct js_run {
 	unsigned needs;
 	int after_accel; /* some force has an after_accel op */
 	double air_vx;
-	js_params *air_p;     /* [air] */
-	js_params *array_p;   /* [nozzle_array] (nozzles.c) */
+	js_params *air_p;      /* [air] */
+	js_params *array_p;    /* [nozzle_array] (nozzles.c) */
 	js_nozzle_site *sites; /* the nozzles' positions, nsites >= 1 */
 	size_t nsites;
-	int host_misuse;      /* a plugin called a function not for its kind */
+	int host_misuse; /* a plugin called a function not for its kind */
 
 	js_obs obs;
 	js_group groups[32];
 	size_t ngroups;
 
-	FILE *log; /* the terminal log (stdout on rank 0, NULL elsewhere) */
+	FILE *log;    /* the terminal log (stdout on rank 0, NULL elsewhere) */
 	FILE *warn;   /* warnings: the log, or stderr with --quiet; NULL: log */
 	int progress; /* a progress line on stderr */
 	js_progress prog;
@@ -136,18 +137,18 @@ struct js_run {
 				   line */
 	js_stream *streams;
 	size_t nstreams;
-	void *restart;   /* checkpoint contents awaiting js_checkpoint_apply */
-	int restarted;   /* the run continues a checkpoint */
-	double h_next;   /* the integrator's proposed step */
+	void *restart; /* checkpoint contents awaiting js_checkpoint_apply */
+	int restarted; /* the run continues a checkpoint */
+	double h_next; /* the integrator's proposed step */
 	const char *checkpoint_name; /* where a signal writes its checkpoint */
 	int in_loop, checkpoint_due;
-	double *y0;      /* state at the start of an adaptive step */
+	double *y0; /* state at the start of an adaptive step */
 	size_t y0_cap;
-	double *y1;      /* and at its end, when it crossed an event */
+	double *y1; /* and at its end, when it crossed an event */
 	size_t y1_cap;
-	double wall_start; /* wall clock at the program's start (main.c) */
-	double job_limit;  /* run.job_time - run.close_time, s; 0: none */
-	int time_up;       /* the loop stopped for job_limit */
+	double wall_start;     /* wall clock at the program's start (main.c) */
+	double job_limit;      /* run.job_time - run.close_time, s; 0: none */
+	int time_up;	       /* the loop stopped for job_limit */
 	double max_path_ratio; /* run-away guard, lp / h; 0: none */
 	long long max_beads;   /* run-away guard, beads of a chain; 0: none */
 	unsigned long long steps_rejected;
@@ -216,8 +217,8 @@ struct js_multi {
 	size_t mcap;
 	js_eval *ev; /* K per-chain evaluations of one rhs */
 	js_geometry *g;
-	js_jet all;  /* every chain in one jet, for the outputs */
-	int any_all; /* some force has JS_SCOPE_ALL_JETS */
+	js_jet all;	       /* every chain in one jet, for the outputs */
+	int any_all;	       /* some force has JS_SCOPE_ALL_JETS */
 	const js_jet **chainp; /* K chains, all.chains (ABI 2.3) */
 	js_obs *jo;	       /* K per jet: print-key sums (observables.c) */
 };
@@ -282,7 +283,7 @@ FILE *js_run_warn_stream(js_run *r);
  * set-up of one section of run.c (bind and validate, create, free, the
  * air velocity the forces agree on). */
 int js_system_eval(js_system *s, double t, const double *y, js_eval *ev,
-		    js_geometry *g);
+		   js_geometry *g);
 int js_run_bind_section(js_run *r, const char *sec, js_ctx **out);
 int js_run_create_ctx(js_run *r, js_ctx *c);
 void js_run_free_ctx(js_ctx *c);

@@ -1,4 +1,5 @@
-/* core/sections.h - declared tables of the core sections [run], [jet], [air]. */
+/* core/sections.h - declared tables of the core sections [run], [jet], [air].
+ */
 #ifndef JS_CORE_SECTIONS_H
 #define JS_CORE_SECTIONS_H
 

@@ -17,7 +17,6 @@ extern const size_t js_sweep_ndecl;
  * failing case is recorded, not returned. Errors are about the sweep
  * itself (a bad [sweep] section, an uncreatable folder). Collective over
  * world. */
-int js_sweep_run(js_config *cfg, js_comm *world, const char *argv0,
-		 js_diag *d);
+int js_sweep_run(js_config *cfg, js_comm *world, const char *argv0, js_diag *d);
 
 #endif

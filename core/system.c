@@ -62,10 +62,11 @@ static unsigned char column_kind(const js_run *r, size_t c)
 	size_t nb = (size_t)r->jet.nbase, d = (size_t)r->jet.dim;
 	if (c >= nb)
 		return (r->beads[c - nb].decl->flags & JS_BEAD_INTEGRATED)
-			       ? JS_KIND_BEAD
-			       : JS_KIND_CARRIED;
-	return c < d ? JS_KIND_POSITION
-		     : c < 2 * d ? JS_KIND_VELOCITY : JS_KIND_STRESS;
+			   ? JS_KIND_BEAD
+			   : JS_KIND_CARRIED;
+	return c < d	   ? JS_KIND_POSITION
+	       : c < 2 * d ? JS_KIND_VELOCITY
+			   : JS_KIND_STRESS;
 }
 
 /* The derive buffers (ABI 2.1) for cap beads, when some force derives. */
@@ -160,10 +161,10 @@ int js_system_resize(js_system *s)
 			role |= JS_ROLE_NOZZLE;
 		s->role[i] = role;
 		s->free_mask[i] = role == JS_ROLE_FREE ? 1.0 : 0.0;
-		s->st_mask[i] = role == JS_ROLE_FREE ||
-					(stuck && role == JS_ROLE_FROZEN)
-				? 1.0
-				: 0.0;
+		s->st_mask[i] =
+		    role == JS_ROLE_FREE || (stuck && role == JS_ROLE_FROZEN)
+			? 1.0
+			: 0.0;
 	}
 	for (size_t c = 0; c < nc; c++)
 		memset(s->kinds + c * n, column_kind(r, c), n);
@@ -267,8 +268,8 @@ static int gather_rates(js_system *s, double *f)
 	for (size_t c = d; c < nc; c++)
 		if (n && s->kinds[c * n] != JS_KIND_CARRIED)
 			rows[na++] = f + c * n;
-	int rc = js_comm_gather_rows(&r->comm, rows, na, n) != 0 ? JS_ERR
-								 : JS_OK;
+	int rc =
+	    js_comm_gather_rows(&r->comm, rows, na, n) != 0 ? JS_ERR : JS_OK;
 	if (rows != stack)
 		free(rows);
 	return rc;
@@ -362,8 +363,8 @@ int js_system_rhs(js_system *s, double t, const double *y, double *f)
 			const js_force_ops *o = r->forces[k]->plugin->ops;
 			if (!o->after_accel)
 				continue;
-			int rc = o->after_accel(r->forces[k]->self, &ev, &d, lo,
-						hi);
+			int rc =
+			    o->after_accel(r->forces[k]->self, &ev, &d, lo, hi);
 			if (rc != JS_OK)
 				return rc;
 		}
@@ -456,9 +457,9 @@ void js_system_normals(js_system *s, unsigned long long draw, double *out,
 {
 	js_run *r = s->run;
 	size_t n = r->jet.n;
-	uint64_t base = mix64(mix64((uint64_t)r->seed * 0x9e3779b97f4a7c15ull +
-				    r->jet.nstep) ^
-			      (draw * 0xc2b2ae3d27d4eb4full));
+	uint64_t base = mix64(
+	    mix64((uint64_t)r->seed * 0x9e3779b97f4a7c15ull + r->jet.nstep) ^
+	    (draw * 0xc2b2ae3d27d4eb4full));
 	for (size_t i = 0; i < n; i++) {
 		uint64_t gid = (uint64_t)(r->obs.removed_total + i);
 		uint64_t kb = mix64(base ^ (gid * 0xd6e8feb86659fd93ull));
@@ -469,7 +470,7 @@ void js_system_normals(js_system *s, unsigned long long draw, double *out,
 			out[i * per_entry + k] = rad * cos(2.0 * M_PI * u2);
 			if (k + 1 < per_entry)
 				out[i * per_entry + k + 1] =
-					rad * sin(2.0 * M_PI * u2);
+				    rad * sin(2.0 * M_PI * u2);
 		}
 	}
 }

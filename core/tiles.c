@@ -83,10 +83,10 @@ static double tile_cost(size_t n, size_t bs, size_t I, size_t J, size_t w)
  * tiles of the window in (I, J) order and the rank computing each. */
 typedef struct tile_layout {
 	size_t n, w, bs, nb, nt;
-	int *owner;     /* per block */
+	int *owner;	 /* per block */
 	size_t *ti, *tj; /* per tile: its blocks */
-	int *tile_rank; /* per tile */
-	double *load;   /* per rank: pairs so far */
+	int *tile_rank;	 /* per tile */
+	double *load;	 /* per rank: pairs so far */
 } tile_layout;
 
 static void layout_free(tile_layout *L)
@@ -216,8 +216,8 @@ static void count_messages(js_tile_plan *p, const tile_layout *L)
 
 static size_t aligned_len(const tile_layout *L, size_t K)
 {
-	return (block_len(L->n, L->bs, K) + JS_TILE_ALIGN - 1) /
-	       JS_TILE_ALIGN * JS_TILE_ALIGN;
+	return (block_len(L->n, L->bs, K) + JS_TILE_ALIGN - 1) / JS_TILE_ALIGN *
+	       JS_TILE_ALIGN;
 }
 
 /* The partials in (I, J) order, rows of I before rows of J: sender and

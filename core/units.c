@@ -37,19 +37,21 @@ int js_units_from_jet(js_run *r, js_diag *d)
 				   res->set ? res->line : len->line);
 	if (pts->set) {
 		if (pts->i > 100000000)
-			return js_diag_set(d, JS_ERR_CONFIG,
-					   "%s:%d: jet.points: %ld elements; too "
-					   "many beads (at most 1e8)",
-					   pts->file, pts->line, pts->i);
+			return js_diag_set(
+			    d, JS_ERR_CONFIG,
+			    "%s:%d: jet.points: %ld elements; too "
+			    "many beads (at most 1e8)",
+			    pts->file, pts->line, pts->i);
 		npoints = pts->i;
 		u->lstep = L / (double)npoints;
 	} else {
 		if (L / res->d > 1e8)
-			return js_diag_set(d, JS_ERR_CONFIG,
-					   "%s:%d: jet.resolution: %g cm makes "
-					   "more than 1e8 elements of "
-					   "initial_length %g cm; too many beads",
-					   res->file, res->line, res->d, L);
+			return js_diag_set(
+			    d, JS_ERR_CONFIG,
+			    "%s:%d: jet.resolution: %g cm makes "
+			    "more than 1e8 elements of "
+			    "initial_length %g cm; too many beads",
+			    res->file, res->line, res->d, L);
 		npoints = lround(L / res->d);
 		if (npoints < 1)
 			return js_diag_set(d, JS_ERR_CONFIG,
@@ -106,19 +108,19 @@ int js_units_from_jet(js_run *r, js_diag *d)
 	const double s = u->q0 * mu;
 	gr->Q = (s * s) / ((pow(u->L0, 3.0) * u->m0) * (G * G));
 	gr->Fve = (u->L0 * (mu * mu)) / (u->m0 * G);
-	const double scales[] = {u->V0, u->m0, u->q0, u->L0, u->t0, u->H,
+	const double scales[] = {u->V0,	   u->m0,  u->q0,  u->L0, u->t0,  u->H,
 				 u->Lstep, u->a0s, u->V0s, gr->Q, gr->Fve};
 	for (size_t k = 0; k < sizeof scales / sizeof scales[0]; k++)
 		if (!isfinite(scales[k]) || !(scales[k] > 0.0))
 			return js_diag_set(
-				d, JS_ERR_CONFIG,
-				"%s: jet: the inputs give scales that double "
-				"precision cannot represent (V0 = %g cm^3, m0 = "
-				"%g g, q0 = %g statC, L0 = %g cm, t0 = %g s, Q = "
-				"%g); check the orders of magnitude of "
-				"nozzle_radius, densities, viscosity and modulus",
-				len->file, u->V0, u->m0, u->q0, u->L0, u->t0,
-				gr->Q);
+			    d, JS_ERR_CONFIG,
+			    "%s: jet: the inputs give scales that double "
+			    "precision cannot represent (V0 = %g cm^3, m0 = "
+			    "%g g, q0 = %g statC, L0 = %g cm, t0 = %g s, Q = "
+			    "%g); check the orders of magnitude of "
+			    "nozzle_radius, densities, viscosity and modulus",
+			    len->file, u->V0, u->m0, u->q0, u->L0, u->t0,
+			    gr->Q);
 	r->n0 = (size_t)npoints + 1;
 	r->v_s = get(p, "nozzle_velocity") / js_units_scale(u, JS_DIM_VELOCITY);
 	r->sigma_s = get(p, "nozzle_stress") / u->G;

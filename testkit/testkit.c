@@ -25,13 +25,13 @@ struct js_tk {
 	js_eval ev;
 	js_geometry g;
 	unsigned extra_needs; /* js_tk_needs */
-	int have_sys;         /* run.sys initialised */
+	int have_sys;	      /* run.sys initialised */
 };
 
 static const char *const kit_file = "(testkit)";
 
 static int set_error(js_tk *tk, int st, const char *fmt, ...)
-	__attribute__((format(printf, 3, 4)));
+    __attribute__((format(printf, 3, 4)));
 static int set_error(js_tk *tk, int st, const char *fmt, ...)
 {
 	va_list ap;
@@ -65,7 +65,7 @@ static int read_text(js_config *cfg, const char *text, js_diag *d)
 static int run_defaults(js_config *cfg, js_diag *d)
 {
 	static const char *const def[][2] = {
-		{"model", "3d"}, {"final_time", "1"}, {"timestep", "1"}};
+	    {"model", "3d"}, {"final_time", "1"}, {"timestep", "1"}};
 	for (size_t k = 0; k < sizeof def / sizeof def[0]; k++)
 		if (!js_config_find(cfg, "run", def[k][0]) &&
 		    js_config_set(cfg, "run", def[k][0], def[k][1], kit_file, 0,
@@ -162,7 +162,8 @@ int js_tk_group(const js_tk *tk, const char *name, double *value,
 	return 0;
 }
 
-/* ---- plugins --------------------------------------------------------------- */
+/* ---- plugins ---------------------------------------------------------------
+ */
 
 int js_tk_load(js_tk *tk, const char *path)
 {
@@ -305,7 +306,8 @@ int js_tk_plugin(js_tk *tk, const char *section, const char *params,
 	    js_run_bind_section(r, section, &c) != JS_OK)
 		return fail_status(tk);
 	if (c->plugin->nbeads && r->jet.state) {
-		int rc = set_error(tk, JS_ERR, "[%s]: %s declares per-bead "
+		int rc = set_error(tk, JS_ERR,
+				   "[%s]: %s declares per-bead "
 				   "components: create it before the chain",
 				   section, c->plugin->name);
 		js_run_free_ctx(c);
@@ -356,12 +358,14 @@ const js_plugin *js_tk_descriptor(const js_ctx *inst)
 	return inst->plugin;
 }
 
-/* ---- the chain --------------------------------------------------------------- */
+/* ---- the chain
+ * --------------------------------------------------------------- */
 
 static int no_chain(js_tk *tk, const char *what)
 {
-	return set_error(tk, JS_ERR, "%s: the kit has no chain yet; make one "
-				     "with js_tk_chain*()",
+	return set_error(tk, JS_ERR,
+			 "%s: the kit has no chain yet; make one "
+			 "with js_tk_chain*()",
 			 what);
 }
 
@@ -376,8 +380,9 @@ static int resize_system(js_tk *tk)
 		rc = js_system_resize(&r->sys);
 	}
 	return rc == JS_OK ? JS_OK
-			   : set_error(tk, JS_ERR_NOMEM, "out of memory "
-							 "(%zu beads)",
+			   : set_error(tk, JS_ERR_NOMEM,
+				       "out of memory "
+				       "(%zu beads)",
 				       r->jet.n);
 }
 
@@ -489,7 +494,8 @@ int js_tk_block(js_tk *tk)
 	return resize_system(tk);
 }
 
-/* ---- evaluations --------------------------------------------------------------- */
+/* ---- evaluations
+ * --------------------------------------------------------------- */
 
 void js_tk_needs(js_tk *tk, unsigned needs)
 {
@@ -531,8 +537,8 @@ int js_tk_eval(js_tk *tk, const js_eval **ev)
 	if (roles_stale(tk) && resize_system(tk) != JS_OK)
 		return tk->diag.status;
 	refresh_needs(tk);
-	int rc = js_system_eval(&r->sys, r->jet.t, r->jet.state, &tk->ev,
-				&tk->g);
+	int rc =
+	    js_system_eval(&r->sys, r->jet.t, r->jet.state, &tk->ev, &tk->g);
 	if (rc != JS_OK)
 		return rc;
 	*ev = &tk->ev;
@@ -543,8 +549,9 @@ int js_tk_eval(js_tk *tk, const js_eval **ev)
 static int op_status(js_tk *tk, const js_ctx *c, const char *op, int rc)
 {
 	if (rc != JS_OK && tk->diag.status == JS_OK)
-		set_error(tk, rc, "[%s] %s: %s failed (status %d) without a "
-				  "message",
+		set_error(tk, rc,
+			  "[%s] %s: %s failed (status %d) without a "
+			  "message",
 			  c->section, c->plugin->name, op, rc);
 	return rc;
 }
@@ -582,9 +589,8 @@ int js_tk_noise(js_tk *tk, js_ctx *inst, size_t lo, size_t hi, double *b)
 		return tk->diag.status;
 	const js_force_ops *o = inst->plugin->ops;
 	if (!o->noise)
-		return set_error(tk, JS_ERR_PLUGIN,
-				 "[%s] %s: has no noise op", inst->section,
-				 inst->plugin->name);
+		return set_error(tk, JS_ERR_PLUGIN, "[%s] %s: has no noise op",
+				 inst->section, inst->plugin->name);
 	return op_status(tk, inst, "noise",
 			 o->noise(inst->self, ev, b, lo, hi));
 }
@@ -609,6 +615,7 @@ int js_tk_noise_rhs(js_tk *tk, double *b)
 	js_run *r = &tk->run;
 	int rc = js_system_noise(&r->sys, r->jet.t, r->jet.state, b);
 	if (rc != JS_OK && tk->diag.status == JS_OK)
-		set_error(tk, rc, "the noise amplitudes failed (status %d)", rc);
+		set_error(tk, rc, "the noise amplitudes failed (status %d)",
+			  rc);
 	return rc;
 }

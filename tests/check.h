@@ -15,7 +15,7 @@
 static int n_pass, n_fail;
 
 static void check_(int ok, int line, const char *fmt, ...)
-	__attribute__((format(printf, 3, 4)));
+    __attribute__((format(printf, 3, 4)));
 static void check_(int ok, int line, const char *fmt, ...)
 {
 	if (ok) {

@@ -466,8 +466,9 @@ static inline void ch_jet_eval(ch_jet *j, const js_units *u, long window,
 	j->ev.g = &j->g;
 	j->ev.u = u;
 	j->ev.blocked = JS_NONE;
-	coulomb_input in = {j->dim, j->n, j->s.x, j->s.y, j->s.z, j->qc,
-			    j->q,   j->m, j->rad, ch_groups_of(u).Q, window, soften, 0};
+	coulomb_input in = {j->dim, j->n,   j->s.x, j->s.y, j->s.z,
+			    j->qc,  j->q,   j->m,   j->rad, ch_groups_of(u).Q,
+			    window, soften, 0};
 	j->in = in;
 }
 

@@ -22,7 +22,8 @@
 
 #include "check.h"
 
-/* ---- mock host ------------------------------------------------------------ */
+/* ---- mock host ------------------------------------------------------------
+ */
 
 struct js_registry {
 	const js_plugin *plugin;
@@ -150,20 +151,20 @@ static int mock_bead_find(js_ctx *ctx, const char *name, js_bead_comp *out)
 }
 
 static const js_host mock_host = {
-	.abi_major = JS_ABI_MAJOR,
-	.abi_minor = JS_ABI_MINOR,
-	.register_plugin = mock_register,
-	.error = mock_error,
-	.warn = mock_warn,
-	.info = mock_info,
-	.param = mock_param,
-	.units = mock_units,
-	.dim = mock_dim,
-	.jet_resize = mock_resize,
-	.note_refinement = mock_note_refinement,
-	.bead_count = mock_bead_count,
-	.bead_info = mock_bead_info,
-	.bead_find = mock_bead_find,
+    .abi_major = JS_ABI_MAJOR,
+    .abi_minor = JS_ABI_MINOR,
+    .register_plugin = mock_register,
+    .error = mock_error,
+    .warn = mock_warn,
+    .info = mock_info,
+    .param = mock_param,
+    .units = mock_units,
+    .dim = mock_dim,
+    .jet_resize = mock_resize,
+    .note_refinement = mock_note_refinement,
+    .bead_count = mock_bead_count,
+    .bead_info = mock_bead_info,
+    .bead_find = mock_bead_find,
 };
 
 /* ---- units: the material of examples 3/4/5 (spec §2.2) ------------------ */
@@ -191,7 +192,8 @@ static js_units case5_units(void)
 	return u;
 }
 
-/* ---- the plugin ------------------------------------------------------------ */
+/* ---- the plugin ------------------------------------------------------------
+ */
 
 static const char *bindir;
 static void *plugin_dl;
@@ -221,7 +223,7 @@ static int load_plugin(void)
 		return -1;
 	plugin = reg.plugin;
 	CHECK(plugin->kind == JS_PLUGIN_REMESHER &&
-		      strcmp(plugin->name, "akima") == 0,
+		  strcmp(plugin->name, "akima") == 0,
 	      "descriptor kind %d name %s", plugin->kind, plugin->name);
 	ops = plugin->ops;
 	return 0;
@@ -294,7 +296,8 @@ static int step(remesher *r, js_jet *j)
 	return changed;
 }
 
-/* ---- jets ------------------------------------------------------------------ */
+/* ---- jets ------------------------------------------------------------------
+ */
 
 static void jet_new(js_jet *j, int dim, size_t n)
 {
@@ -395,11 +398,12 @@ static double min_new_element(const snap *old, const js_jet *j)
 		size_t u = up_of(j, i);
 		int kept = 0;
 		for (size_t k = 0; k + 1 < old->n && !kept; k++) {
-			size_t ku = (old->blocked != JS_NONE &&
-				     k + 1 == old->blocked)
-					    ? old->n - 1
-					    : k + 1;
-			kept = same_pos(old, k, j, i) && same_pos(old, ku, j, u);
+			size_t ku =
+			    (old->blocked != JS_NONE && k + 1 == old->blocked)
+				? old->n - 1
+				: k + 1;
+			kept =
+			    same_pos(old, k, j, i) && same_pos(old, ku, j, u);
 		}
 		if (!kept) {
 			double l = elem_len(j, i, u);
@@ -409,7 +413,8 @@ static double min_new_element(const snap *old, const js_jet *j)
 	return lmin;
 }
 
-/* ---- curves ------------------------------------------------------------------ */
+/* ---- curves
+ * ------------------------------------------------------------------ */
 
 /* Nearest-point distance from p to the helix (c t, R cos t, R sin t),
  * Newton from t0. */
@@ -468,8 +473,7 @@ static double resample_curve(int kind, size_t N, double R, double c,
 		      "curve %d N %zu: element %zu too short to trigger", kind,
 		      N, i);
 	int ch = step(&r, &j);
-	CHECK(ch == 1 && r.ctx.nref == 1, "curve %d N %zu: no remesh", kind,
-	      N);
+	CHECK(ch == 1 && r.ctx.nref == 1, "curve %d N %zu: no remesh", kind, N);
 	CHECK(all_finite(&j), "curve %d N %zu: non-finite", kind, N);
 	v = js_jet_view(&j);
 	double err = 0.0;
@@ -504,8 +508,8 @@ static void test_curves(void)
 		double e[4];
 		size_t nn[4];
 		for (int k = 0; k < 4; k++)
-			e[k] = resample_curve(kind, (size_t)8 << k, R, c,
-					      &nn[k]);
+			e[k] =
+			    resample_curve(kind, (size_t)8 << k, R, c, &nn[k]);
 		printf("%s (R = 40 l_step): max deviation / R for N = 8 16 32 "
 		       "64: %.3e %.3e %.3e %.3e; orders",
 		       name[kind], e[0] / R, e[1] / R, e[2] / R, e[3] / R);
@@ -521,7 +525,8 @@ static void test_curves(void)
 	}
 }
 
-/* ---- straight uniform jet --------------------------------------------------- */
+/* ---- straight uniform jet ---------------------------------------------------
+ */
 
 static void test_straight(void)
 {
@@ -567,11 +572,11 @@ static void test_straight(void)
 			e_st = fmax(e_st, fabs(v.st[i] - st0) / st0);
 			e_rad = fmax(e_rad,
 				     fabs(sqrt(j.vol[i] / (M_PI * l)) - rad0) /
-					     rad0);
+					 rad0);
 			e_rho = fmax(e_rho, fabs(j.m[i] / j.vol[i] - 3.3 / V) /
-						    (3.3 / V));
+						(3.3 / V));
 			e_rho = fmax(e_rho, fabs(j.q[i] / j.vol[i] - 3.3 / V) /
-						    (3.3 / V));
+						(3.3 / V));
 		}
 	}
 	printf("straight jet: %zu -> %zu beads; deviations: position %.1e, "
@@ -870,8 +875,10 @@ static void test_volume_loss(void)
 			rm_init(&r, 3);
 			param_set(&r.par, "threshold", 2.0 * LSTEP_CM);
 			for (size_t i = 0; i < r.par.n; i++)
-				if (strcmp(r.par.decl[i].key, "volume_loss") == 0)
-					r.par.v[i].str = lose ? "original" : "none";
+				if (strcmp(r.par.decl[i].key, "volume_loss") ==
+				    0)
+					r.par.v[i].str =
+					    lose ? "original" : "none";
 			CHECK(rm_create(&r) == JS_OK, "create");
 			js_jet j;
 			jet_new(&j, 3, N);
@@ -899,15 +906,17 @@ static void test_volume_loss(void)
 				/* volume in V0s; mass and charge in beads */
 				double unit = k == 2 ? V0s : 1.0;
 				double d = (t0[k] - t1[k]) / unit;
-				CHECK(fabs(d - lost) <= 1e-12 * t0[k] / unit,
-				      "volume_loss %s, frozen %d: total %d lost "
-				      "%.15g beads, want %g",
-				      lose ? "original" : "none", frozen, k, d,
-				      lost);
+				CHECK(
+				    fabs(d - lost) <= 1e-12 * t0[k] / unit,
+				    "volume_loss %s, frozen %d: total %d lost "
+				    "%.15g beads, want %g",
+				    lose ? "original" : "none", frozen, k, d,
+				    lost);
 			}
 			double rho = 0.0;
 			for (size_t i = 0; i < j.n; i++)
-				rho = fmax(rho, fabs(j.m[i] / j.vol[i] * V0s - 1.0));
+				rho = fmax(rho,
+					   fabs(j.m[i] / j.vol[i] * V0s - 1.0));
 			CHECK(rho <= 1e-12, "volume loss: density off by %g",
 			      rho);
 			printf("volume_loss = %s, %s frozen bead: %zu -> %zu "
@@ -1123,19 +1132,21 @@ static void test_conservation(void)
 		double t1[3];
 		totals(&j, t1);
 		for (int k = 0; k < 3; k++)
-			err[k] = fmax(err[k],
-				      fabs((t1[k] + io[0][k]) - (t0[k] + io[1][k])) /
-					      fabs(t0[k] + io[1][k]));
+			err[k] = fmax(err[k], fabs((t1[k] + io[0][k]) -
+						   (t0[k] + io[1][k])) /
+						  fabs(t0[k] + io[1][k]));
 		for (size_t i = 0; i < 3; i++) {
 			for (int c = 0; c < 7; c++)
-				bad_rows += keep[i][c] != j.state[(size_t)c * n + i];
+				bad_rows +=
+				    keep[i][c] != j.state[(size_t)c * n + i];
 			bad_rows += keep[i][7] != j.m[i] ||
-				    keep[i][8] != j.q[i] || keep[i][9] != j.vol[i] ||
-				    !j.frozen[i];
+				    keep[i][8] != j.q[i] ||
+				    keep[i][9] != j.vol[i] || !j.frozen[i];
 		}
 		for (int c = 0; c < 7; c++)
 			bad_rows += nozzle[c] != j.state[(size_t)c * n + n - 1];
-		bad_rows += nozzle[7] != j.m[n - 1] || nozzle[8] != j.q[n - 1] ||
+		bad_rows += nozzle[7] != j.m[n - 1] ||
+			    nozzle[8] != j.q[n - 1] ||
 			    nozzle[9] != j.vol[n - 1];
 		bad_blocked += j.blocked != n - 2 || blk[0] != j.m[n - 2] ||
 			       blk[1] != j.q[n - 2] || blk[2] != j.vol[n - 2];
@@ -1185,7 +1196,7 @@ typedef struct disc_stats {
 	double worst_ds;  /* largest |ds| / new element length */
 	double mass_bal;  /* jet + removed - placed, relative */
 	double count_bal; /* the same for the count, absolute */
-	double drift;     /* largest change of the chain's length, l_step */
+	double drift;	  /* largest change of the chain's length, l_step */
 } disc_stats;
 
 /* Arc length from bead 0 of chain positions 0..ne-1 into s. */
@@ -1279,8 +1290,10 @@ static void run_discrete(unsigned flags, int nrem, disc_stats *st)
 		/* the rows a remesh may not touch: frozen, blocked, nozzle */
 		double fixed[2][5];
 		for (int c = 0; c < 2; c++) {
-			const double *x = js_bead_values(&j, (js_bead_comp){7 + c});
-			fixed[c][0] = x[0], fixed[c][1] = x[1], fixed[c][2] = x[2];
+			const double *x =
+			    js_bead_values(&j, (js_bead_comp){7 + c});
+			fixed[c][0] = x[0], fixed[c][1] = x[1],
+			fixed[c][2] = x[2];
 			fixed[c][3] = x[n - 2], fixed[c][4] = x[n - 1];
 		}
 		const double len0 = s0[ne - 1];
@@ -1295,18 +1308,19 @@ static void run_discrete(unsigned flags, int nrem, disc_stats *st)
 		cnt = js_bead_values(&j, (js_bead_comp){7});
 		pm = js_bead_values(&j, (js_bead_comp){8});
 		for (int c = 0; c < 2; c++) {
-			const double *x = js_bead_values(&j, (js_bead_comp){7 + c});
-			st->bad_rows += fixed[c][0] != x[0] || fixed[c][1] != x[1] ||
-					fixed[c][2] != x[2] ||
-					fixed[c][3] != x[n - 2] ||
-					fixed[c][4] != x[n - 1];
+			const double *x =
+			    js_bead_values(&j, (js_bead_comp){7 + c});
+			st->bad_rows +=
+			    fixed[c][0] != x[0] || fixed[c][1] != x[1] ||
+			    fixed[c][2] != x[2] || fixed[c][3] != x[n - 2] ||
+			    fixed[c][4] != x[n - 1];
 		}
 		for (size_t i = 0; i < n; i++) {
 			st->nonint += cnt[i] != floor(cnt[i]) || cnt[i] < 0.0;
 			st->badmass += cnt[i] == 0.0
-					       ? pm[i] != 0.0
-					       : fabs(pm[i] - cnt[i] * mp) >
-							 1e-14 * cnt[i] * mp;
+					   ? pm[i] != 0.0
+					   : fabs(pm[i] - cnt[i] * mp) >
+						 1e-14 * cnt[i] * mp;
 		}
 		chain_arc(&j, s1);
 		st->drift = fmax(st->drift, fabs(s1[ne - 1] - len0) / LS);
@@ -1314,7 +1328,8 @@ static void run_discrete(unsigned flags, int nrem, disc_stats *st)
 		for (size_t i = 0; i < ne; i++)
 			for (double c = cnt[i]; c >= 0.5; c -= 1.0) {
 				if (np1 < np0 && ch) {
-					double l = elem_len(&j, i, up_of(&j, i));
+					double l =
+					    elem_len(&j, i, up_of(&j, i));
 					double d = fabs(s1[i] - pos0[np1]) / l;
 					st->worst_ds = fmax(st->worst_ds, d);
 					st->moved += s1[i] != pos0[np1];
@@ -1329,10 +1344,11 @@ static void run_discrete(unsigned flags, int nrem, disc_stats *st)
 			cj += cnt[i];
 			mj += pm[i];
 		}
-		st->count_bal = fmax(st->count_bal,
-				     fabs(cj + comp_removed[0] - (double)st->placed));
-		st->mass_bal = fmax(st->mass_bal,
-				    fabs(mj + comp_removed[1] - placed_m) / placed_m);
+		st->count_bal = fmax(st->count_bal, fabs(cj + comp_removed[0] -
+							 (double)st->placed));
+		st->mass_bal =
+		    fmax(st->mass_bal,
+			 fabs(mj + comp_removed[1] - placed_m) / placed_m);
 	}
 	free(s0);
 	free(s1);
@@ -1374,8 +1390,7 @@ static void test_discrete(void)
 	      "discrete: a particle moved %.3f elements", d.worst_ds);
 	CHECK(d.count_bal == 0.0, "discrete: count balance %g", d.count_bal);
 	CHECK(d.mass_bal <= 1e-12, "discrete: mass balance %g", d.mass_bal);
-	CHECK(d.bad_rows == 0, "discrete: %zu fixed rows changed",
-	      d.bad_rows);
+	CHECK(d.bad_rows == 0, "discrete: %zu fixed rows changed", d.bad_rows);
 	/* the same jet, the components plain extensive */
 	run_discrete(JS_BEAD_EXTENSIVE, 100, &e);
 	printf("discrete: the same jet with JS_BEAD_EXTENSIVE alone: %zu "
@@ -1384,7 +1399,8 @@ static void test_discrete(void)
 	CHECK(e.nonint > 0, "discrete: plain extensive kept whole counts");
 }
 
-/* ---- kinks, hairpins, random jets ------------------------------------------- */
+/* ---- kinks, hairpins, random jets -------------------------------------------
+ */
 
 /* Remeshes the jet once; checks finiteness, conservation and the shortest
  * new element; returns that length in units of l_step. */
@@ -1436,8 +1452,8 @@ static void kinked_jet(js_jet *j, size_t m, double el, double deg)
 static void test_kinks(void)
 {
 	const double minf = 0.25;
-	const double degs[] = {10, 30, 60, 89, 90, 91, 120, 150, 170, 175,
-			       179, 179.9, 179.999};
+	const double degs[] = {10,  30,	 60,  89,  90,	  91,	  120,
+			       150, 170, 175, 179, 179.9, 179.999};
 	double worst = INFINITY;
 	for (size_t k = 0; k < sizeof degs / sizeof degs[0]; k++) {
 		for (int corner = 0; corner < 2; corner++) {
@@ -1539,8 +1555,8 @@ static void test_kinks(void)
 			double dot = a[0] * d[0] + a[1] * d[1] + a[2] * d[2];
 			for (int c = 0; c < 3; c++)
 				e1[c] = a[c] - dot * d[c];
-			double ne1 = sqrt(e1[0] * e1[0] + e1[1] * e1[1] +
-					  e1[2] * e1[2]);
+			double ne1 =
+			    sqrt(e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2]);
 			for (int c = 0; c < 3; c++)
 				e1[c] /= ne1;
 			e2[0] = d[1] * e1[2] - d[2] * e1[1];
@@ -1560,8 +1576,8 @@ static void test_kinks(void)
 			j.m[i] = j.vol[i] / case5_units().V0s;
 			j.q[i] = j.m[i] * (0.5 + urand());
 		}
-		size_t nf = trial % 4 == 0 ? (size_t)(urand() * (double)(n / 3))
-					  : 0;
+		size_t nf =
+		    trial % 4 == 0 ? (size_t)(urand() * (double)(n / 3)) : 0;
 		for (size_t i = 0; i < nf; i++)
 			j.frozen[i] = 1;
 		if (trial % 2 && n > nf + 4) {
@@ -1603,7 +1619,8 @@ static void test_kinks(void)
 	       n_re, worst);
 }
 
-/* ---- 1-D ---------------------------------------------------------------------- */
+/* ---- 1-D
+ * ---------------------------------------------------------------------- */
 
 static void test_1d(void)
 {
@@ -1653,7 +1670,8 @@ static void test_1d(void)
 	rm_free(&r);
 }
 
-/* ---- parameters and timing ------------------------------------------------ */
+/* ---- parameters and timing ------------------------------------------------
+ */
 
 static void test_params(void)
 {
@@ -1677,8 +1695,7 @@ static void test_params(void)
 	const double t0 = case5_units().t0;
 	js_jet j;
 	int got[6];
-	const double times[6] = {0.0, 0.9999e-3, 1e-3, 1.5e-3, 1.9999e-3,
-				 2e-3};
+	const double times[6] = {0.0, 0.9999e-3, 1e-3, 1.5e-3, 1.9999e-3, 2e-3};
 	jet_new(&j, 3, 2);
 	for (int k = 0; k < 6; k++) {
 		/* a fresh two-bead jet, its element 5 l_step long */
@@ -1692,8 +1709,8 @@ static void test_params(void)
 		got[k] = step(&r, &j);
 	}
 	CHECK(!got[0] && !got[1] && got[2] && !got[3] && !got[4] && got[5],
-	      "start/every: remeshes %d %d %d %d %d %d", got[0], got[1],
-	      got[2], got[3], got[4], got[5]);
+	      "start/every: remeshes %d %d %d %d %d %d", got[0], got[1], got[2],
+	      got[3], got[4], got[5]);
 	CHECK(r.ctx.nref == 2, "start/every: nref %d", r.ctx.nref);
 	js_jet_free(&j);
 	rm_free(&r);

@@ -236,9 +236,9 @@ static void test_direct_downstream_mass(void)
 				ch_jet j;
 				if (ch_jet_init(&j, dim, n) != 0)
 					continue;
-				ch_jet_random(&j, units.Lstep,
-					      (unsigned long long)(5 * n + soft +
-								   dim));
+				ch_jet_random(
+				    &j, units.Lstep,
+				    (unsigned long long)(5 * n + soft + dim));
 				ch_jet_eval(&j, &units, -1, soft);
 				j.in.downstream_mass = 1;
 				ch_force f;
@@ -255,7 +255,8 @@ static void test_direct_downstream_mass(void)
 				accs b = oracle(&j);
 				double rms, mx;
 				error_scaled(&j, &b, &rms, &mx);
-				CHECK(rc == JS_OK && rms <= 1e-13 && mx <= 1e-13,
+				CHECK(rc == JS_OK && rms <= 1e-13 &&
+					  mx <= 1e-13,
 				      "downstream mass %dD n %zu soft %d: rms "
 				      "%.3g max %.3g",
 				      dim, n, soft, rms, mx);

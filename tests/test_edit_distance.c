@@ -44,15 +44,15 @@ int main(void)
 		const char *a, *b;
 		size_t d;
 	} fixed[] = {
-		{"", "", 0},
-		{"", "abc", 3},
-		{"abc", "", 3},
-		{"kitten", "sitting", 3},
-		{"flaw", "lawn", 2},
-		{"density", "density mass", 5},
-		{"viscosty", "viscosity", 1},
-		{"integrator", "integrator", 0},
-		{"ab", "ba", 2},
+	    {"", "", 0},
+	    {"", "abc", 3},
+	    {"abc", "", 3},
+	    {"kitten", "sitting", 3},
+	    {"flaw", "lawn", 2},
+	    {"density", "density mass", 5},
+	    {"viscosty", "viscosity", 1},
+	    {"integrator", "integrator", 0},
+	    {"ab", "ba", 2},
 	};
 	for (size_t k = 0; k < sizeof fixed / sizeof fixed[0]; k++) {
 		size_t d = js_edit_distance(fixed[k].a, fixed[k].b);

@@ -35,7 +35,8 @@ static int near(double a, double b, double tol, double floor_)
 	CHECK(fabs((a) - (b)) <= (tol), "%s: %.17g vs %.17g", (what),          \
 	      (double)(a), (double)(b))
 
-/* ---- mock host ------------------------------------------------------------ */
+/* ---- mock host ------------------------------------------------------------
+ */
 
 struct js_registry {
 	const js_plugin *plugin;
@@ -137,7 +138,7 @@ static js_air case4_air(const js_units *u)
 	a.viscosity_cgs = 0.1511;
 	a.density = a.density_cgs / js_units_scale(u, JS_DIM_MASS_DENSITY);
 	a.viscosity =
-		a.viscosity_cgs / js_units_scale(u, JS_DIM_KINEMATIC_VISCOSITY);
+	    a.viscosity_cgs / js_units_scale(u, JS_DIM_KINEMATIC_VISCOSITY);
 	return a;
 }
 
@@ -158,18 +159,18 @@ static void mock_group(js_ctx *ctx, const char *name, double value,
 }
 
 static const js_host mock_host = {
-	.abi_major = JS_ABI_MAJOR,
-	.abi_minor = JS_ABI_MINOR,
-	.register_plugin = mock_register,
-	.error = mock_error,
-	.warn = mock_msg,
-	.info = mock_msg,
-	.param = mock_param,
-	.units = mock_units,
-	.dim = mock_dim,
-	.report_group = mock_group,
-	.groups = mock_groups,
-	.air = mock_air,
+    .abi_major = JS_ABI_MAJOR,
+    .abi_minor = JS_ABI_MINOR,
+    .register_plugin = mock_register,
+    .error = mock_error,
+    .warn = mock_msg,
+    .info = mock_msg,
+    .param = mock_param,
+    .units = mock_units,
+    .dim = mock_dim,
+    .report_group = mock_group,
+    .groups = mock_groups,
+    .air = mock_air,
 };
 
 /* Defaults from the declaration table, as the core's validation would. */
@@ -221,7 +222,8 @@ static void param_set_str(js_params *p, const char *key, const char *s)
 	CHECK(0, "param_set_str: no key %s", key);
 }
 
-/* ---- units: spec §2.2 and Appendix A -------------------------------------- */
+/* ---- units: spec §2.2 and Appendix A --------------------------------------
+ */
 
 static js_units make_units(double lstep, double a0, double rho, double rho_q,
 			   double mu, double G, double h)
@@ -463,12 +465,12 @@ static void check_geom_finite(const chain *c, const char *what)
 	const js_geometry *g = &c->g;
 	size_t n = c->n;
 	CHECK(all_finite(g->len, n) && all_finite(g->tx, n) &&
-		      all_finite(g->ty, n) && all_finite(g->tz, n) &&
-		      all_finite(g->dv, n),
+		  all_finite(g->ty, n) && all_finite(g->tz, n) &&
+		  all_finite(g->dv, n),
 	      "%s: len/t/dv not finite", what);
 	if (c->in.needs & JS_NEED_CURVATURE)
 		CHECK(all_finite(g->k, n) && all_finite(g->cx, n) &&
-			      all_finite(g->cy, n) && all_finite(g->cz, n),
+			  all_finite(g->cy, n) && all_finite(g->cz, n),
 		      "%s: curvature not finite", what);
 	if (c->in.needs & JS_NEED_AIR_VELOCITY)
 		CHECK(all_finite(g->ut, n), "%s: ut not finite", what);
@@ -492,8 +494,8 @@ static void circle_chain(chain *c, size_t n, double r, double dphi)
 		double ph = 0.3 + dphi * (double)j;
 		double p[3];
 		for (int d = 0; d < 3; d++)
-			p[d] = circ_c[d] +
-			       r * (cos(ph) * circ_ea[d] + sin(ph) * circ_eb[d]);
+			p[d] = circ_c[d] + r * (cos(ph) * circ_ea[d] +
+						sin(ph) * circ_eb[d]);
 		set_pos(c, j, p[0], p[1], p[2]);
 	}
 }
@@ -505,13 +507,13 @@ static void circle_normal(size_t j, double dphi, double out[3])
 		out[d] = -(cos(ph) * circ_ea[d] + sin(ph) * circ_eb[d]);
 }
 
-/* ---- geometry tests ------------------------------------------------------- */
+/* ---- geometry tests -------------------------------------------------------
+ */
 
 static double dot3(const double *a, const double *b)
 {
 	return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 }
-
 
 static void test_circle(void)
 {
@@ -530,7 +532,7 @@ static void test_circle(void)
 		CHECK_ABS(c.g.cz[i], nrm[2], 1e-12, "circle cz");
 	}
 	CHECK(c.g.k[0] == 0.0 && c.g.k[n - 1] == 0.0 && c.g.cx[0] == 0.0 &&
-		      c.g.cz[n - 1] == 0.0,
+		  c.g.cz[n - 1] == 0.0,
 	      "circle: end rows must have k = 0");
 	/* chord lengths 2 r sin(dphi/2), tangent from up to bead */
 	double chord = 2.0 * r * sin(dphi / 2.0);
@@ -543,8 +545,8 @@ static void test_circle(void)
 		CHECK_ABS(c.g.tz[i], t[2] / chord, 1e-13, "circle tz");
 	}
 	CHECK(c.g.len[n - 1] == 1.0 && c.g.tx[n - 1] == 0.0 &&
-		      c.g.ty[n - 1] == 0.0 && c.g.tz[n - 1] == 0.0 &&
-		      c.g.dv[n - 1] == 0.0,
+		  c.g.ty[n - 1] == 0.0 && c.g.tz[n - 1] == 0.0 &&
+		  c.g.dv[n - 1] == 0.0,
 	      "nozzle row must be the sentinel");
 	CHECK_REL(c.lmin, chord, 1e-13, "circle smallest length");
 	chain_free(&c);
@@ -599,8 +601,9 @@ static void test_straight(void)
 					off[2] + sj * dir[2]);
 			set_vel(&c, j, 1.0, 0.0, 0.0);
 		}
-		chain_geom(&c, JS_NEED_CURVATURE | JS_NEED_RADIUS |
-				       JS_NEED_AIR_VELOCITY,
+		chain_geom(&c,
+			   JS_NEED_CURVATURE | JS_NEED_RADIUS |
+			       JS_NEED_AIR_VELOCITY,
 			   0.5);
 		check_geom_finite(&c, "straight");
 		int zero = 1;
@@ -613,8 +616,8 @@ static void test_straight(void)
 		else /* far from the origin the stored points are off the
 		      * line by ~eps |r|: a tiny k is the right answer */
 			for (size_t i = 0; i < n; i++)
-				CHECK(c.g.k[i] < 1e-9, "far straight chain: k %g",
-				      c.g.k[i]);
+				CHECK(c.g.k[i] < 1e-9,
+				      "far straight chain: k %g", c.g.k[i]);
 		chain_free(&c);
 	}
 }
@@ -644,11 +647,10 @@ static void test_nearly_collinear(void)
 		chain_free(&c);
 	}
 	/* the same in a generic orientation: relative error ~ eps/phi */
-	const double rot[3][3] = {{0.36, 0.48, -0.8},
-				  {-0.8, 0.6, 0.0},
-				  {0.48, 0.64, 0.6}};
-	const double base[3][3] = {{2.0, 0.0, 0.0}, {1.0, 1e-6, 0.0},
-				   {0.0, 0.0, 0.0}};
+	const double rot[3][3] = {
+	    {0.36, 0.48, -0.8}, {-0.8, 0.6, 0.0}, {0.48, 0.64, 0.6}};
+	const double base[3][3] = {
+	    {2.0, 0.0, 0.0}, {1.0, 1e-6, 0.0}, {0.0, 0.0, 0.0}};
 	chain c;
 	chain_init(&c, 3, 3);
 	for (size_t j = 0; j < 3; j++) {
@@ -680,12 +682,12 @@ static void test_coincident(void)
 	set_pos(&c, 3, 7, 0.1 * 2.0, 0.0); /* = bead 2 */
 	set_pos(&c, 6, 5, 0.1 * 2.0, 0.0); /* = bead 5 */
 	set_pos(&c, 7, 5, 0.1 * 2.0, 0.0);
-	chain_geom(&c, JS_NEED_CURVATURE | JS_NEED_RADIUS |
-			       JS_NEED_AIR_VELOCITY,
+	chain_geom(&c,
+		   JS_NEED_CURVATURE | JS_NEED_RADIUS | JS_NEED_AIR_VELOCITY,
 		   0.25);
 	check_geom_finite(&c, "coincident");
 	CHECK(c.g.len[2] == 0.0 && c.g.tx[2] == 0.0 && c.g.ty[2] == 0.0 &&
-		      c.g.tz[2] == 0.0 && c.g.dv[2] == 0.0 && c.g.ut[2] == 0.0,
+		  c.g.tz[2] == 0.0 && c.g.dv[2] == 0.0 && c.g.ut[2] == 0.0,
 	      "coincident element: len 0, t 0, dv 0");
 	CHECK(c.g.len[5] == 0.0 && c.g.len[6] == 0.0, "coincident triple");
 	CHECK(c.g.k[3] == 0.0 && c.g.k[6] == 0.0 && c.g.cx[6] == 0.0,
@@ -724,8 +726,9 @@ static void test_known(void)
 		chain c;
 		known_chain(&c, blocked);
 		const double air = 0.75;
-		chain_geom(&c, JS_NEED_CURVATURE | JS_NEED_RADIUS |
-				       JS_NEED_AIR_VELOCITY,
+		chain_geom(&c,
+			   JS_NEED_CURVATURE | JS_NEED_RADIUS |
+			       JS_NEED_AIR_VELOCITY,
 			   air);
 		check_geom_finite(&c, "known chain");
 		const double L[3] = {3.0, 2.0, 5.0};
@@ -750,24 +753,26 @@ static void test_known(void)
 		/* radius: elements, then a0 (blocked: from bead n-3 on) */
 		size_t nr = blocked ? 2 : 3;
 		for (size_t i = 0; i < c.n; i++) {
-			double want = i < nr ? sqrt(c.vol[i] / (M_PI * L[i]))
-					     : c.u.a0s;
+			double want =
+			    i < nr ? sqrt(c.vol[i] / (M_PI * L[i])) : c.u.a0s;
 			CHECK_REL(c.g.radius[i], want, 1e-15, "radius");
 		}
 		if (blocked) {
 			size_t b = c.blocked;
 			CHECK(c.g.len[b] == 1.0 && c.g.tx[b] == 0.0 &&
-				      c.g.ty[b] == 0.0 && c.g.tz[b] == 0.0 &&
-				      c.g.dv[b] == 0.0 && c.g.ut[b] == 0.0,
+				  c.g.ty[b] == 0.0 && c.g.tz[b] == 0.0 &&
+				  c.g.dv[b] == 0.0 && c.g.ut[b] == 0.0,
 			      "blocked row must be the sentinel");
 		}
 		/* curvature at bead 2 through beads 1, 2, 3 (the actual next
 		 * index: the blocked bead when there is one) by the
 		 * cross-product formula R = |a||b||a-b| / (2|a x b|) */
 		for (size_t i = 1; i + 1 < c.n; i++) {
-			double p1[3] = {c.s.x[i - 1], c.s.y[i - 1], c.s.z[i - 1]};
+			double p1[3] = {c.s.x[i - 1], c.s.y[i - 1],
+					c.s.z[i - 1]};
 			double p2[3] = {c.s.x[i], c.s.y[i], c.s.z[i]};
-			double p3[3] = {c.s.x[i + 1], c.s.y[i + 1], c.s.z[i + 1]};
+			double p3[3] = {c.s.x[i + 1], c.s.y[i + 1],
+					c.s.z[i + 1]};
 			double a[3], bb[3], x[3];
 			for (int d = 0; d < 3; d++) {
 				a[d] = p1[d] - p2[d];
@@ -811,9 +816,8 @@ static void test_1d(void)
 		set_pos(&c, i, x[i], 0, 0);
 		set_vel(&c, i, v[i], 0, 0);
 	}
-	chain_geom(&c, JS_NEED_CURVATURE | JS_NEED_RADIUS |
-			       JS_NEED_AIR_VELOCITY,
-		   0.5);
+	chain_geom(
+	    &c, JS_NEED_CURVATURE | JS_NEED_RADIUS | JS_NEED_AIR_VELOCITY, 0.5);
 	check_geom_finite(&c, "1-D");
 	const double len[5] = {2.0, 1.0, 1.5, 0.0, 0.5};
 	const double t[5] = {1.0, -1.0, 1.0, 0.0, 1.0};
@@ -824,19 +828,18 @@ static void test_1d(void)
 		CHECK(c.g.ut[i] == (v[i] - 0.5) * t[i], "1-D ut %zu", i);
 		/* len * t is the original's signed length */
 		CHECK(c.g.len[i] * c.g.tx[i] == x[i] - x[i + 1] ||
-			      c.g.len[i] == 0.0,
+			  c.g.len[i] == 0.0,
 		      "1-D signed length %zu", i);
 	}
 	CHECK(c.g.len[5] == 1.0 && c.g.tx[5] == 0.0 && c.g.dv[5] == 0.0,
 	      "1-D nozzle sentinel");
 	CHECK(c.lmin == -1.0, "1-D smallest (signed) length %g", c.lmin);
 	CHECK(c.g.ty == c.ws.zero && c.g.tz == c.ws.zero &&
-		      c.g.cy == c.ws.zero && c.g.cz == c.ws.zero,
+		  c.g.cy == c.ws.zero && c.g.cz == c.ws.zero,
 	      "1-D: ty, tz, cy, cz point at the zeros");
 	int zero = 1;
 	for (size_t i = 0; i < 6; i++)
-		zero &= c.g.k[i] == 0.0 && c.g.cx[i] == 0.0 &&
-			c.g.ty[i] == 0.0;
+		zero &= c.g.k[i] == 0.0 && c.g.cx[i] == 0.0 && c.g.ty[i] == 0.0;
 	CHECK(zero, "1-D curvature is 0");
 	chain_free(&c);
 }
@@ -850,13 +853,14 @@ static void test_small_chains(void)
 		set_pos(&c, 0, 1.0, 0.0, 0.0);
 		if (t == 2)
 			chain_block(&c);
-		chain_geom(&c, JS_NEED_CURVATURE | JS_NEED_RADIUS |
-				       JS_NEED_AIR_VELOCITY,
+		chain_geom(&c,
+			   JS_NEED_CURVATURE | JS_NEED_RADIUS |
+			       JS_NEED_AIR_VELOCITY,
 			   0.0);
 		check_geom_finite(&c, "small chain");
 		if (t == 1)
 			CHECK(c.g.len[0] == 1.0 && c.g.tx[0] == 1.0 &&
-				      c.lmin == 1.0,
+				  c.lmin == 1.0,
 			      "one element");
 		else
 			CHECK(isinf(c.lmin) && c.g.len[0] == 1.0,
@@ -957,11 +961,11 @@ static void test_descriptors(void)
 		unsigned needs;
 		int has_noise;
 	} want[] = {
-		{"surface_tension", JS_NEED_CURVATURE, 0},
-		{"gravity", 0, 0},
-		{"airdrag", JS_NEED_AIR_VELOCITY, 0},
-		{"lift", JS_NEED_CURVATURE | JS_NEED_AIR_VELOCITY, 0},
-		{"noise", 0, 1},
+	    {"surface_tension", JS_NEED_CURVATURE, 0},
+	    {"gravity", 0, 0},
+	    {"airdrag", JS_NEED_AIR_VELOCITY, 0},
+	    {"lift", JS_NEED_CURVATURE | JS_NEED_AIR_VELOCITY, 0},
+	    {"noise", 0, 1},
 	};
 	for (size_t w = 0; w < sizeof want / sizeof want[0]; w++) {
 		void *dl;
@@ -970,8 +974,8 @@ static void test_descriptors(void)
 			continue;
 		const js_force_ops *ops = pl->ops;
 		CHECK(pl->abi_major == JS_ABI_MAJOR &&
-			      pl->abi_minor == JS_ABI_MINOR &&
-			      pl->abi_flags == JS_ABI_FLAGS,
+			  pl->abi_minor == JS_ABI_MINOR &&
+			  pl->abi_flags == JS_ABI_FLAGS,
 		      "%s: ABI", want[w].name);
 		CHECK(pl->kind == JS_PLUGIN_FORCE, "%s: kind", want[w].name);
 		CHECK(strcmp(pl->name, want[w].name) == 0, "%s: name %s",
@@ -1020,7 +1024,8 @@ static void test_surface_tension(void)
 	deriv d;
 	deriv_init(&d, &c, 0.0);
 	accel(&f, &c, &d, 0, n);
-	/* equal volumes and chords: S = V/l, a = (A/m) S/R towards the centre */
+	/* equal volumes and chords: S = V/l, a = (A/m) S/R towards the centre
+	 */
 	double chord = 2.0 * r * sin(dphi / 2.0);
 	for (size_t i = 1; i + 1 < n; i++) {
 		double mag = (A / c.m[i]) * (0.05 / chord) / r, nrm[3];
@@ -1035,7 +1040,8 @@ static void test_surface_tension(void)
 	CHECK(d.v.vx[n - 1] == 0.0, "st: no force on the nozzle");
 	free(d.y);
 
-	/* unequal volumes: S_i = pi ((a_i + a_{i-1})/2)^2 / pi with a^2 = V/l */
+	/* unequal volumes: S_i = pi ((a_i + a_{i-1})/2)^2 / pi with a^2 = V/l
+	 */
 	for (size_t i = 0; i < n; i++)
 		c.vol[i] = 0.02 + 0.003 * (double)i;
 	chain_geom(&c, f.ops->needs, 0.0);
@@ -1176,7 +1182,7 @@ static void test_airdrag(void)
 				  "drag 2^1.19 z");
 			/* u reversed: the drag opposes it (original: not) */
 			CHECK(d3.v.vx[i] == -d1.v.vx[i] &&
-				      d3.v.vy[i] == -d1.v.vy[i],
+				  d3.v.vy[i] == -d1.v.vy[i],
 			      "drag opposes negative u (row %zu)", i);
 		}
 		for (size_t i = ne; i < n; i++)
@@ -1320,8 +1326,8 @@ static double case4_value(const char *key)
  * leaves every other row and every non-velocity component untouched. */
 static void test_rows(void)
 {
-	const char *names[] = {"surface_tension", "gravity", "airdrag",
-			       "lift", "noise"};
+	const char *names[] = {"surface_tension", "gravity", "airdrag", "lift",
+			       "noise"};
 	const size_t n = 14;
 	for (size_t w = 0; w < sizeof names / sizeof names[0]; w++) {
 		force f;
@@ -1379,8 +1385,8 @@ static void test_rows(void)
 				int okb = 1;
 				for (size_t i = 0; i < n; i++)
 					okb &= (i >= lo && i < hi)
-						       ? b[i] == bf[i]
-						       : b[i] == 42.0;
+						   ? b[i] == bf[i]
+						   : b[i] == 42.0;
 				CHECK(okb, "%s: noise rows", names[w]);
 			}
 			free(part.y);
@@ -1391,7 +1397,6 @@ static void test_rows(void)
 		force_free(&f);
 	}
 }
-
 
 /* ---- static_field and viscoelastic -------------------------------------- */
 
@@ -1418,8 +1423,8 @@ static void test_static_field(void)
 	double phi = group(&f, "Phi", NULL);
 	int ok = 1;
 	for (size_t i = 0; i < 5; i++)
-		ok &= d.v.vx[i] == (c.q[i] / c.m[i]) * phi && d.v.vy[i] == 0.0 &&
-		      d.v.vz[i] == 0.0;
+		ok &= d.v.vx[i] == (c.q[i] / c.m[i]) * phi &&
+		      d.v.vy[i] == 0.0 && d.v.vz[i] == 0.0;
 	CHECK(ok, "static_field: (q/m) Phi along x");
 	free(d.y);
 	chain_free(&c);
@@ -1483,8 +1488,8 @@ static void test_viscoelastic(void)
 	for (size_t i = 0; i + 1 < n; i++) {
 		double l_up = x[i] - x[i + 1];
 		double t_up = groups_of(&u).Fve * c.vol[i] * c.s.st[i] / l_up;
-		double t_dn = i ? groups_of(&u).Fve * c.vol[i - 1] * c.s.st[i - 1] /
-					  (x[i - 1] - x[i])
+		double t_dn = i ? groups_of(&u).Fve * c.vol[i - 1] *
+				      c.s.st[i - 1] / (x[i - 1] - x[i])
 				: 0.0;
 		double want = (-t_up + t_dn) / c.m[i];
 		ok &= near(d.v.vx[i], want, 1e-13, 0.0);
@@ -1492,12 +1497,14 @@ static void test_viscoelastic(void)
 		ok &= near(d.v.st[i], rate, 1e-14, 0.0);
 		ok &= d.v.vy[i] == 0.0 && d.v.vz[i] == 0.0;
 	}
-	CHECK(ok, "viscoelastic: tensions and Maxwell rates on a straight chain");
+	CHECK(ok,
+	      "viscoelastic: tensions and Maxwell rates on a straight chain");
 	/* momentum: internal forces cancel (equal masses, nozzle included) */
 	double sum = 0.0;
 	for (size_t i = 0; i + 1 < n; i++)
 		sum += d.v.vx[i] * c.m[i];
-	double t_last = groups_of(&u).Fve * c.vol[n - 2] * c.s.st[n - 2] / (x[n - 2] - x[n - 1]);
+	double t_last = groups_of(&u).Fve * c.vol[n - 2] * c.s.st[n - 2] /
+			(x[n - 2] - x[n - 1]);
 	CHECK(near(sum, -t_last, 1e-12, 1e-12),
 	      "viscoelastic: the forces telescope to the pull of the nozzle");
 	free(d.y);
@@ -1529,7 +1536,8 @@ static void test_viscoelastic(void)
 	chain_free(&c);
 	force_free(&f);
 
-	/* Kelvin-Voigt: d sigma/dt = eps + da/l - eps^2 from the accelerations */
+	/* Kelvin-Voigt: d sigma/dt = eps + da/l - eps^2 from the accelerations
+	 */
 	if (force_load(&f, "viscoelastic", case3_units()) != 0)
 		return;
 	param_set_str(&f.par, "rheology", "kelvin_voigt");
@@ -1546,16 +1554,17 @@ static void test_viscoelastic(void)
 	chain_geom(&c, f.ops->needs, 0.0);
 	deriv_init(&d, &c, 0.0);
 	accel(&f, &c, &d, 0, 3);
-	CHECK(d.v.st[0] == 0.0, "Kelvin-Voigt: no rate before the accelerations");
+	CHECK(d.v.st[0] == 0.0,
+	      "Kelvin-Voigt: no rate before the accelerations");
 	d.v.vx[0] = 3.0; /* total accelerations */
 	d.v.vx[1] = 1.0;
 	d.v.vx[2] = 0.0;
 	CHECK(f.ops->after_accel &&
-		      f.ops->after_accel(f.self, &c.ev, &d.v, 0, 3) == JS_OK,
+		  f.ops->after_accel(f.self, &c.ev, &d.v, 0, 3) == JS_OK,
 	      "Kelvin-Voigt: after_accel");
 	double eps = 0.3 / 1.0, want = eps + 2.0 / 1.0 - eps * eps;
-	CHECK(near(d.v.st[0], want, 1e-14, 0.0), "Kelvin-Voigt rate %g, want %g",
-	      d.v.st[0], want);
+	CHECK(near(d.v.st[0], want, 1e-14, 0.0),
+	      "Kelvin-Voigt rate %g, want %g", d.v.st[0], want);
 	free(d.y);
 	chain_free(&c);
 	force_free(&f);
@@ -1565,7 +1574,8 @@ int main(int argc, char **argv)
 {
 	bindir = argc > 1 ? argv[1] : getenv("JS_BINARY_DIR");
 	if (!bindir) {
-		fprintf(stderr, "set JS_BINARY_DIR (or give the build directory)\n");
+		fprintf(stderr,
+			"set JS_BINARY_DIR (or give the build directory)\n");
 		return 2;
 	}
 	test_circle();

@@ -71,9 +71,9 @@ struct js_params {
 
 typedef enum problem { P_SDE, P_KEPLER, P_JUMP, P_STIFF } problem;
 
-#define G_MAX 2 /* beads per group of the sde problem */
+#define G_MAX	2   /* beads per group of the sde problem */
 #define STIFF_L 1e3 /* relaxation rate of the stiff problem's stress */
-#define Z_MAX (3 * G_MAX)
+#define Z_MAX	(3 * G_MAX)
 
 struct js_system {
 	problem prob;
@@ -84,10 +84,10 @@ struct js_system {
 	size_t g;
 	double A[Z_MAX * Z_MAX];
 	double bamp[G_MAX];
-	double cv, q2;     /* cv cos(v) in dv/dt, q2 dv^2 in ds/dt */
-	const double *U;   /* normals of every coarse step: [step][bead][2] */
+	double cv, q2;	 /* cv cos(v) in dv/dt, q2 dv^2 in ds/dt */
+	const double *U; /* normals of every coarse step: [step][bead][2] */
 	size_t nsteps_U;
-	uint64_t seed;     /* with fine_direct: the fine path's own normals */
+	uint64_t seed; /* with fine_direct: the fine path's own normals */
 	int fine_direct;
 	double noise_scale; /* kepler: noise amplitude (0 = deterministic) */
 	/* jump: a step of size `jump` in ds/dt at t_jump, or from there an
@@ -250,8 +250,8 @@ static int mock_noise(js_system *s, double t, const double *y, double *b)
 {
 	memset(b, 0, s->size * sizeof *b);
 	for (size_t i = 0; i < s->nb; i++)
-		b[s->nb + i] = s->prob == P_SDE ? s->bamp[i % s->g]
-						: s->noise_scale;
+		b[s->nb + i] =
+		    s->prob == P_SDE ? s->bamp[i % s->g] : s->noise_scale;
 	return JS_OK;
 }
 
@@ -295,24 +295,24 @@ static void mock_rejected(js_ctx *ctx)
 }
 
 static const js_host mock_host = {
-	.abi_major = JS_ABI_MAJOR,
-	.abi_minor = JS_ABI_MINOR,
-	.register_plugin = mock_register,
-	.error = mock_error,
-	.warn = mock_msg,
-	.info = mock_msg,
-	.param = mock_param,
-	.units = mock_units,
-	.dim = mock_dim,
-	.sys_size = mock_size,
-	.sys_beads = mock_beads,
-	.sys_state = mock_state,
-	.sys_kinds = mock_kinds,
-	.sys_rhs = mock_rhs,
-	.sys_noise = mock_noise,
-	.sys_constrain = mock_constrain,
-	.sys_normals = mock_normals,
-	.note_rejected = mock_rejected,
+    .abi_major = JS_ABI_MAJOR,
+    .abi_minor = JS_ABI_MINOR,
+    .register_plugin = mock_register,
+    .error = mock_error,
+    .warn = mock_msg,
+    .info = mock_msg,
+    .param = mock_param,
+    .units = mock_units,
+    .dim = mock_dim,
+    .sys_size = mock_size,
+    .sys_beads = mock_beads,
+    .sys_state = mock_state,
+    .sys_kinds = mock_kinds,
+    .sys_rhs = mock_rhs,
+    .sys_noise = mock_noise,
+    .sys_constrain = mock_constrain,
+    .sys_normals = mock_normals,
+    .note_rejected = mock_rejected,
 };
 
 /* ---- systems ------------------------------------------------------------- */
@@ -411,7 +411,7 @@ static double stiff_error(const js_system *s, double t)
 	const double L = STIFF_L, d = L * L + 1.0;
 	double ex[3] = {(1.0 + t) * exp(-t), -t * exp(-t),
 			(L * L * sin(t) - L * cos(t)) / d +
-				(L / d) * exp(-L * t)};
+			    (L / d) * exp(-L * t)};
 	double err = 0.0;
 	for (int i = 0; i < 3; i++)
 		err = fmax(err, fabs(s->y[i] - ex[i]));
@@ -473,7 +473,7 @@ static int plug_load(plug *p, const char *name)
 	p->pl = reg.plugin;
 	p->ops = p->pl->ops;
 	CHECK(p->pl->kind == JS_PLUGIN_INTEGRATOR &&
-		      strcmp(p->pl->name, name) == 0,
+		  strcmp(p->pl->name, name) == 0,
 	      "%s: kind %d name %s", name, p->pl->kind, p->pl->name);
 	CHECK(p->pl->nparams <= MAX_PARAMS, "%s: %zu params", name,
 	      p->pl->nparams);
@@ -593,7 +593,7 @@ static int run_adaptive(inst *g, js_system *s, double t, double T, double h0,
 			return rc;
 		}
 		CHECK(hd > 0.0 && hd <= h + 4.0 * DBL_EPSILON * fabs(t) &&
-			      h_next > 0.0,
+			  h_next > 0.0,
 		      "%s: step %lu: h %g done %g next %g", g->p->pl->name, k,
 		      h, hd, h_next);
 		if (!(hd > 0.0))
@@ -641,8 +641,8 @@ static double uniform_open(uint64_t key)
 static void fine_normals(uint64_t seed, size_t i, size_t j, double *xi1,
 			 double *xi2)
 {
-	uint64_t key = mix64(seed ^ mix64((uint64_t)i * 0x632be59bd9b4e019ull +
-					  (uint64_t)j));
+	uint64_t key = mix64(
+	    seed ^ mix64((uint64_t)i * 0x632be59bd9b4e019ull + (uint64_t)j));
 	double u1 = uniform_open(key), u2 = uniform_open(key + 1);
 	double r = sqrt(-2.0 * log(u1));
 	*xi1 = r * cos(2.0 * M_PI * u2);
@@ -660,8 +660,8 @@ static void fine_increment(uint64_t seed, size_t i, size_t j, double delta,
 }
 
 /* U1, U2 of every coarse step of M fine steps: [step][bead][2]. */
-static double *coarse_normals(uint64_t seed, size_t nb, size_t nfine,
-			      size_t M, double delta)
+static double *coarse_normals(uint64_t seed, size_t nb, size_t nfine, size_t M,
+			      double delta)
 {
 	size_t ns = nfine / M;
 	double *U = malloc(ns * nb * 2 * sizeof *U);
@@ -678,7 +678,7 @@ static double *coarse_normals(uint64_t seed, size_t nb, size_t nfine,
 			double u1 = w / sH;
 			U[(k * nb + i) * 2] = u1;
 			U[(k * nb + i) * 2 + 1] =
-				sqrt(3.0) * (2.0 * z / (H * sH) - u1);
+			    sqrt(3.0) * (2.0 * z / (H * sH) - u1);
 		}
 	return U;
 }
@@ -740,8 +740,8 @@ static void sde_reference(const js_system *s0, uint64_t seed, size_t nfine,
 				double bm = s0->bamp[m];
 				zn[g + m] += bm * dw;
 				for (size_t i = 0; i < nz; i++)
-					zn[i] += s0->A[i * nz + g + m] *
-						 (bm * dz);
+					zn[i] +=
+					    s0->A[i * nz + g + m] * (bm * dz);
 			}
 			memcpy(z, zn, nz * sizeof *z);
 		}
@@ -790,19 +790,17 @@ static void case_single(sde_case *c, double cv, double q2)
 static void case_pairs(sde_case *c, double cv, double q2)
 {
 	memset(c, 0, sizeof *c);
-	c->name = cv != 0.0 ? "coupled pairs, nonlinear"
-			    : "coupled pairs, linear";
+	c->name =
+	    cv != 0.0 ? "coupled pairs, nonlinear" : "coupled pairs, linear";
 	c->g = 2;
 	c->ngroups = 500;
 	const double k = 4.0, gam = 0.5, kap = 1.5, cc = 2.0;
 	/* z = x1 x2 v1 v2 s1 s2 */
 	double A[36] = {
-		0,	  0,	    1,		    0,		    0,  0,
-		0,	  0,	    0,		    1,		    0,  0,
-		-k - cc, cc,	    -gam - kap,	    kap,	    0,  0,
-		cc,	  -k - cc, kap,		    -gam - kap,    0,  0,
-		0,	  0,	    2.0,	    -2.0,	    -1, 0,
-		0,	  0,	    1.0,	    1.0,	    0,  -0.5,
+	    0,	  0,	   1,	0,	    0,	0,	    0,	 0, 0,
+	    1,	  0,	   0,	-k - cc,    cc, -gam - kap, kap, 0, 0,
+	    cc,	  -k - cc, kap, -gam - kap, 0,	0,	    0,	 0, 2.0,
+	    -2.0, -1,	   0,	0,	    0,	1.0,	    1.0, 0, -0.5,
 	};
 	memcpy(c->A, A, sizeof A);
 	c->bamp[0] = 2.0;
@@ -852,7 +850,7 @@ static void sde_errors(const js_system *s, const double *yref, double *exv,
 typedef struct sde_scheme {
 	const char *plugin, *scheme; /* scheme NULL: no parameter */
 	double slope_xv, slope_s;    /* expected; NAN: report only */
-	int at_least;                /* the slopes are lower bounds */
+	int at_least;		     /* the slopes are lower bounds */
 } sde_scheme;
 
 static const plug *find_plug(const plug *plugs, const char *const *names,
@@ -882,7 +880,7 @@ static void sde_run(const plug *p, const char *scheme, const sde_case *c,
 		int rc = run_fixed(&g, s, T, nsteps);
 		CHECK(rc == JS_OK, "%s: rc %d", p->pl->name, rc);
 		CHECK(s->step_errors == 0 && s->per_entry_errors == 0 &&
-			      s->next_step == nsteps,
+			  s->next_step == nsteps,
 		      "%s: normals drawn out of order (%d, %d, last %llu)",
 		      p->pl->name, s->step_errors, s->per_entry_errors,
 		      s->next_step);
@@ -927,8 +925,7 @@ static void strong_case(const sde_case *c, const sde_scheme *sc, size_t nsc,
 	printf("strong errors at h = 1/16 .. 1/256, %s (%zu paths, T = 1, "
 	       "reference: %s at 1/%zu)\n",
 	       c->name, c->ngroups,
-	       exact ? "exact drift propagator" : "platen directional",
-	       nfine);
+	       exact ? "exact drift propagator" : "platen directional", nfine);
 	for (size_t k = 0; k < nsc; k++) {
 		const plug *p = find_plug(plugs, pnames, nplugs, sc[k].plugin);
 		if (!p)
@@ -951,7 +948,7 @@ static void strong_case(const sde_case *c, const sde_scheme *sc, size_t nsc,
 		double hi = sc[k].at_least ? INFINITY : tol, lo = -tol;
 		if (!isnan(sc[k].slope_xv))
 			CHECK(sl_xv - sc[k].slope_xv <= hi &&
-				      sl_xv - sc[k].slope_xv >= lo,
+				  sl_xv - sc[k].slope_xv >= lo,
 			      "%s %s on %s: strong slope of x, v %.3f, "
 			      "expected %s%.2f - %.2f",
 			      sc[k].plugin, sc[k].scheme ? sc[k].scheme : "",
@@ -959,7 +956,7 @@ static void strong_case(const sde_case *c, const sde_scheme *sc, size_t nsc,
 			      sc[k].slope_xv, tol);
 		if (!isnan(sc[k].slope_s))
 			CHECK(sl_s - sc[k].slope_s <= hi &&
-				      sl_s - sc[k].slope_s >= lo,
+				  sl_s - sc[k].slope_s >= lo,
 			      "%s %s on %s: strong slope of the stress %.3f, "
 			      "expected %s%.2f - %.2f",
 			      sc[k].plugin, sc[k].scheme ? sc[k].scheme : "",
@@ -989,37 +986,37 @@ static void test_strong_order(const plug *plugs, const char *const *pnames,
 	sde_case c;
 	case_single(&c, 0.0, 0.0);
 	const sde_scheme lin1[] = {
-		{"platen", "manual", 2.0, 1.0, 0},
-		{"platen", "directional", 2.0, 2.0, 0},
-		{"platen", "original", 1.0, 1.0, 0},
-		{"euler_maruyama", NULL, 1.0, 1.0, 0},
+	    {"platen", "manual", 2.0, 1.0, 0},
+	    {"platen", "directional", 2.0, 2.0, 0},
+	    {"platen", "original", 1.0, 1.0, 0},
+	    {"euler_maruyama", NULL, 1.0, 1.0, 0},
 	};
 	strong_case(&c, lin1, sizeof lin1 / sizeof lin1[0], plugs, pnames,
 		    nplugs, 0.15);
 	case_pairs(&c, 0.0, 0.0);
 	const sde_scheme lin2[] = {
-		{"platen", "manual", 1.0, 1.0, 0},
-		{"platen", "directional", 2.0, 2.0, 0},
-		{"platen", "original", 1.0, 1.0, 0},
-		{"euler_maruyama", NULL, 1.0, 1.0, 0},
+	    {"platen", "manual", 1.0, 1.0, 0},
+	    {"platen", "directional", 2.0, 2.0, 0},
+	    {"platen", "original", 1.0, 1.0, 0},
+	    {"euler_maruyama", NULL, 1.0, 1.0, 0},
 	};
 	strong_case(&c, lin2, sizeof lin2 / sizeof lin2[0], plugs, pnames,
 		    nplugs, 0.15);
 	case_single(&c, 3.0, 2.0);
 	const sde_scheme nl1[] = {
-		{"platen", "manual", 1.5, 1.0, 0},
-		{"platen", "directional", 1.5, 1.5, 1},
-		{"platen", "original", 1.0, 1.0, 0},
-		{"euler_maruyama", NULL, 1.0, 1.0, 0},
+	    {"platen", "manual", 1.5, 1.0, 0},
+	    {"platen", "directional", 1.5, 1.5, 1},
+	    {"platen", "original", 1.0, 1.0, 0},
+	    {"euler_maruyama", NULL, 1.0, 1.0, 0},
 	};
 	strong_case(&c, nl1, sizeof nl1 / sizeof nl1[0], plugs, pnames, nplugs,
 		    0.15);
 	case_pairs(&c, 3.0, 2.0);
 	const sde_scheme nl2[] = {
-		{"platen", "manual", 1.0, 1.0, 0},
-		{"platen", "directional", 1.5, 1.5, 1},
-		{"platen", "original", 1.0, 1.0, 0},
-		{"euler_maruyama", NULL, 1.0, 1.0, 0},
+	    {"platen", "manual", 1.0, 1.0, 0},
+	    {"platen", "directional", 1.5, 1.5, 1},
+	    {"platen", "original", 1.0, 1.0, 0},
+	    {"euler_maruyama", NULL, 1.0, 1.0, 0},
 	};
 	strong_case(&c, nl2, sizeof nl2 / sizeof nl2[0], plugs, pnames, nplugs,
 		    0.15);
@@ -1027,8 +1024,7 @@ static void test_strong_order(const plug *plugs, const char *const *pnames,
 
 /* ---- stochastic schemes: determinism, counters, failures ----------------- */
 
-static void test_sde_misc(const plug *platen, const plug *em,
-			  const plug *heun)
+static void test_sde_misc(const plug *platen, const plug *em, const plug *heun)
 {
 	/* b = 0: the manual and directional schemes are Heun's method to
 	 * rounding; the original, whose positions use the corrected
@@ -1058,11 +1054,14 @@ static void test_sde_misc(const plug *platen, const plug *em,
 			sys_free(&b);
 		}
 		if (v < 2)
-			CHECK(d < 1e-13, "platen %s without noise differs "
-			      "from heun by %g", schemes[v], d);
+			CHECK(d < 1e-13,
+			      "platen %s without noise differs "
+			      "from heun by %g",
+			      schemes[v], d);
 		CHECK(err[0] / err[1] > 3.6 && err[0] / err[1] < 4.4,
 		      "platen %s without noise: error ratio %g at h/2, "
-		      "expected 4", schemes[v], err[0] / err[1]);
+		      "expected 4",
+		      schemes[v], err[0] / err[1]);
 	}
 	/* the draws continue across reset() and a growing jet */
 	const plug *both[2] = {platen, em};
@@ -1140,16 +1139,18 @@ static void test_tolerance(const plug *p, int k_lo, int k_hi, double limit)
 		double t = 0.0;
 		if (inst_create(&g) == 0) {
 			int rc = run_adaptive(&g, &s, 0.0, T, 1e-3, &steps, &t);
-			CHECK(rc == JS_OK, "%s tol %g: rc %d", p->pl->name,
-			      tol, rc);
+			CHECK(rc == JS_OK, "%s tol %g: rc %d", p->pl->name, tol,
+			      rc);
 		}
 		tols[n] = tol;
 		errs[n] = kepler_error(&s, t);
 		printf("  tol %.0e: error %.3e (%.2f tol), %lu steps, "
 		       "%llu rhs\n",
 		       tol, errs[n], errs[n] / tol, steps, s.nrhs);
-		CHECK(errs[n] < limit * tol, "%s: error %g at tolerance %g "
-		      "(limit %g tol)", p->pl->name, errs[n], tol, limit);
+		CHECK(errs[n] < limit * tol,
+		      "%s: error %g at tolerance %g "
+		      "(limit %g tol)",
+		      p->pl->name, errs[n], tol, limit);
 		inst_free(&g);
 		sys_free(&s);
 	}
@@ -1294,8 +1295,8 @@ static void test_rejection(const plug *p, int stages)
 				if (inst_create(&f) == 0)
 					CHECK(do_step(&f, &r, t, hd, &hd2,
 						      &hn2) == JS_OK &&
-						      hd2 == hd &&
-						      !memcmp(r.y, s.y, bytes),
+						  hd2 == hd &&
+						  !memcmp(r.y, s.y, bytes),
 					      "%s: step after rejection at t = "
 					      "%g differs from a fresh step",
 					      p->pl->name, t);
@@ -1347,8 +1348,8 @@ static void test_rejection(const plug *p, int stages)
 		}
 		tend = t;
 		CHECK(rc == JS_ERR_UNSTABLE && g.ctx.nerrors == 1 &&
-			      strstr(g.ctx.last_error, "h_min") &&
-			      tend < 0.5 + 1e-9 && tend > 0.2,
+			  strstr(g.ctx.last_error, "h_min") &&
+			  tend < 0.5 + 1e-9 && tend > 0.2,
 		      "%s: h_min failure rc %d at t = %g after %lu steps: %s",
 		      p->pl->name, rc, tend, n, g.ctx.last_error);
 		CHECK(memcmp(snap, s.y, s.size * sizeof *snap) == 0,
@@ -1400,12 +1401,12 @@ static void test_adaptive_events(const plug *p, const char *method)
 			int rc_fail = do_step(&g, &s, t, 0.01, &hd, &hn);
 			s.fail_at = -1;
 			CHECK(rc_fail != JS_OK &&
-				      !memcmp(snap, s.y, s.size * sizeof *snap),
+				  !memcmp(snap, s.y, s.size * sizeof *snap),
 			      "%s %s: failing rhs: rc %d, state %s",
 			      p->pl->name, method ? method : "", rc_fail,
 			      memcmp(snap, s.y, s.size * sizeof *snap)
-				      ? "changed"
-				      : "unchanged");
+				  ? "changed"
+				  : "unchanged");
 			free(snap);
 		}
 		if (rc == JS_OK)
@@ -1419,11 +1420,10 @@ static void test_adaptive_events(const plug *p, const char *method)
 		sys_free(&s);
 	}
 	CHECK(rcs[0] == JS_OK && rcs[1] == JS_OK &&
-		      err[1] < 10.0 * err[0] + 1e-9 && ferr < 1e-9,
+		  err[1] < 10.0 * err[0] + 1e-9 && ferr < 1e-9,
 	      "%s %s: across growth and reset rc %d, error %g (undisturbed "
 	      "%g), inserted bead moved by %g",
-	      p->pl->name, method ? method : "", rcs[1], err[1], err[0],
-	      ferr);
+	      p->pl->name, method ? method : "", rcs[1], err[1], err[0], ferr);
 }
 
 /* ---- gsl_odeiv2 ---------------------------------------------------------- */
@@ -1438,17 +1438,17 @@ static void test_gsl(const plug *p)
 		const char *name;
 		double kepler, stiff;
 	} methods[] = {
-		{"rkf45", 180, 0.2},	/* 59.1 | 0.057 */
-		{"rkck", 90, 1.1},	/* 30.0 | 0.35 */
-		{"rk8pd", 5, 0.08},	/* 1.4 | 0.023 */
-		{"rk2", 100, 0.5},	/* 34.5 | 0.15 */
-		{"rk4", 100, 0.15},	/* 31.9 | 0.044 */
-		{"rk1imp", 1.3e5, 5.4}, /* 41400 | 1.78 */
-		{"rk2imp", 900, 0.26},	/* 286 | 0.086 */
-		{"rk4imp", 40, 2.7},	/* 12.1 | 0.87 */
-		{"bsimp", 15, 1.0},	/* 4.7 | 0.31 */
-		{"msadams", 2800, 4.0}, /* 911 | 1.30 */
-		{"msbdf", 4700, 0.45},	/* 1541 | 0.15 */
+	    {"rkf45", 180, 0.2},    /* 59.1 | 0.057 */
+	    {"rkck", 90, 1.1},	    /* 30.0 | 0.35 */
+	    {"rk8pd", 5, 0.08},	    /* 1.4 | 0.023 */
+	    {"rk2", 100, 0.5},	    /* 34.5 | 0.15 */
+	    {"rk4", 100, 0.15},	    /* 31.9 | 0.044 */
+	    {"rk1imp", 1.3e5, 5.4}, /* 41400 | 1.78 */
+	    {"rk2imp", 900, 0.26},  /* 286 | 0.086 */
+	    {"rk4imp", 40, 2.7},    /* 12.1 | 0.87 */
+	    {"bsimp", 15, 1.0},	    /* 4.7 | 0.31 */
+	    {"msadams", 2800, 4.0}, /* 911 | 1.30 */
+	    {"msbdf", 4700, 0.45},  /* 1541 | 0.15 */
 	};
 	const double tol = 1e-6;
 	/* Kepler: the multistep methods and the low-order implicit ones
@@ -1480,8 +1480,8 @@ static void test_gsl(const plug *p)
 			if (inst_create(&g) == 0)
 				rc[k] = run_adaptive(&g, &s, 0.0, 10.0, 1e-3,
 						     &steps[k], &t);
-			err[k] = k == 0 ? kepler_error(&s, t)
-					: stiff_error(&s, t);
+			err[k] =
+			    k == 0 ? kepler_error(&s, t) : stiff_error(&s, t);
 			nrhs[k] = s.nrhs;
 			inst_free(&g);
 			sys_free(&s);
@@ -1496,9 +1496,10 @@ static void test_gsl(const plug *p)
 		CHECK(err[0] < methods[m].kepler * tol,
 		      "gsl %s on kepler: error %g (%g tol, limit %g)",
 		      methods[m].name, err[0], err[0] / tol, methods[m].kepler);
-		CHECK(err[1] < methods[m].stiff * tol, "gsl %s on the stiff "
-		      "problem: error %g (%g tol, limit %g)", methods[m].name,
-		      err[1], err[1] / tol, methods[m].stiff);
+		CHECK(err[1] < methods[m].stiff * tol,
+		      "gsl %s on the stiff "
+		      "problem: error %g (%g tol, limit %g)",
+		      methods[m].name, err[1], err[1] / tol, methods[m].stiff);
 	}
 	/* stiffness: the implicit methods take far fewer steps than rkf45 */
 	for (size_t m = 0; m < sizeof methods / sizeof methods[0]; m++)
@@ -1554,11 +1555,11 @@ static void test_descriptors(const plug *plugs, const char *const *names,
 		int order;
 		unsigned flags;
 	} want[] = {
-		{"platen", 3, JS_INT_STOCHASTIC},
-		{"euler_maruyama", 2, JS_INT_STOCHASTIC},
-		{"bs32", 3, JS_INT_ADAPTIVE},
-		{"dp54", 5, JS_INT_ADAPTIVE},
-		{"gsl_odeiv2", 0, JS_INT_ADAPTIVE},
+	    {"platen", 3, JS_INT_STOCHASTIC},
+	    {"euler_maruyama", 2, JS_INT_STOCHASTIC},
+	    {"bs32", 3, JS_INT_ADAPTIVE},
+	    {"dp54", 5, JS_INT_ADAPTIVE},
+	    {"gsl_odeiv2", 0, JS_INT_ADAPTIVE},
 	};
 	for (size_t i = 0; i < n; i++) {
 		if (!plugs[i].pl)
@@ -1566,12 +1567,12 @@ static void test_descriptors(const plug *plugs, const char *const *names,
 		for (size_t k = 0; k < sizeof want / sizeof want[0]; k++)
 			if (strcmp(want[k].name, names[i]) == 0)
 				CHECK(plugs[i].ops->order == want[k].order &&
-					      plugs[i].ops->flags ==
-						      want[k].flags &&
-					      plugs[i].ops->create &&
-					      plugs[i].ops->step &&
-					      plugs[i].ops->reset &&
-					      plugs[i].ops->destroy,
+					  plugs[i].ops->flags ==
+					      want[k].flags &&
+					  plugs[i].ops->create &&
+					  plugs[i].ops->step &&
+					  plugs[i].ops->reset &&
+					  plugs[i].ops->destroy,
 				      "%s: order %d flags %u", names[i],
 				      plugs[i].ops->order, plugs[i].ops->flags);
 		for (size_t k = 0; k < plugs[i].pl->nparams; k++) {

@@ -15,7 +15,7 @@
 static int npass, nfail;
 
 static void check(int ok, int line, const char *fmt, ...)
-	__attribute__((format(printf, 3, 4)));
+    __attribute__((format(printf, 3, 4)));
 
 static void check(int ok, int line, const char *fmt, ...)
 {
@@ -105,8 +105,7 @@ static void expect_absent(int line, const result *r, const char *sec,
 	      e ? e->value : "");
 }
 
-static void expect_section(int line, const result *r, const char *sec,
-			   int want)
+static void expect_section(int line, const result *r, const char *sec, int want)
 {
 	int have = js_config_find_section(&r->cfg, sec) != NULL;
 	check(have == want, line, "section [%s] %s", sec,
@@ -122,30 +121,30 @@ static void expect_error(int line, const result *r, const char *substr)
 {
 	check(r->rc == JS_ERR_CONFIG && r->d.status == JS_ERR_CONFIG, line,
 	      "status %d, want JS_ERR_CONFIG (message: %s)", r->rc, r->d.msg);
-	check(strstr(r->d.msg, substr) != NULL, line,
-	      "message '%s' lacks '%s'", r->d.msg, substr);
+	check(strstr(r->d.msg, substr) != NULL, line, "message '%s' lacks '%s'",
+	      r->d.msg, substr);
 }
 
 static void expect_msg(int line, const result *r, const char *substr)
 {
-	check(strstr(r->d.msg, substr) != NULL, line,
-	      "message '%s' lacks '%s'", r->d.msg, substr);
+	check(strstr(r->d.msg, substr) != NULL, line, "message '%s' lacks '%s'",
+	      r->d.msg, substr);
 }
 
 static void expect_warning(int line, const result *r, const char *substr)
 {
-	check(strstr(r->warn, substr) != NULL, line,
-	      "warnings '%s' lack '%s'", r->warn, substr);
+	check(strstr(r->warn, substr) != NULL, line, "warnings '%s' lack '%s'",
+	      r->warn, substr);
 }
 
 #define VALUE(r, s, k, v) expect_value(__LINE__, r, s, k, v)
-#define LINE(r, s, k, n) expect_line(__LINE__, r, s, k, n)
-#define ABSENT(r, s, k) expect_absent(__LINE__, r, s, k)
-#define SECTION(r, s, w) expect_section(__LINE__, r, s, w)
-#define OK(r) expect_ok(__LINE__, r)
-#define ERROR(r, m) expect_error(__LINE__, r, m)
-#define MSG(r, m) expect_msg(__LINE__, r, m)
-#define WARNING(r, m) expect_warning(__LINE__, r, m)
+#define LINE(r, s, k, n)  expect_line(__LINE__, r, s, k, n)
+#define ABSENT(r, s, k)	  expect_absent(__LINE__, r, s, k)
+#define SECTION(r, s, w)  expect_section(__LINE__, r, s, w)
+#define OK(r)		  expect_ok(__LINE__, r)
+#define ERROR(r, m)	  expect_error(__LINE__, r, m)
+#define MSG(r, m)	  expect_msg(__LINE__, r, m)
+#define WARNING(r, m)	  expect_warning(__LINE__, r, m)
 
 /* JS_SOURCE_DIR, else the nearest parent holding the examples, so the test
  * also runs by hand from the source or the build tree. */
@@ -343,13 +342,13 @@ static void test_example6(void)
 
 /* A complete 1-D input, one directive a line: viscosity is line 10, so
  * appended lines start at 13. */
-#define HEAD_NOSYS                                                       \
-	"integrator 2\ntimestep 1.d-8\nfinal time 1.d-1\n"                   \
-	"points 1\ninitial length 3.19d-1\nnozzle cross 1.5d-2\n"           \
+#define HEAD_NOSYS                                                             \
+	"integrator 2\ntimestep 1.d-8\nfinal time 1.d-1\n"                     \
+	"points 1\ninitial length 3.19d-1\nnozzle cross 1.5d-2\n"              \
 	"density mass 8.18912288d-1\ndensity charge 3761.26389d0\n"
 #define BASE_HEAD "system 1\n" HEAD_NOSYS
 #define BASE_TAIL "elastic modulus 10000.d\ncollector distance 200.d0\n"
-#define BASE BASE_HEAD "viscosity 100.d0\n" BASE_TAIL
+#define BASE	  BASE_HEAD "viscosity 100.d0\n" BASE_TAIL
 
 static void test_reading_rules(void)
 {
@@ -361,7 +360,8 @@ static void test_reading_rules(void)
 	release(&r);
 
 	/* Tabs are whitespace, before and between words. */
-	convert_text(&r, BASE_HEAD "\tviscosity\t20.d0\t\n" BASE_TAIL "finish\n");
+	convert_text(&r,
+		     BASE_HEAD "\tviscosity\t20.d0\t\n" BASE_TAIL "finish\n");
 	OK(&r);
 	VALUE(&r, "jet", "viscosity", "20");
 	LINE(&r, "jet", "viscosity", 10);
@@ -464,10 +464,17 @@ static void test_errors(void)
 	convert_text(&r, "system 1\n\n! only this\nfinish\n");
 	ERROR(&r, "incomplete input; missing: ");
 	static const char *const need[] = {
-		"'integrator'",	   "'timestep'",	"'final time'",
-		"'initial length'", "'nozzle cross'",	"'density mass'",
-		"'density charge'", "'viscosity'",	"'elastic modulus'",
-		"'collector distance'", "'resolution' or 'points'",
+	    "'integrator'",
+	    "'timestep'",
+	    "'final time'",
+	    "'initial length'",
+	    "'nozzle cross'",
+	    "'density mass'",
+	    "'density charge'",
+	    "'viscosity'",
+	    "'elastic modulus'",
+	    "'collector distance'",
+	    "'resolution' or 'points'",
 	};
 	for (size_t i = 0; i < sizeof need / sizeof need[0]; i++)
 		MSG(&r, need[i]);
@@ -579,15 +586,15 @@ static void test_mapping(void)
 	result r;
 
 	/* units real: C/L and V to statC/cm^3 and statV, exact factors. */
-	convert_text(&r, BASE_HEAD "viscosity 100.d0\nexternal potential "
-				   "299.792458\nunits real\n" BASE_TAIL
-				   "finish\n");
+	convert_text(&r,
+		     BASE_HEAD "viscosity 100.d0\nexternal potential "
+			       "299.792458\nunits real\n" BASE_TAIL "finish\n");
 	OK(&r);
 	char want[64];
 	snprintf(want, sizeof want, "%.17g", 3761.26389 * 2997924.58);
-	const js_cfg_entry *e =
-		js_config_find(&r.cfg, "jet", "density_charge");
-	CHECK(e && strtod(e->value, NULL) == 3761.26389 * (2997924580.0 / 1000.0),
+	const js_cfg_entry *e = js_config_find(&r.cfg, "jet", "density_charge");
+	CHECK(e && strtod(e->value, NULL) ==
+		       3761.26389 * (2997924580.0 / 1000.0),
 	      "density_charge %s, want %s", e ? e->value : "-", want);
 	VALUE(&r, "field", "potential", "1");
 	LINE(&r, "jet", "density_charge", 9);
@@ -634,9 +641,10 @@ static void test_mapping(void)
 	VALUE(&r, "nozzle", "drag_velocity", "yes");
 	release(&r);
 
-	convert_text(&r, BASE "dragvel no\ninserting yes\nremoving yes\n"
-			      "gravity yes\nhbfluid yes\nhbfluid consistency 2\n"
-			      "hbfluid index 0.5d0\nfinish\n");
+	convert_text(&r,
+		     BASE "dragvel no\ninserting yes\nremoving yes\n"
+			  "gravity yes\nhbfluid yes\nhbfluid consistency 2\n"
+			  "hbfluid index 0.5d0\nfinish\n");
 	OK(&r);
 	VALUE(&r, "nozzle", "drag_velocity", "no");
 	VALUE(&r, "nozzle", "insert", "yes");
@@ -661,12 +669,13 @@ static void test_mapping(void)
 	release(&r);
 
 	/* v1.21 field shapes and the refinement anchor. */
-	convert_text(&r, BASE "external potential 2.d0\nexternal potential "
-			      "type 2\nexternal potential freq 50\n"
-			      "external potential time 1.d-3\n"
-			      "dynam refin yes\ndynam refin every 1.d-4\n"
-			      "dynam refin threshold 0.2\ndynam refin start 0.1\n"
-			      "dynam refin anchor 0.05\nfinish\n");
+	convert_text(&r,
+		     BASE "external potential 2.d0\nexternal potential "
+			  "type 2\nexternal potential freq 50\n"
+			  "external potential time 1.d-3\n"
+			  "dynam refin yes\ndynam refin every 1.d-4\n"
+			  "dynam refin threshold 0.2\ndynam refin start 0.1\n"
+			  "dynam refin anchor 0.05\nfinish\n");
 	OK(&r);
 	VALUE(&r, "field", "potential", "2");
 	VALUE(&r, "field", "type", "2");

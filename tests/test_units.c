@@ -51,11 +51,11 @@ static void test_powers(void)
 	CHECK(js_dim_is_cgs(gauss), "JS_DIM_CGS is a CGS dimension");
 	CHECK(!js_dim_is_cgs(JS_DIM_RATE), "a named dimension is not");
 	CHECK(js_dim_pow(gauss, 0) == 0 && js_dim_pow(gauss, 1) == -2 &&
-		      js_dim_pow(gauss, 2) == 0 && js_dim_pow(gauss, 3) == 1,
+		  js_dim_pow(gauss, 2) == 0 && js_dim_pow(gauss, 3) == 1,
 	      "powers of the gauss");
 	const js_dim ext = JS_DIM_CGS(-8, 7, -1, -3);
 	CHECK(js_dim_pow(ext, 0) == -8 && js_dim_pow(ext, 1) == 7 &&
-		      js_dim_pow(ext, 2) == -1 && js_dim_pow(ext, 3) == -3,
+		  js_dim_pow(ext, 2) == -1 && js_dim_pow(ext, 3) == -3,
 	      "powers at the ends of [-8, 7]");
 }
 
@@ -80,20 +80,21 @@ static void test_scales(void)
 	static const struct {
 		js_dim named, cgs;
 	} same[] = {
-		{JS_DIM_RATE, JS_DIM_CGS(0, 0, -1, 0)},
-		{JS_DIM_LENGTH, JS_DIM_CGS(0, 1, 0, 0)},
-		{JS_DIM_TIME, JS_DIM_CGS(0, 0, 1, 0)},
-		{JS_DIM_VELOCITY, JS_DIM_CGS(0, 1, -1, 0)},
-		{JS_DIM_ACCEL, JS_DIM_CGS(0, 1, -2, 0)},
-		{JS_DIM_MASS_DENSITY, JS_DIM_CGS(1, -3, 0, 0)},
-		{JS_DIM_CHARGE_DENSITY, JS_DIM_CGS(0, -3, 0, 1)},
-		{JS_DIM_KINEMATIC_VISCOSITY, JS_DIM_CGS(0, 2, -1, 0)},
-		{JS_DIM_POTENTIAL, JS_DIM_CGS(0, -1, 0, 1)},
+	    {JS_DIM_RATE, JS_DIM_CGS(0, 0, -1, 0)},
+	    {JS_DIM_LENGTH, JS_DIM_CGS(0, 1, 0, 0)},
+	    {JS_DIM_TIME, JS_DIM_CGS(0, 0, 1, 0)},
+	    {JS_DIM_VELOCITY, JS_DIM_CGS(0, 1, -1, 0)},
+	    {JS_DIM_ACCEL, JS_DIM_CGS(0, 1, -2, 0)},
+	    {JS_DIM_MASS_DENSITY, JS_DIM_CGS(1, -3, 0, 0)},
+	    {JS_DIM_CHARGE_DENSITY, JS_DIM_CGS(0, -3, 0, 1)},
+	    {JS_DIM_KINEMATIC_VISCOSITY, JS_DIM_CGS(0, 2, -1, 0)},
+	    {JS_DIM_POTENTIAL, JS_DIM_CGS(0, -1, 0, 1)},
 	};
 	for (size_t k = 0; k < sizeof same / sizeof same[0]; k++) {
 		double a = js_units_scale(&u, same[k].named);
 		double b = js_units_scale(&u, same[k].cgs);
-		CHECK(rel_ok(a, b, 1e-15), "dimension %d: named %.17g, CGS %.17g",
+		CHECK(rel_ok(a, b, 1e-15),
+		      "dimension %d: named %.17g, CGS %.17g",
 		      (int)same[k].named, a, b);
 	}
 	CHECK(js_units_scale(&u, JS_DIM_CGS(0, 0, 0, 0)) == 1.0,
@@ -110,15 +111,15 @@ static void test_scales(void)
 }
 
 static const js_param_decl decl[] = {
-	{"field", JS_PT_DOUBLE, NULL, JS_DIM_CGS(0, -2, 0, 1),
-	 JS_PF_MIN | JS_PF_MIN_OPEN, 0, 0, NULL, "magnetic field B"},
-	{"rate", JS_PT_DOUBLE, "250", JS_DIM_CGS(0, 0, -1, 0), 0, 0, 0, NULL,
-	 "a rate"},
-	{"named_rate", JS_PT_DOUBLE, "250", JS_DIM_RATE, 0, 0, 0, NULL,
-	 "the same rate, named"},
-	{"potential", JS_PT_DOUBLE, "30", JS_DIM_POTENTIAL, 0, 0, 0, NULL, ""},
-	{"tension", JS_PT_DOUBLE, "21.133", JS_DIM_SURFACE_TENSION, 0, 0, 0,
-	 NULL, ""},
+    {"field", JS_PT_DOUBLE, NULL, JS_DIM_CGS(0, -2, 0, 1),
+     JS_PF_MIN | JS_PF_MIN_OPEN, 0, 0, NULL, "magnetic field B"},
+    {"rate", JS_PT_DOUBLE, "250", JS_DIM_CGS(0, 0, -1, 0), 0, 0, 0, NULL,
+     "a rate"},
+    {"named_rate", JS_PT_DOUBLE, "250", JS_DIM_RATE, 0, 0, 0, NULL,
+     "the same rate, named"},
+    {"potential", JS_PT_DOUBLE, "30", JS_DIM_POTENTIAL, 0, 0, 0, NULL, ""},
+    {"tension", JS_PT_DOUBLE, "21.133", JS_DIM_SURFACE_TENSION, 0, 0, 0, NULL,
+     ""},
 };
 
 static int build(js_params **p, const char *field, const js_units *u,
@@ -126,8 +127,8 @@ static int build(js_params **p, const char *field, const js_units *u,
 {
 	js_config c;
 	js_config_init(&c);
-	int rc = js_config_set(&c, "force.magnet", "field", field, "test.ini", 3,
-			       d);
+	int rc =
+	    js_config_set(&c, "force.magnet", "field", field, "test.ini", 3, d);
 	if (rc == JS_OK)
 		rc = js_params_build(p, &c, "force.magnet", decl,
 				     sizeof decl / sizeof decl[0], NULL, u, d);
@@ -148,7 +149,8 @@ static void test_params(void)
 		      "field s = d / (q0/L0^2): %.17g", B->s);
 		const js_value *r1 = js_params_get(p, "rate");
 		const js_value *r2 = js_params_get(p, "named_rate");
-		CHECK(rel_ok(r1->s, r2->s, 1e-15) && rel_ok(r1->s, 250.0 * u.t0, 1e-15),
+		CHECK(rel_ok(r1->s, r2->s, 1e-15) &&
+			  rel_ok(r1->s, 250.0 * u.t0, 1e-15),
 		      "a CGS rate is a named rate: %.17g %.17g", r1->s, r2->s);
 		const js_value *V = js_params_get(p, "potential");
 		CHECK(V->d == 30.0 && V->s == 30.0 / (u.q0 / u.L0),
@@ -169,7 +171,7 @@ static void test_params(void)
 	p = NULL;
 	js_diag_clear(&d);
 	CHECK(build(&p, "strong", &u, &d) == JS_ERR_CONFIG &&
-		      strstr(d.msg, "expected a number in statC cm^-2") != NULL,
+		  strstr(d.msg, "expected a number in statC cm^-2") != NULL,
 	      "a word is refused naming the unit: %s", d.msg);
 	js_params_free(p);
 }

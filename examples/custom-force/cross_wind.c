@@ -43,20 +43,21 @@ typedef struct cross_wind {
 } cross_wind;
 
 static const js_param_decl params[] = {
-	{"wind", JS_PT_DOUBLE, NULL, JS_DIM_VELOCITY, 0, 0.0, 0.0, NULL,
-	 "speed U of the air stream along +y (negative: along -y)"},
-	{"air_density", JS_PT_DOUBLE, "0.0012", JS_DIM_MASS_DENSITY,
-	 JS_PF_MIN, 0.0, 0.0, NULL, "mass density rho_a of the air"},
-	{"drag_coefficient", JS_PT_DOUBLE, "1", JS_DIM_NONE, JS_PF_MIN, 0.0,
-	 0.0, NULL,
-	 "drag coefficient C_D of an element in cross-flow, on its projected "
-	 "area 2 a l"},
+    {"wind", JS_PT_DOUBLE, NULL, JS_DIM_VELOCITY, 0, 0.0, 0.0, NULL,
+     "speed U of the air stream along +y (negative: along -y)"},
+    {"air_density", JS_PT_DOUBLE, "0.0012", JS_DIM_MASS_DENSITY, JS_PF_MIN, 0.0,
+     0.0, NULL, "mass density rho_a of the air"},
+    {"drag_coefficient", JS_PT_DOUBLE, "1", JS_DIM_NONE, JS_PF_MIN, 0.0, 0.0,
+     NULL,
+     "drag coefficient C_D of an element in cross-flow, on its projected "
+     "area 2 a l"},
 };
 
 static int create(const js_host *host, js_ctx *ctx, const js_params *p,
 		  void **self)
 {
-	/* In 1-D there is no y: refuse the run with a message, exit status 2. */
+	/* In 1-D there is no y: refuse the run with a message, exit status 2.
+	 */
 	if (host->dim(ctx) != 3)
 		return host->error(ctx, JS_ERR_CONFIG,
 				   "the wind blows along y: this force "
@@ -104,24 +105,24 @@ static void destroy(void *self)
 /* Designated initialisers: public structs only grow at the end, so this
  * file builds unchanged against later headers of the same ABI major. */
 static const js_force_ops ops = {
-	.needs = JS_NEED_RADIUS, /* the core computes g->radius for us */
-	.create = create,
-	.accel = accel,
-	.destroy = destroy,
+    .needs = JS_NEED_RADIUS, /* the core computes g->radius for us */
+    .create = create,
+    .accel = accel,
+    .destroy = destroy,
 };
 
 static const js_plugin plugin = {
-	.abi_major = JS_ABI_MAJOR,
-	.abi_minor = JS_ABI_MINOR,
-	.abi_flags = JS_ABI_FLAGS,
-	.kind = JS_PLUGIN_FORCE,
-	.name = "cross_wind",
-	.version = "1.0",
-	.summary = "uniform cross-wind along y: drag 1/2 rho_a C_D (2 a l) "
-		   "|U - vy| (U - vy) on each bead",
-	.params = params,
-	.nparams = JS_NPARAMS(params),
-	.ops = &ops,
+    .abi_major = JS_ABI_MAJOR,
+    .abi_minor = JS_ABI_MINOR,
+    .abi_flags = JS_ABI_FLAGS,
+    .kind = JS_PLUGIN_FORCE,
+    .name = "cross_wind",
+    .version = "1.0",
+    .summary = "uniform cross-wind along y: drag 1/2 rho_a C_D (2 a l) "
+	       "|U - vy| (U - vy) on each bead",
+    .params = params,
+    .nparams = JS_NPARAMS(params),
+    .ops = &ops,
 };
 
 JS_PLUGIN_MODULE(&plugin)

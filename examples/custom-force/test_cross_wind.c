@@ -24,7 +24,7 @@
 static int n_pass, n_fail;
 
 static void check(int ok, const char *fmt, ...)
-	__attribute__((format(printf, 2, 3)));
+    __attribute__((format(printf, 2, 3)));
 static void check(int ok, const char *fmt, ...)
 {
 	if (ok) {
@@ -42,19 +42,19 @@ static void check(int ok, const char *fmt, ...)
 
 static const double U = 150.0, rho_a = 1.2e-3, cd = 1.3; /* CGS */
 
-#define WIND_SECTION                                                          \
-	"[force.wind]\n"                                                      \
-	"plugin = cross_wind\n"                                               \
-	"wind = 150\n"                                                        \
-	"air_density = 1.2e-3\n"                                              \
+#define WIND_SECTION                                                           \
+	"[force.wind]\n"                                                       \
+	"plugin = cross_wind\n"                                                \
+	"wind = 150\n"                                                         \
+	"air_density = 1.2e-3\n"                                               \
 	"drag_coefficient = 1.3\n"
 
 /* A kit with the jet of configs/demo.ini and the module loaded. */
 static js_tk *open_kit(const char *model, const char *so)
 {
 	char ini[1024];
-	snprintf(ini, sizeof ini, "[run]\nmodel = %s\n" JS_TK_DEMO_JET
-		 WIND_SECTION, model);
+	snprintf(ini, sizeof ini,
+		 "[run]\nmodel = %s\n" JS_TK_DEMO_JET WIND_SECTION, model);
 	js_tk *tk = NULL;
 	if (js_tk_create(&tk, ini) != JS_OK || js_tk_load(tk, so) != JS_OK) {
 		check(0, "kit (%s): %s", model, js_tk_error(tk));
@@ -109,12 +109,13 @@ static void test_law(js_tk *tk, js_ctx *wind)
 		js_state_view d = js_view_of(f, N, 3);
 		for (size_t i = 0; i < N; i++) {
 			double want = (i >= lo && i < hi && i + 1 < N)
-					      ? expected(u, i)
-					      : 0.0;
+					  ? expected(u, i)
+					  : 0.0;
 			double got = d.vy[i] + 7.0;
 			check(fabs(got - want) <= 1e-12 * fabs(want) + 1e-300,
 			      "rows [%zu,%zu): bead %zu vy' %.17g, expected "
-			      "%.17g", lo, hi, i, got, want);
+			      "%.17g",
+			      lo, hi, i, got, want);
 		}
 		int others = 1;
 		for (int i = 0; i < 7 * N; i++)
@@ -128,7 +129,7 @@ static void test_law(js_tk *tk, js_ctx *wind)
 	check(js_tk_rhs(tk, f) == JS_OK, "rhs: %s", js_tk_error(tk));
 	js_state_view d = js_view_of(f, N, 3);
 	check(d.vy[N - 1] == 0.0 && d.y[2] == vy[2] &&
-		      fabs(d.vy[0] - expected(u, 0)) <= 1e-12 * fabs(d.vy[0]),
+		  fabs(d.vy[0] - expected(u, 0)) <= 1e-12 * fabs(d.vy[0]),
 	      "rhs: nozzle row %g, dy/dt %g, vy' %g", d.vy[N - 1], d.y[2],
 	      d.vy[0]);
 }
@@ -138,8 +139,8 @@ static void test_group(js_tk *tk)
 	const js_units *u = js_tk_units(tk);
 	double kw = NAN;
 	check(js_tk_group(tk, "Kw", &kw, NULL) &&
-		      fabs(kw / (cd * rho_a * pow(u->L0, 3.0) / u->m0) - 1.0) <
-			      1e-12,
+		  fabs(kw / (cd * rho_a * pow(u->L0, 3.0) / u->m0) - 1.0) <
+		      1e-12,
 	      "group Kw = %g is C_D rho_a L0^3 / m0", kw);
 }
 
@@ -148,16 +149,17 @@ static void test_refusals(js_tk *tk, const char *so)
 	js_ctx *bad = NULL;
 	int rc = js_tk_plugin(tk, "force.wind", "drag_coefficent = 2", &bad);
 	check(rc == JS_ERR_CONFIG && !bad &&
-		      strstr(js_tk_error(tk), "drag_coefficient"),
+		  strstr(js_tk_error(tk), "drag_coefficient"),
 	      "a misspelt key is refused with a hint: %s", js_tk_error(tk));
 	js_tk *flat = open_kit("1d", so);
 	if (!flat)
 		return;
 	rc = js_tk_plugin(flat, "force.wind", NULL, &bad);
 	check(rc == JS_ERR_CONFIG && !bad &&
-		      strstr(js_tk_error(flat), "needs run.model = 3d"),
+		  strstr(js_tk_error(flat), "needs run.model = 3d"),
 	      "1-D refused with JS_ERR_CONFIG and the plugin's message (rc "
-	      "%d): %s", rc, js_tk_error(flat));
+	      "%d): %s",
+	      rc, js_tk_error(flat));
 	js_tk_free(flat);
 }
 
@@ -174,7 +176,8 @@ int main(int argc, char **argv)
 		return 1;
 	}
 	const js_plugin *pl = js_tk_descriptor(wind);
-	check(pl->kind == JS_PLUGIN_FORCE && strcmp(pl->name, "cross_wind") == 0,
+	check(pl->kind == JS_PLUGIN_FORCE &&
+		  strcmp(pl->name, "cross_wind") == 0,
 	      "a force named cross_wind");
 	check(((const js_force_ops *)pl->ops)->needs & JS_NEED_RADIUS,
 	      "asks the core for the radius");

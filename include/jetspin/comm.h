@@ -37,7 +37,7 @@
  * pair than they win in balance); see bench/scaling/results.txt. */
 #define JS_TILE_BLOCKS 24
 #define JS_TILE_ALIGN  8
-#define JS_TILE_MIN 128
+#define JS_TILE_MIN    128
 
 static inline size_t js_tile_size(size_t n)
 {

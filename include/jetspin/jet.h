@@ -28,7 +28,13 @@ extern "C" {
 
 /* Component offsets in the packed state vector, in units of n. */
 typedef enum js_comp {
-	JS_C_X = 0, JS_C_Y, JS_C_Z, JS_C_VX, JS_C_VY, JS_C_VZ, JS_C_ST
+	JS_C_X = 0,
+	JS_C_Y,
+	JS_C_Z,
+	JS_C_VX,
+	JS_C_VY,
+	JS_C_VZ,
+	JS_C_ST
 } js_comp;
 
 /* What a component measures: selects the tolerance of adaptive integrators
@@ -37,7 +43,10 @@ typedef enum js_comp {
  * component that is not integrated: its rate is always 0, so every scheme
  * leaves it unchanged bit for bit and error norms skip it. */
 typedef enum js_comp_kind {
-	JS_KIND_POSITION = 0, JS_KIND_VELOCITY, JS_KIND_STRESS, JS_KIND_BEAD,
+	JS_KIND_POSITION = 0,
+	JS_KIND_VELOCITY,
+	JS_KIND_STRESS,
+	JS_KIND_BEAD,
 	JS_KIND_CARRIED
 } js_comp_kind;
 
@@ -67,19 +76,19 @@ typedef struct js_cstate_view {
 } js_cstate_view;
 
 typedef struct js_jet {
-	size_t size;      /* sizeof(js_jet) of the core that filled it */
-	int dim;          /* 1 or 3 */
-	int ncomp;        /* nbase + the plugins' per-bead components */
-	size_t n;         /* beads including the nozzle */
-	size_t cap;       /* allocated beads */
-	size_t blocked;   /* index of the bead held at the nozzle, or JS_NONE */
-	double *state;    /* packed state, ncomp*n values */
-	double *m, *q, *vol;     /* per-bead mass, charge, element volume */
-	unsigned char *frozen;   /* 1 once a bead reached the collector */
-	double t;                /* dimensionless time of `state` */
-	unsigned long long nstep;/* steps taken */
-	int nbase;               /* the core's components, 3 or 7; columns
-				    nbase..ncomp-1 are plugins' components */
+	size_t size;	/* sizeof(js_jet) of the core that filled it */
+	int dim;	/* 1 or 3 */
+	int ncomp;	/* nbase + the plugins' per-bead components */
+	size_t n;	/* beads including the nozzle */
+	size_t cap;	/* allocated beads */
+	size_t blocked; /* index of the bead held at the nozzle, or JS_NONE */
+	double *state;	/* packed state, ncomp*n values */
+	double *m, *q, *vol;	  /* per-bead mass, charge, element volume */
+	unsigned char *frozen;	  /* 1 once a bead reached the collector */
+	double t;		  /* dimensionless time of `state` */
+	unsigned long long nstep; /* steps taken */
+	int nbase;		  /* the core's components, 3 or 7; columns
+				     nbase..ncomp-1 are plugins' components */
 	/* ABI 2.3: several jets ([nozzle_array], docs/model.md "Several
 	 * jets"). A chain (what nozzles, collectors, remeshers and forces
 	 * of scope JS_SCOPE_CHAIN get) has njets = 1, first = chains = NULL
@@ -165,7 +174,8 @@ static inline double *js_bead_rate(const js_state_view *d, js_bead_comp b)
 }
 
 /* Component b of a read-only stage. */
-static inline const double *js_bead_stage(const js_cstate_view *s, js_bead_comp b)
+static inline const double *js_bead_stage(const js_cstate_view *s,
+					  js_bead_comp b)
 {
 	return s->x + (size_t)b.column * s->n;
 }

@@ -31,12 +31,12 @@ extern "C" {
 
 typedef enum js_status {
 	JS_OK = 0,
-	JS_ERR = -1,         /* generic failure, message set */
-	JS_ERR_CONFIG = -2,  /* bad input: exit status 2 */
+	JS_ERR = -1,	    /* generic failure, message set */
+	JS_ERR_CONFIG = -2, /* bad input: exit status 2 */
 	JS_ERR_NOMEM = -3,
 	JS_ERR_IO = -4,
-	JS_ERR_UNSTABLE = -5,/* the run went unstable */
-	JS_ERR_PLUGIN = -6,  /* a plugin could not be loaded or used */
+	JS_ERR_UNSTABLE = -5,	/* the run went unstable */
+	JS_ERR_PLUGIN = -6,	/* a plugin could not be loaded or used */
 	JS_ERR_INTERRUPTED = -7 /* stopped by a signal, checkpoint written */
 } js_status;
 
@@ -55,15 +55,15 @@ typedef enum js_plugin_kind {
 typedef enum js_param_type {
 	JS_PT_DOUBLE = 0,
 	JS_PT_INT,
-	JS_PT_BOOL,   /* yes/no, true/false, on/off, 1/0 */
+	JS_PT_BOOL, /* yes/no, true/false, on/off, 1/0 */
 	JS_PT_STRING,
 	JS_PT_CHOICE, /* one of `choices`, "a|b|c" */
 	JS_PT_LIST    /* whitespace separated words */
 } js_param_type;
 
 enum {
-	JS_PF_MIN = 1u,      /* value >= min (> min with JS_PF_MIN_OPEN) */
-	JS_PF_MAX = 2u,      /* value <= max (< max with JS_PF_MAX_OPEN) */
+	JS_PF_MIN = 1u, /* value >= min (> min with JS_PF_MIN_OPEN) */
+	JS_PF_MAX = 2u, /* value <= max (< max with JS_PF_MAX_OPEN) */
 	JS_PF_MIN_OPEN = 4u,
 	JS_PF_MAX_OPEN = 8u,
 	/* an output's `every` only: the core calls write at every print time
@@ -106,9 +106,9 @@ typedef struct js_value {
 	int line;
 } js_value;
 
-typedef struct js_host js_host;     /* core services, below */
+typedef struct js_host js_host;	    /* core services, below */
 typedef struct js_params js_params; /* one section, validated */
-typedef struct js_ctx js_ctx;       /* one plugin instance, owned by the run */
+typedef struct js_ctx js_ctx;	    /* one plugin instance, owned by the run */
 typedef struct js_system js_system; /* what integrators advance */
 typedef struct js_registry js_registry;
 /* One plugin instance's record in a checkpoint (ABI 2), read and written
@@ -119,9 +119,10 @@ typedef struct js_ckpt js_ckpt;
 /* ---- what forces see --------------------------------------------------- */
 
 enum {
-	JS_NEED_RADIUS = 1u,     /* geometry.radius */
-	JS_NEED_CURVATURE = 2u,  /* geometry.k, cx, cy, cz */
-	JS_NEED_AIR_VELOCITY = 4u/* geometry.ut (tangential speed against air) */
+	JS_NEED_RADIUS = 1u,	/* geometry.radius */
+	JS_NEED_CURVATURE = 2u, /* geometry.k, cx, cy, cz */
+	JS_NEED_AIR_VELOCITY =
+	    4u /* geometry.ut (tangential speed against air) */
 };
 
 /* Shared per-evaluation geometry, computed once by the core from the stage
@@ -129,13 +130,15 @@ enum {
  * nozzle, the blocked bead) hold len = 1 and a zero tangent, so a loop over
  * all rows needs no test. */
 typedef struct js_geometry {
-	const double *len;          /* element length l_i */
-	const double *tx, *ty, *tz; /* unit tangent, from upstream neighbour to bead i */
-	const double *dv;           /* tangential relative velocity (v_i - v_up).t_i */
-	const double *radius;       /* a_i = sqrt(V_i / (pi l_i)); a0 at the nozzle */
-	const double *k;            /* curvature at bead i (0 where straight) */
-	const double *cx, *cy, *cz; /* unit vector towards the centre of curvature */
-	const double *ut;           /* (v_i - air velocity).t_i */
+	const double *len; /* element length l_i */
+	const double *tx, *ty,
+	    *tz;	  /* unit tangent, from upstream neighbour to bead i */
+	const double *dv; /* tangential relative velocity (v_i - v_up).t_i */
+	const double *radius; /* a_i = sqrt(V_i / (pi l_i)); a0 at the nozzle */
+	const double *k;      /* curvature at bead i (0 where straight) */
+	const double *cx, *cy,
+	    *cz;	  /* unit vector towards the centre of curvature */
+	const double *ut; /* (v_i - air velocity).t_i */
 } js_geometry;
 
 /* Flags of js_eval.role: what a bead is at this evaluation. */
@@ -147,20 +150,20 @@ enum {
 };
 
 typedef struct js_eval {
-	size_t size;               /* sizeof(js_eval) of the core that filled it */
-	double t;                  /* stage time */
+	size_t size; /* sizeof(js_eval) of the core that filled it */
+	double t;    /* stage time */
 	int dim;
 	size_t n;
-	js_cstate_view s;          /* stage state, with the plugins' components
+	js_cstate_view s;	   /* stage state, with the plugins' components
 				      (js_bead_stage) */
 	const double *m, *q, *vol; /* per bead */
-	const double *qc;          /* charge as a Coulomb source: q times the
-	                              nozzle fade, 0 for frozen beads */
+	const double *qc;	   /* charge as a Coulomb source: q times the
+				      nozzle fade, 0 for frozen beads */
 	const unsigned char *role; /* JS_ROLE_* per bead */
-	const double *free;        /* 1.0 for free beads, 0.0 otherwise */
+	const double *free;	   /* 1.0 for free beads, 0.0 otherwise */
 	const js_geometry *g;
 	const js_units *u;
-	size_t blocked;            /* index of the blocked bead or JS_NONE */
+	size_t blocked; /* index of the blocked bead or JS_NONE */
 	/* ABI 1.1: where the evaluation sits, for forces that keep state
 	 * between evaluations (coulomb_mts). nstep is the number of steps
 	 * completed when the step being taken began (the same for all its
@@ -225,7 +228,8 @@ typedef struct js_force_ops {
 	int (*accel)(void *self, const js_eval *ev, js_state_view *d, size_t lo,
 		     size_t hi);
 	/* Optional: amplitude b_i of the white noise on each velocity component
-	 * (dv = ... dt + b_i dW), rows [lo, hi). NULL for deterministic forces. */
+	 * (dv = ... dt + b_i dW), rows [lo, hi). NULL for deterministic forces.
+	 */
 	int (*noise)(void *self, const js_eval *ev, double *b, size_t lo,
 		     size_t hi);
 	void (*destroy)(void *self);
@@ -323,7 +327,8 @@ typedef struct js_nozzle_ops {
 	int (*init)(void *self, js_jet *jet);
 	/* Derivatives of the nozzle row (d->x.. and d->vx.. at index n-1). */
 	void (*motion)(void *self, const js_eval *ev, js_state_view *d);
-	/* Optional: enforce held positions in a stage state (3-D blocked bead). */
+	/* Optional: enforce held positions in a stage state (3-D blocked bead).
+	 */
 	void (*constrain)(void *self, const js_jet *jet, js_state_view *y);
 	/* Optional: factor applied to the blocked bead's Coulomb charge. */
 	double (*blocked_charge)(void *self, const js_eval *ev);
@@ -352,15 +357,15 @@ typedef struct js_nozzle_ops {
  * round a drum) and its angle theta to u; has_segment is 0 when neither
  * neighbour has landed, and then du, dw, theta and cos2theta are 0. */
 typedef struct js_landing {
-	double t;               /* landing time */
-	double u, w;            /* surface coordinates */
-	double x, y, z;         /* where it landed, in the lab */
-	double radius;          /* the element's radius (dry when known) */
-	double q;               /* charge */
-	double vx, vy, vz;      /* velocity at impact, lab */
-	double v_rel;           /* impact speed relative to the surface */
-	double du, dw;          /* the segment */
-	double theta;           /* segment angle to u, in (-pi, pi] */
+	double t;	   /* landing time */
+	double u, w;	   /* surface coordinates */
+	double x, y, z;	   /* where it landed, in the lab */
+	double radius;	   /* the element's radius (dry when known) */
+	double q;	   /* charge */
+	double vx, vy, vz; /* velocity at impact, lab */
+	double v_rel;	   /* impact speed relative to the surface */
+	double du, dw;	   /* the segment */
+	double theta;	   /* segment angle to u, in (-pi, pi] */
 	double cos2theta;
 	int has_segment;
 } js_landing;
@@ -368,11 +373,11 @@ typedef struct js_landing {
 /* ABI 2.1: a collector's landings since t = 0 (host->landings). The rows
  * belong to the collector and stay valid until its next after_step. */
 typedef struct js_landing_log {
-	size_t size;              /* sizeof(js_landing_log) of the collector */
-	const char *surface;      /* what (u, w) are, one line for a header */
-	const char *radius_from;  /* "wet radius sqrt(V/(pi l))" or the
-				     name of the dry-radius component */
-	double period_u;          /* u wraps at this (the drum's 2 pi R), 0 */
+	size_t size;		 /* sizeof(js_landing_log) of the collector */
+	const char *surface;	 /* what (u, w) are, one line for a header */
+	const char *radius_from; /* "wet radius sqrt(V/(pi l))" or the
+				    name of the dry-radius component */
+	double period_u;	 /* u wraps at this (the drum's 2 pi R), 0 */
 	size_t n;
 	const js_landing *rows;
 	/* ABI 2.3: the jet of each row, 0-based (js_jet.index of the chain
@@ -466,7 +471,8 @@ typedef struct js_output_ops {
 	int (*load)(void *self, js_ckpt *ck);
 } js_output_ops;
 
-/* ---- per-bead components a plugin owns (ABI 2) ------------------------------ */
+/* ---- per-bead components a plugin owns (ABI 2) ------------------------------
+ */
 
 enum {
 	/* integrated: the owner's accel gives its rate (js_bead_rate), and
@@ -505,8 +511,8 @@ enum {
 typedef struct js_bead_decl {
 	const char *name; /* column and print key: [a-z][a-z0-9_]* */
 	js_dim dim;
-	unsigned flags;   /* JS_BEAD_* */
-	double initial;   /* internal units */
+	unsigned flags; /* JS_BEAD_* */
+	double initial; /* internal units */
 	const char *doc;
 } js_bead_decl;
 
@@ -529,7 +535,8 @@ typedef struct js_derived_decl {
 	const char *doc;
 } js_derived_decl;
 
-/* ---- the descriptor -------------------------------------------------------- */
+/* ---- the descriptor --------------------------------------------------------
+ */
 
 typedef struct js_plugin {
 	unsigned abi_major, abi_minor, abi_flags;
@@ -556,8 +563,8 @@ typedef struct js_plugin {
  * (`{JS_PLUGIN_HEADER, .kind = ..., ...}`); a descriptor written by
  * position must be rewritten with designated fields (docs/writing-plugins.md,
  * "ABI rules"). */
-#define JS_PLUGIN_HEADER                                                      \
-	.abi_major = JS_ABI_MAJOR, .abi_minor = JS_ABI_MINOR,                 \
+#define JS_PLUGIN_HEADER                                                       \
+	.abi_major = JS_ABI_MAJOR, .abi_minor = JS_ABI_MINOR,                  \
 	.abi_flags = JS_ABI_FLAGS
 
 #define JS_NPARAMS(a) (sizeof(a) / sizeof((a)[0]))
@@ -647,33 +654,35 @@ typedef struct js_groups {
 typedef struct js_air {
 	size_t size;
 	int has_density, has_viscosity;
-	double density_cgs;   /* g cm^-3 */
-	double viscosity_cgs; /* kinematic, cm^2 s^-1 */
-	double velocity_cgs;  /* cm s^-1 */
+	double density_cgs;		     /* g cm^-3 */
+	double viscosity_cgs;		     /* kinematic, cm^2 s^-1 */
+	double velocity_cgs;		     /* cm s^-1 */
 	double density, viscosity, velocity; /* internal */
 } js_air;
 
 struct js_host {
 	unsigned abi_major, abi_minor;
-	size_t size; /* sizeof(js_host) of the core: entries only grow at the end */
+	size_t size; /* sizeof(js_host) of the core: entries only grow at the
+			end */
 	int (*register_plugin)(js_registry *reg, const js_plugin *plugin);
 
 	/* messages, prefixed with the instance's section */
 	int (*error)(js_ctx *ctx, js_status st, const char *fmt, ...)
-		__attribute__((format(printf, 3, 4)));
+	    __attribute__((format(printf, 3, 4)));
 	void (*warn)(js_ctx *ctx, const char *fmt, ...)
-		__attribute__((format(printf, 2, 3)));
+	    __attribute__((format(printf, 2, 3)));
 	void (*info)(js_ctx *ctx, const char *fmt, ...)
-		__attribute__((format(printf, 2, 3)));
+	    __attribute__((format(printf, 2, 3)));
 
-	/* parameters of the instance; NULL (and an error) for an undeclared key */
+	/* parameters of the instance; NULL (and an error) for an undeclared key
+	 */
 	const js_value *(*param)(const js_params *p, const char *key);
 
 	/* run-wide facts */
 	const js_units *(*units)(js_ctx *ctx);
 	int (*dim)(js_ctx *ctx);
 	const char *(*output_dir)(js_ctx *ctx);
-	int (*is_root)(js_ctx *ctx); /* only the root rank writes files */
+	int (*is_root)(js_ctx *ctx);	  /* only the root rank writes files */
 	FILE *(*log_stream)(js_ctx *ctx); /* the run's terminal log */
 	unsigned long (*seed)(js_ctx *ctx); /* run.seed */
 	/* records a dimensionless group for the run log ("A = 2.56 = 0.166
@@ -795,20 +804,20 @@ typedef int (*js_plugin_init_fn)(const js_host *host, js_registry *reg);
 #define JS_PLUGIN_INIT_SYMBOL "jetspin_plugin_init"
 
 /* Defines the entry point registering the listed descriptors. */
-#define JS_PLUGIN_MODULE(...)                                                 \
-	__attribute__((visibility("default"))) int jetspin_plugin_init(       \
-		const js_host *host, js_registry *reg);                       \
-	__attribute__((visibility("default"))) int jetspin_plugin_init(       \
-		const js_host *host, js_registry *reg)                        \
-	{                                                                     \
-		const js_plugin *const list_[] = {__VA_ARGS__};               \
-		for (size_t i_ = 0; i_ < sizeof(list_) / sizeof(list_[0]);    \
-		     i_++) {                                                  \
-			int rc_ = host->register_plugin(reg, list_[i_]);     \
-			if (rc_ != JS_OK)                                     \
-				return rc_;                                   \
-		}                                                             \
-		return JS_OK;                                                 \
+#define JS_PLUGIN_MODULE(...)                                                  \
+	__attribute__((visibility("default"))) int jetspin_plugin_init(        \
+	    const js_host *host, js_registry *reg);                            \
+	__attribute__((visibility("default"))) int jetspin_plugin_init(        \
+	    const js_host *host, js_registry *reg)                             \
+	{                                                                      \
+		const js_plugin *const list_[] = {__VA_ARGS__};                \
+		for (size_t i_ = 0; i_ < sizeof(list_) / sizeof(list_[0]);     \
+		     i_++) {                                                   \
+			int rc_ = host->register_plugin(reg, list_[i_]);       \
+			if (rc_ != JS_OK)                                      \
+				return rc_;                                    \
+		}                                                              \
+		return JS_OK;                                                  \
 	}
 
 #ifdef __cplusplus

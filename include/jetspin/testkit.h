@@ -56,16 +56,16 @@ typedef struct js_tk js_tk;
 
 /* [jet] of configs/demo.ini (a PVP jet: a0 = 50 um, 9 kV over 16 cm),
  * for tests that need some jet rather than a particular one. */
-#define JS_TK_DEMO_JET                                                        \
-	"[jet]\n"                                                             \
-	"initial_length = 0.02\n"                                             \
-	"points = 1\n"                                                        \
-	"nozzle_radius = 0.005\n"                                             \
-	"nozzle_velocity = 0.282942121\n"                                     \
-	"density_mass = 0.839253525\n"                                        \
-	"density_charge = 44000\n"                                            \
-	"viscosity = 20\n"                                                    \
-	"elastic_modulus = 50000\n"                                           \
+#define JS_TK_DEMO_JET                                                         \
+	"[jet]\n"                                                              \
+	"initial_length = 0.02\n"                                              \
+	"points = 1\n"                                                         \
+	"nozzle_radius = 0.005\n"                                              \
+	"nozzle_velocity = 0.282942121\n"                                      \
+	"density_mass = 0.839253525\n"                                         \
+	"density_charge = 44000\n"                                             \
+	"viscosity = 20\n"                                                     \
+	"elastic_modulus = 50000\n"                                            \
 	"collector_distance = 16\n"
 
 /* ---- the run context ----------------------------------------------------- */
@@ -106,7 +106,8 @@ JS_TK_API const js_host *js_tk_host(const js_tk *tk);
 JS_TK_API int js_tk_group(const js_tk *tk, const char *name, double *value,
 			  double *reneker);
 
-/* ---- plugins --------------------------------------------------------------- */
+/* ---- plugins ---------------------------------------------------------------
+ */
 
 /* Loads a plugin module (a .so path, given to dlopen as written) and
  * registers its descriptors. The core's checks apply: ABI, ops table,
@@ -140,7 +141,8 @@ JS_TK_API void js_tk_drop(js_tk *tk, js_ctx *inst);
 JS_TK_API void *js_tk_self(const js_ctx *inst);
 JS_TK_API const js_plugin *js_tk_descriptor(const js_ctx *inst);
 
-/* ---- the chain --------------------------------------------------------------- */
+/* ---- the chain
+ * --------------------------------------------------------------- */
 
 /* n beads (n >= 2; bead n-1 is the nozzle) of the undeformed jet, all at
  * rest at x = y = z = 0 with zero stress: m = q = 1, vol = V0/L0^3, none
@@ -183,7 +185,8 @@ JS_TK_API int js_tk_chain_changed(js_tk *tk);
 /* Holds bead n-2 at the nozzle (the blocked bead of an insertion). */
 JS_TK_API int js_tk_block(js_tk *tk);
 
-/* ---- evaluations --------------------------------------------------------------- */
+/* ---- evaluations
+ * --------------------------------------------------------------- */
 
 /* Geometry a test wants beyond what the created forces declared
  * (JS_NEED_*), e.g. curvature without a surface-tension force. */

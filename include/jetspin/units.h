@@ -19,21 +19,21 @@ extern "C" {
 /* Physical dimension of a declared parameter: drives the CGS <-> internal
  * conversion and the unit text in messages and docs. */
 typedef enum js_dim {
-	JS_DIM_NONE = 0,       /* pure number */
-	JS_DIM_LENGTH,         /* cm */
-	JS_DIM_TIME,           /* s */
-	JS_DIM_VELOCITY,       /* cm s^-1 */
-	JS_DIM_STRESS,         /* g cm^-1 s^-2 */
-	JS_DIM_RATE,           /* s^-1 (angular frequency, rad s^-1) */
-	JS_DIM_MASS_DENSITY,   /* g cm^-3 */
-	JS_DIM_CHARGE_DENSITY, /* statC cm^-3 */
-	JS_DIM_POTENTIAL,      /* statV */
-	JS_DIM_VISCOSITY,      /* g cm^-1 s^-1 */
-	JS_DIM_SURFACE_TENSION,/* g s^-2 */
+	JS_DIM_NONE = 0,	    /* pure number */
+	JS_DIM_LENGTH,		    /* cm */
+	JS_DIM_TIME,		    /* s */
+	JS_DIM_VELOCITY,	    /* cm s^-1 */
+	JS_DIM_STRESS,		    /* g cm^-1 s^-2 */
+	JS_DIM_RATE,		    /* s^-1 (angular frequency, rad s^-1) */
+	JS_DIM_MASS_DENSITY,	    /* g cm^-3 */
+	JS_DIM_CHARGE_DENSITY,	    /* statC cm^-3 */
+	JS_DIM_POTENTIAL,	    /* statV */
+	JS_DIM_VISCOSITY,	    /* g cm^-1 s^-1 */
+	JS_DIM_SURFACE_TENSION,	    /* g s^-2 */
 	JS_DIM_KINEMATIC_VISCOSITY, /* cm^2 s^-1 */
-	JS_DIM_ACCEL,          /* cm s^-2 */
-	JS_DIM_COUNT,          /* the named dimensions end here */
-	JS_DIM_CUSTOM = 0x10000 /* flag of a JS_DIM_CGS value */
+	JS_DIM_ACCEL,		    /* cm s^-2 */
+	JS_DIM_COUNT,		    /* the named dimensions end here */
+	JS_DIM_CUSTOM = 0x10000	    /* flag of a JS_DIM_CGS value */
 } js_dim;
 
 /* Any unit by its CGS dimensions: g^g cm^cm s^s statC^q, each power an
@@ -45,7 +45,7 @@ typedef enum js_dim {
  * stress, viscosity and surface tension are scaled by G, mu and G L0, not
  * by m0 L0^-1 t0^-2 and its kin (the manual's scaling has G and mu as
  * scales of their own): for those use the names. */
-#define JS_DIM_CGS(g, cm, s, q)                                               \
+#define JS_DIM_CGS(g, cm, s, q)                                                \
 	((js_dim)(JS_DIM_CUSTOM | ((unsigned)(g)&15u) |                        \
 		  (((unsigned)(cm)&15u) << 4) | (((unsigned)(s)&15u) << 8) |   \
 		  (((unsigned)(q)&15u) << 12)))
@@ -77,24 +77,24 @@ static inline double js_ipow_(double x, int k)
 typedef struct js_units {
 	size_t size;
 	/* inputs, CGS */
-	double lstep;     /* bead spacing of the undeformed jet, cm */
-	double a0;        /* nozzle radius, cm */
-	double rho;       /* mass density, g cm^-3 */
-	double rho_q;     /* charge density, statC cm^-3 */
-	double mu;        /* viscosity, g cm^-1 s^-1 */
-	double G;         /* elastic modulus, g cm^-1 s^-2 */
-	double h;         /* collector distance, cm */
+	double lstep; /* bead spacing of the undeformed jet, cm */
+	double a0;    /* nozzle radius, cm */
+	double rho;   /* mass density, g cm^-3 */
+	double rho_q; /* charge density, statC cm^-3 */
+	double mu;    /* viscosity, g cm^-1 s^-1 */
+	double G;     /* elastic modulus, g cm^-1 s^-2 */
+	double h;     /* collector distance, cm */
 	/* characteristic scales */
-	double V0;        /* bead volume pi a0^2 lstep, cm^3 */
-	double m0;        /* bead mass rho V0, g */
-	double q0;        /* bead charge rho_q V0, statC */
-	double L0;        /* sqrt(q0^2 / (pi a0^2 G)), cm */
-	double t0;        /* mu / G, s */
+	double V0; /* bead volume pi a0^2 lstep, cm^3 */
+	double m0; /* bead mass rho V0, g */
+	double q0; /* bead charge rho_q V0, statC */
+	double L0; /* sqrt(q0^2 / (pi a0^2 G)), cm */
+	double t0; /* mu / G, s */
 	/* the inputs' lengths and volume in internal units */
-	double H;         /* h / L0 */
-	double Lstep;     /* lstep / L0 */
-	double a0s;       /* a0 / L0 */
-	double V0s;       /* V0 / L0^3 */
+	double H;     /* h / L0 */
+	double Lstep; /* lstep / L0 */
+	double a0s;   /* a0 / L0 */
+	double V0s;   /* V0 / L0^3 */
 } js_units;
 
 /* CGS value of one internal unit of dimension d: multiply an internal value
@@ -134,9 +134,9 @@ static inline double js_units_scale(const js_units *u, js_dim d)
 static inline const char *js_dim_unit(js_dim d)
 {
 	static const char *const text[JS_DIM_COUNT] = {
-		"", "cm", "s", "cm s^-1", "g cm^-1 s^-2", "s^-1", "g cm^-3",
-		"statC cm^-3", "statV", "g cm^-1 s^-1", "g s^-2", "cm^2 s^-1",
-		"cm s^-2"};
+	    "",	      "cm",	   "s",		  "cm s^-1", "g cm^-1 s^-2",
+	    "s^-1",   "g cm^-3",   "statC cm^-3", "statV",   "g cm^-1 s^-1",
+	    "g s^-2", "cm^2 s^-1", "cm s^-2"};
 	return (d >= 0 && d < JS_DIM_COUNT) ? text[d] : "";
 }
 
@@ -152,7 +152,7 @@ static inline size_t js_unit_factors_(char *buf, size_t n, size_t at,
 		char *b = at < n ? buf + at : NULL;
 		size_t room = at < n ? n - at : 0;
 		const char *sp =
-			at && (at > n || buf[at - 1] != '(') ? " " : "";
+		    at && (at > n || buf[at - 1] != '(') ? " " : "";
 		if (t == 0)
 			continue;
 		if (t == 2)

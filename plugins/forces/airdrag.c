@@ -35,11 +35,11 @@ typedef struct drag_self {
 } drag_self;
 
 static const js_param_decl drag_params[] = {
-	{"direction", JS_PT_CHOICE, "opposed", JS_DIM_NONE, 0, 0.0, 0.0,
-	 "opposed|original",
-	 "opposed: the drag opposes the relative tangential speed u; original: "
-	 "|u|^1.19 along -t whatever the sign of u, as versions 1.20 and 1.21 "
-	 "(spec section 11, bug 4; for reproducing their logs)"},
+    {"direction", JS_PT_CHOICE, "opposed", JS_DIM_NONE, 0, 0.0, 0.0,
+     "opposed|original",
+     "opposed: the drag opposes the relative tangential speed u; original: "
+     "|u|^1.19 along -t whatever the sign of u, as versions 1.20 and 1.21 "
+     "(spec section 11, bug 4; for reproducing their logs)"},
 };
 
 static int drag_create(const js_host *host, js_ctx *ctx, const js_params *p,
@@ -62,10 +62,11 @@ static int drag_create(const js_host *host, js_ctx *ctx, const js_params *p,
 	self->ctx = ctx;
 	self->opposed = strcmp(dir->str, "opposed") == 0;
 	/* Gamma in the original's evaluation order (spec Appendix A) */
-	const double tf = js_ziabicki_tf(u, air->density_cgs, air->viscosity_cgs);
-	self->gamma = (((tf * u->t0) * pow(u->L0, 0.905)) *
-		       pow(u->L0 / u->t0, 0.19)) /
-		      u->m0;
+	const double tf =
+	    js_ziabicki_tf(u, air->density_cgs, air->viscosity_cgs);
+	self->gamma =
+	    (((tf * u->t0) * pow(u->L0, 0.905)) * pow(u->L0 / u->t0, 0.19)) /
+	    u->m0;
 	host->report_group(ctx, "Gamma", self->gamma, NAN);
 	*out = self;
 	return JS_OK;
@@ -113,25 +114,25 @@ static void drag_destroy(void *self)
 }
 
 static const js_force_ops drag_ops = {
-	.needs = JS_NEED_AIR_VELOCITY,
-	.create = drag_create,
-	.accel = drag_accel,
-	.noise = NULL,
-	.destroy = drag_destroy,
+    .needs = JS_NEED_AIR_VELOCITY,
+    .create = drag_create,
+    .accel = drag_accel,
+    .noise = NULL,
+    .destroy = drag_destroy,
 };
 
 static const js_plugin drag_plugin = {
-	.abi_major = JS_ABI_MAJOR,
-	.abi_minor = JS_ABI_MINOR,
-	.abi_flags = JS_ABI_FLAGS,
-	.kind = JS_PLUGIN_FORCE,
-	.name = "airdrag",
-	.version = "1.0",
-	.summary = "longitudinal air drag -Gamma l^0.905 |u|^1.19 along the "
-		   "tangent",
-	.params = drag_params,
-	.nparams = JS_NPARAMS(drag_params),
-	.ops = &drag_ops,
+    .abi_major = JS_ABI_MAJOR,
+    .abi_minor = JS_ABI_MINOR,
+    .abi_flags = JS_ABI_FLAGS,
+    .kind = JS_PLUGIN_FORCE,
+    .name = "airdrag",
+    .version = "1.0",
+    .summary = "longitudinal air drag -Gamma l^0.905 |u|^1.19 along the "
+	       "tangent",
+    .params = drag_params,
+    .nparams = JS_NPARAMS(drag_params),
+    .ops = &drag_ops,
 };
 
 JS_PLUGIN_MODULE(&drag_plugin)

@@ -91,8 +91,8 @@ typedef struct mts {
 	/* this evaluation's softening radii: the geometry's or radbuf */
 	const double *rad;
 	double *radbuf;
-	int dmass; /* pair_mass = downstream */
-	double *qm; /* qc / m of every bead, with dmass */
+	int dmass;    /* pair_mass = downstream */
+	double *qm;   /* qc / m of every bead, with dmass */
 	double rcut2; /* primary cutoff squared (internal length) */
 	long every;
 	double disp2;  /* (max_displacement / 2)^2, or -1: no test */
@@ -647,12 +647,12 @@ typedef struct mts_head {
 
 static void head_io(mts *c, mts_head *h, int save)
 {
-#define IO(F, T)                                                              \
-	do {                                                                  \
-		if (save)                                                     \
-			h->F = (T)c->F;                                       \
-		else                                                          \
-			c->F = (__typeof__(c->F))h->F;                        \
+#define IO(F, T)                                                               \
+	do {                                                                   \
+		if (save)                                                      \
+			h->F = (T)c->F;                                        \
+		else                                                           \
+			c->F = (__typeof__(c->F))h->F;                         \
 	} while (0)
 	IO(phase, int64_t);
 	IO(seen, int64_t);
@@ -689,7 +689,8 @@ static int save(void *self, js_ckpt *ck)
 	double *full = calloc(n ? n : 1, sizeof *full);
 	if (!full)
 		return H->error(c->ctx, JS_ERR_NOMEM, "out of memory");
-	const double *pos[3] = {c->bx, dim3 ? c->by : NULL, dim3 ? c->bz : NULL};
+	const double *pos[3] = {c->bx, dim3 ? c->by : NULL,
+				dim3 ? c->bz : NULL};
 	for (int k = 0; k < 3 && rc == JS_OK; k++) {
 		if (pos[k])
 			memcpy(full, pos[k], n * sizeof *full);
@@ -740,9 +741,10 @@ static int load(void *self, js_ckpt *ck)
 	for (int a = 0; a < 2 && rc == JS_OK; a++)
 		for (int k = 0; k < 3 && rc == JS_OK; k++) {
 			c->fe[a][k] = malloc((n ? n : 1) * sizeof(double));
-			rc = c->fe[a][k]
-				 ? H->ckpt_read(ck, c->fe[a][k], n * sizeof(double))
-				 : H->error(c->ctx, JS_ERR_NOMEM, "out of memory");
+			rc = c->fe[a][k] ? H->ckpt_read(ck, c->fe[a][k],
+							n * sizeof(double))
+					 : H->error(c->ctx, JS_ERR_NOMEM,
+						    "out of memory");
 		}
 	/* this rank's rows are known at the first evaluation */
 	c->lo = c->hi = (size_t)-1;
@@ -765,18 +767,18 @@ static const js_force_ops ops = {
 };
 
 static const js_plugin plugin = {
-	.abi_major = JS_ABI_MAJOR,
-	.abi_minor = JS_ABI_MINOR,
-	.abi_flags = JS_ABI_FLAGS,
-	.kind = JS_PLUGIN_FORCE,
-	.name = "coulomb_mts",
-	.version = "1.0",
-	.summary = "Coulomb repulsion with a multiple-time-step split: exact "
-		   "inner shell, outer field linear in time between "
-		   "neighbour-list builds",
-	.params = params,
-	.nparams = JS_NPARAMS(params),
-	.ops = &ops,
+    .abi_major = JS_ABI_MAJOR,
+    .abi_minor = JS_ABI_MINOR,
+    .abi_flags = JS_ABI_FLAGS,
+    .kind = JS_PLUGIN_FORCE,
+    .name = "coulomb_mts",
+    .version = "1.0",
+    .summary = "Coulomb repulsion with a multiple-time-step split: exact "
+	       "inner shell, outer field linear in time between "
+	       "neighbour-list builds",
+    .params = params,
+    .nparams = JS_NPARAMS(params),
+    .ops = &ops,
 };
 
 JS_PLUGIN_MODULE(&plugin)

@@ -14,40 +14,64 @@
 /* The four declarations, for the end of a plugin's parameter table.
  * PAIR_MASS_MORE finishes the pair_mass doc with what is particular to the
  * plugin (a string literal, starting with its own separator). */
-#define COULOMB_OPTION_PARAMS(PAIR_MASS_MORE)                                 \
-	{"cutoff", JS_PT_DOUBLE, "", JS_DIM_LENGTH,                           \
-	 JS_PF_MIN | JS_PF_MIN_OPEN, 0, 0, NULL,                              \
-	 "length of the proximal jet sections that interact (measured at "    \
-	 "the nozzle: a window of ceil(cutoff/l_step) beads each side); "     \
-	 "default all beads"},                                                \
-	{"softening", JS_PT_CHOICE, "none", JS_DIM_NONE, 0, 0, 0,             \
-	 "none|radius",                                                       \
-	 "none: 1/R^2 (manual, version 1.20); radius: 1/(R+a)^2 with the "    \
-	 "nozzle-side bead's radius (version 1.21)"},                         \
-	{"nozzle_element", JS_PT_CHOICE, "own", JS_DIM_NONE, 0, 0, 0,         \
-	 "own|a0",                                                            \
-	 "with softening = radius, the radius of the element joined to the "  \
-	 "nozzle: own: sqrt(V/(pi l)), like every element; a0: the nozzle's " \
-	 "radius, as version 1.21 gives it while the nozzle inserts beads "   \
-	 "(a held bead and the element before it have a0 either way)"},       \
-	{"pair_mass", JS_PT_CHOICE, "own", JS_DIM_NONE, 0, 0, 0,              \
-	 "own|downstream",                                                    \
-	 "own: each bead's Coulomb force divided by its own mass (the "       \
-	 "manual); downstream: version 1.21 divides both forces of a pair "   \
-	 "by the mass of its collector-side bead" PAIR_MASS_MORE}
+#define COULOMB_OPTION_PARAMS(PAIR_MASS_MORE)                                  \
+	{"cutoff",                                                             \
+	 JS_PT_DOUBLE,                                                         \
+	 "",                                                                   \
+	 JS_DIM_LENGTH,                                                        \
+	 JS_PF_MIN | JS_PF_MIN_OPEN,                                           \
+	 0,                                                                    \
+	 0,                                                                    \
+	 NULL,                                                                 \
+	 "length of the proximal jet sections that interact (measured at "     \
+	 "the nozzle: a window of ceil(cutoff/l_step) beads each side); "      \
+	 "default all beads"},                                                 \
+	    {"softening",                                                      \
+	     JS_PT_CHOICE,                                                     \
+	     "none",                                                           \
+	     JS_DIM_NONE,                                                      \
+	     0,                                                                \
+	     0,                                                                \
+	     0,                                                                \
+	     "none|radius",                                                    \
+	     "none: 1/R^2 (manual, version 1.20); radius: 1/(R+a)^2 with the " \
+	     "nozzle-side bead's radius (version 1.21)"},                      \
+	    {"nozzle_element",                                                 \
+	     JS_PT_CHOICE,                                                     \
+	     "own",                                                            \
+	     JS_DIM_NONE,                                                      \
+	     0,                                                                \
+	     0,                                                                \
+	     0,                                                                \
+	     "own|a0",                                                         \
+	     "with softening = radius, the radius of the element joined to "   \
+	     "the "                                                            \
+	     "nozzle: own: sqrt(V/(pi l)), like every element; a0: the "       \
+	     "nozzle's "                                                       \
+	     "radius, as version 1.21 gives it while the nozzle inserts "      \
+	     "beads "                                                          \
+	     "(a held bead and the element before it have a0 either way)"},    \
+	{                                                                      \
+		"pair_mass", JS_PT_CHOICE, "own", JS_DIM_NONE, 0, 0, 0,        \
+		    "own|downstream",                                          \
+		    "own: each bead's Coulomb force divided by its own mass "  \
+		    "(the "                                                    \
+		    "manual); downstream: version 1.21 divides both forces "   \
+		    "of a pair "                                               \
+		    "by the mass of its collector-side bead" PAIR_MASS_MORE    \
+	}
 
 typedef struct coulomb_options {
-	long window;         /* index half-width, or -1 for all pairs */
-	int soften;          /* softening = radius */
+	long window;	     /* index half-width, or -1 for all pairs */
+	int soften;	     /* softening = radius */
 	int a0_last;	     /* nozzle_element = a0 */
 	int downstream_mass; /* pair_mass = downstream (version 1.21) */
 } coulomb_options;
 
 /* The options of a validated section (the keys are declared, so param()
  * cannot fail). */
-static inline coulomb_options coulomb_options_read(const js_host *host,
-						   const js_params *p,
-						   const js_units *u)
+static inline coulomb_options
+coulomb_options_read(const js_host *host, const js_params *p, const js_units *u)
 {
 	coulomb_options o;
 	const js_value *cut = host->param(p, "cutoff");

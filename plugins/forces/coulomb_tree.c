@@ -708,26 +708,26 @@ static int accel(void *self, const js_eval *ev, js_state_view *d, size_t lo,
 }
 
 static const js_force_ops ops = {
-	.needs = 0,
-	.create = create,
-	.accel = accel,
-	.destroy = destroy,
-	/* ABI 2.2: the sum runs over every bead of every jet */
-	.scope = JS_SCOPE_ALL_JETS,
+    .needs = 0,
+    .create = create,
+    .accel = accel,
+    .destroy = destroy,
+    /* ABI 2.2: the sum runs over every bead of every jet */
+    .scope = JS_SCOPE_ALL_JETS,
 };
 
 static const js_plugin plugin = {
-	.abi_major = JS_ABI_MAJOR,
-	.abi_minor = JS_ABI_MINOR,
-	.abi_flags = JS_ABI_FLAGS,
-	.kind = JS_PLUGIN_FORCE,
-	.name = "coulomb_tree",
-	.version = "1.0",
-	.summary = "Coulomb repulsion between all bead pairs, Barnes-Hut "
-		   "octree with multipole expansions (3-D)",
-	.params = params,
-	.nparams = JS_NPARAMS(params),
-	.ops = &ops,
+    .abi_major = JS_ABI_MAJOR,
+    .abi_minor = JS_ABI_MINOR,
+    .abi_flags = JS_ABI_FLAGS,
+    .kind = JS_PLUGIN_FORCE,
+    .name = "coulomb_tree",
+    .version = "1.0",
+    .summary = "Coulomb repulsion between all bead pairs, Barnes-Hut "
+	       "octree with multipole expansions (3-D)",
+    .params = params,
+    .nparams = JS_NPARAMS(params),
+    .ops = &ops,
 };
 
 JS_PLUGIN_MODULE(&plugin)

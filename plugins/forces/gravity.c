@@ -15,9 +15,9 @@ typedef struct grav_self {
 } grav_self;
 
 static const js_param_decl grav_params[] = {
-	{"g", JS_PT_DOUBLE, "980.665", JS_DIM_ACCEL, 0, 0.0, 0.0, NULL,
-	 "gravitational acceleration along +x, the nozzle-to-collector axis "
-	 "(negative: the collector is above the nozzle)"},
+    {"g", JS_PT_DOUBLE, "980.665", JS_DIM_ACCEL, 0, 0.0, 0.0, NULL,
+     "gravitational acceleration along +x, the nozzle-to-collector axis "
+     "(negative: the collector is above the nozzle)"},
 };
 
 static int grav_create(const js_host *host, js_ctx *ctx, const js_params *p,
@@ -54,24 +54,24 @@ static void grav_destroy(void *self)
 }
 
 static const js_force_ops grav_ops = {
-	.needs = 0,
-	.create = grav_create,
-	.accel = grav_accel,
-	.noise = NULL,
-	.destroy = grav_destroy,
+    .needs = 0,
+    .create = grav_create,
+    .accel = grav_accel,
+    .noise = NULL,
+    .destroy = grav_destroy,
 };
 
 static const js_plugin grav_plugin = {
-	.abi_major = JS_ABI_MAJOR,
-	.abi_minor = JS_ABI_MINOR,
-	.abi_flags = JS_ABI_FLAGS,
-	.kind = JS_PLUGIN_FORCE,
-	.name = "gravity",
-	.version = "1.0",
-	.summary = "gravity Fg = g t0^2/L0 along the x axis",
-	.params = grav_params,
-	.nparams = JS_NPARAMS(grav_params),
-	.ops = &grav_ops,
+    .abi_major = JS_ABI_MAJOR,
+    .abi_minor = JS_ABI_MINOR,
+    .abi_flags = JS_ABI_FLAGS,
+    .kind = JS_PLUGIN_FORCE,
+    .name = "gravity",
+    .version = "1.0",
+    .summary = "gravity Fg = g t0^2/L0 along the x axis",
+    .params = grav_params,
+    .nparams = JS_NPARAMS(grav_params),
+    .ops = &grav_ops,
 };
 
 JS_PLUGIN_MODULE(&grav_plugin)

@@ -32,10 +32,10 @@ typedef struct lift_self {
 } lift_self;
 
 static const js_param_decl lift_params[] = {
-	{"form", JS_PT_CHOICE, "v120", JS_DIM_NONE, 0, 0.0, 0.0, "v120|v121",
-	 "v120: the manual's -Lambda k S u^2 c with Lambda = rho_a L0^2/m0 "
-	 "(JETSPIN 1.20); v121: Lambda = rho_a L0^3/m0 times the element "
-	 "length l_i (JETSPIN 1.21)"},
+    {"form", JS_PT_CHOICE, "v120", JS_DIM_NONE, 0, 0.0, 0.0, "v120|v121",
+     "v120: the manual's -Lambda k S u^2 c with Lambda = rho_a L0^2/m0 "
+     "(JETSPIN 1.20); v121: Lambda = rho_a L0^3/m0 times the element "
+     "length l_i (JETSPIN 1.21)"},
 };
 
 static int lift_create(const js_host *host, js_ctx *ctx, const js_params *p,
@@ -78,8 +78,7 @@ static int lift_create(const js_host *host, js_ctx *ctx, const js_params *p,
 /* One loop per form so the inner loop has no test; with_len is a constant
  * at each call and the compiler specialises the inlined copy. */
 static inline void lift_rows(const lift_self *self, const js_eval *ev,
-			     js_state_view *d, size_t b, size_t e,
-			     int with_len)
+			     js_state_view *d, size_t b, size_t e, int with_len)
 {
 	const js_geometry *g = ev->g;
 	const double *vol = ev->vol, *len = g->len;
@@ -120,24 +119,24 @@ static void lift_destroy(void *self)
 }
 
 static const js_force_ops lift_ops = {
-	.needs = JS_NEED_CURVATURE | JS_NEED_AIR_VELOCITY,
-	.create = lift_create,
-	.accel = lift_accel,
-	.noise = NULL,
-	.destroy = lift_destroy,
+    .needs = JS_NEED_CURVATURE | JS_NEED_AIR_VELOCITY,
+    .create = lift_create,
+    .accel = lift_accel,
+    .noise = NULL,
+    .destroy = lift_destroy,
 };
 
 static const js_plugin lift_plugin = {
-	.abi_major = JS_ABI_MAJOR,
-	.abi_minor = JS_ABI_MINOR,
-	.abi_flags = JS_ABI_FLAGS,
-	.kind = JS_PLUGIN_FORCE,
-	.name = "lift",
-	.version = "1.0",
-	.summary = "lateral air drag -Lambda k S u^2 c on bent beads (Yarin)",
-	.params = lift_params,
-	.nparams = JS_NPARAMS(lift_params),
-	.ops = &lift_ops,
+    .abi_major = JS_ABI_MAJOR,
+    .abi_minor = JS_ABI_MINOR,
+    .abi_flags = JS_ABI_FLAGS,
+    .kind = JS_PLUGIN_FORCE,
+    .name = "lift",
+    .version = "1.0",
+    .summary = "lateral air drag -Lambda k S u^2 c on bent beads (Yarin)",
+    .params = lift_params,
+    .nparams = JS_NPARAMS(lift_params),
+    .ops = &lift_ops,
 };
 
 JS_PLUGIN_MODULE(&lift_plugin)

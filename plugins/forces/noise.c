@@ -26,10 +26,9 @@ typedef struct noise_self {
 } noise_self;
 
 static const js_param_decl noise_params[] = {
-	{"amplitude", JS_PT_DOUBLE, NULL, JS_DIM_NONE, JS_PF_MIN, 0.0, 0.0,
-	 NULL,
-	 "factor on the velocity diffusion coefficient D_v = amplitude T_f/m0 "
-	 "(0 switches the noise off)"},
+    {"amplitude", JS_PT_DOUBLE, NULL, JS_DIM_NONE, JS_PF_MIN, 0.0, 0.0, NULL,
+     "factor on the velocity diffusion coefficient D_v = amplitude T_f/m0 "
+     "(0 switches the noise off)"},
 };
 
 static int noise_create(const js_host *host, js_ctx *ctx, const js_params *p,
@@ -47,14 +46,16 @@ static int noise_create(const js_host *host, js_ctx *ctx, const js_params *p,
 				   "[air] density (g cm^-3) and viscosity "
 				   "(cm^2 s^-1)");
 	if (!(amp->d >= 0.0))
-		return host->error(ctx, JS_ERR_CONFIG, "amplitude must be >= 0");
+		return host->error(ctx, JS_ERR_CONFIG,
+				   "amplitude must be >= 0");
 	noise_self *self = calloc(1, sizeof *self);
 	if (!self)
 		return host->error(ctx, JS_ERR_NOMEM, "out of memory");
 	self->host = host;
 	self->ctx = ctx;
 	/* Theta in the original's evaluation order (spec Appendix A) */
-	const double tf = js_ziabicki_tf(u, air->density_cgs, air->viscosity_cgs);
+	const double tf =
+	    js_ziabicki_tf(u, air->density_cgs, air->viscosity_cgs);
 	const double theta_cgs = (amp->d * tf) / u->m0;
 	self->theta = (theta_cgs * pow(u->t0, 3.0)) / (u->L0 * u->L0);
 	host->report_group(ctx, "Theta", self->theta, NAN);
@@ -68,8 +69,8 @@ static int noise_accel(void *self, const js_eval *ev, js_state_view *d,
 	return JS_OK; /* the noise has no drift */
 }
 
-static int noise_amplitude(void *self_, const js_eval *ev, double *b,
-			   size_t lo, size_t hi)
+static int noise_amplitude(void *self_, const js_eval *ev, double *b, size_t lo,
+			   size_t hi)
 {
 	const noise_self *self = self_;
 	const double two_theta = 2.0 * self->theta;
@@ -86,25 +87,25 @@ static void noise_destroy(void *self)
 }
 
 static const js_force_ops noise_ops = {
-	.needs = 0,
-	.create = noise_create,
-	.accel = noise_accel,
-	.noise = noise_amplitude,
-	.destroy = noise_destroy,
+    .needs = 0,
+    .create = noise_create,
+    .accel = noise_accel,
+    .noise = noise_amplitude,
+    .destroy = noise_destroy,
 };
 
 static const js_plugin noise_plugin = {
-	.abi_major = JS_ABI_MAJOR,
-	.abi_minor = JS_ABI_MINOR,
-	.abi_flags = JS_ABI_FLAGS,
-	.kind = JS_PLUGIN_FORCE,
-	.name = "noise",
-	.version = "1.0",
-	.summary = "random air force: white noise sqrt(2 Theta/m) on each "
-		   "velocity component",
-	.params = noise_params,
-	.nparams = JS_NPARAMS(noise_params),
-	.ops = &noise_ops,
+    .abi_major = JS_ABI_MAJOR,
+    .abi_minor = JS_ABI_MINOR,
+    .abi_flags = JS_ABI_FLAGS,
+    .kind = JS_PLUGIN_FORCE,
+    .name = "noise",
+    .version = "1.0",
+    .summary = "random air force: white noise sqrt(2 Theta/m) on each "
+	       "velocity component",
+    .params = noise_params,
+    .nparams = JS_NPARAMS(noise_params),
+    .ops = &noise_ops,
 };
 
 JS_PLUGIN_MODULE(&noise_plugin)

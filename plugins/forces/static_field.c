@@ -12,36 +12,36 @@
 #include <jetspin/jetspin.h>
 
 typedef struct field {
-	double phi;  /* Phi = q0 V0 mu^2 / (h L0 m0 G^2) */
+	double phi;	     /* Phi = q0 V0 mu^2 / (h L0 m0 G^2) */
 	double phi_y, phi_z; /* the same of Vy and Vz (type 3) */
 	int type;
-	double freq; /* internal */
-	double tau;  /* internal */
+	double freq;  /* internal */
+	double tau;   /* internal */
 	double phase; /* rad */
-	double V;    /* the potential as given, statV (print key v) */
+	double V;     /* the potential as given, statV (print key v) */
 } field;
 
 static const js_param_decl params[] = {
-	{"potential", JS_PT_DOUBLE, "0", JS_DIM_POTENTIAL, 0, 0, 0, NULL,
-	 "potential V0 applied between the nozzle and the collector (the x "
-	 "component Vx of the potential vector)"},
-	{"type", JS_PT_INT, "0", JS_DIM_NONE, JS_PF_MIN | JS_PF_MAX, 0, 3, NULL,
-	 "0: constant; 1: square wave; 2: RC-filtered square wave "
-	 "(version 1.21); 3: orthogonal rotating field (3-D only; "
-	 "development line)"},
-	{"frequency", JS_PT_DOUBLE, "", JS_DIM_RATE, JS_PF_MIN | JS_PF_MIN_OPEN,
-	 0, 0, NULL, "frequency f of the waveform (Hz), types 1, 2 and 3"},
-	{"rise_time", JS_PT_DOUBLE, "", JS_DIM_TIME, JS_PF_MIN | JS_PF_MIN_OPEN,
-	 0, 0, NULL, "RC time constant of the filtered wave, type 2"},
-	{"phase", JS_PT_DOUBLE, "0", JS_DIM_NONE, 0, 0, 0, NULL,
-	 "phase of the waveform, rad: sin(2 pi f t + phase) switches types 1 "
-	 "and 2, cos and sin of 2 pi f t + phase turn the field of type 3"},
-	{"potential_y", JS_PT_DOUBLE, "0", JS_DIM_POTENTIAL, 0, 0, 0, NULL,
-	 "y component Vy of the potential vector: E_y = (Vy/h) cos(2 pi f t + "
-	 "phase), type 3 only"},
-	{"potential_z", JS_PT_DOUBLE, "0", JS_DIM_POTENTIAL, 0, 0, 0, NULL,
-	 "z component Vz of the potential vector: E_z = (Vz/h) sin(2 pi f t + "
-	 "phase), type 3 only"},
+    {"potential", JS_PT_DOUBLE, "0", JS_DIM_POTENTIAL, 0, 0, 0, NULL,
+     "potential V0 applied between the nozzle and the collector (the x "
+     "component Vx of the potential vector)"},
+    {"type", JS_PT_INT, "0", JS_DIM_NONE, JS_PF_MIN | JS_PF_MAX, 0, 3, NULL,
+     "0: constant; 1: square wave; 2: RC-filtered square wave "
+     "(version 1.21); 3: orthogonal rotating field (3-D only; "
+     "development line)"},
+    {"frequency", JS_PT_DOUBLE, "", JS_DIM_RATE, JS_PF_MIN | JS_PF_MIN_OPEN, 0,
+     0, NULL, "frequency f of the waveform (Hz), types 1, 2 and 3"},
+    {"rise_time", JS_PT_DOUBLE, "", JS_DIM_TIME, JS_PF_MIN | JS_PF_MIN_OPEN, 0,
+     0, NULL, "RC time constant of the filtered wave, type 2"},
+    {"phase", JS_PT_DOUBLE, "0", JS_DIM_NONE, 0, 0, 0, NULL,
+     "phase of the waveform, rad: sin(2 pi f t + phase) switches types 1 "
+     "and 2, cos and sin of 2 pi f t + phase turn the field of type 3"},
+    {"potential_y", JS_PT_DOUBLE, "0", JS_DIM_POTENTIAL, 0, 0, 0, NULL,
+     "y component Vy of the potential vector: E_y = (Vy/h) cos(2 pi f t + "
+     "phase), type 3 only"},
+    {"potential_z", JS_PT_DOUBLE, "0", JS_DIM_POTENTIAL, 0, 0, 0, NULL,
+     "z component Vz of the potential vector: E_z = (Vz/h) sin(2 pi f t + "
+     "phase), type 3 only"},
 };
 
 /* q0 V mu^2 / (h L0 m0 G^2), in the original's evaluation order, so that
@@ -181,26 +181,26 @@ static int observe(void *self, const char *key, double *value)
 }
 
 static const js_force_ops ops = {
-	.needs = 0,
-	.create = create,
-	.accel = accel,
-	.noise = NULL,
-	.destroy = destroy,
-	.observe = observe,
+    .needs = 0,
+    .create = create,
+    .accel = accel,
+    .noise = NULL,
+    .destroy = destroy,
+    .observe = observe,
 };
 
 static const js_plugin plugin = {
-	.abi_major = JS_ABI_MAJOR,
-	.abi_minor = JS_ABI_MINOR,
-	.abi_flags = JS_ABI_FLAGS,
-	.kind = JS_PLUGIN_FORCE,
-	.name = "static_field",
-	.version = "1.1",
-	.summary = "applied electric field: uniform V0/h along x, switched "
-		   "(types 1, 2) or rotating in y-z (type 3)",
-	.params = params,
-	.nparams = JS_NPARAMS(params),
-	.ops = &ops,
+    .abi_major = JS_ABI_MAJOR,
+    .abi_minor = JS_ABI_MINOR,
+    .abi_flags = JS_ABI_FLAGS,
+    .kind = JS_PLUGIN_FORCE,
+    .name = "static_field",
+    .version = "1.1",
+    .summary = "applied electric field: uniform V0/h along x, switched "
+	       "(types 1, 2) or rotating in y-z (type 3)",
+    .params = params,
+    .nparams = JS_NPARAMS(params),
+    .ops = &ops,
 };
 
 JS_PLUGIN_MODULE(&plugin)

@@ -1,10 +1,11 @@
 /* plugins/forces/surface_tension.c - surface tension of the bent jet (3-D).
  *
- * Manual eq. of motion, term A_i k_i/4 (sqrt(V_i/l_i) + sqrt(V_{i-1}/l_{i-1}))^2
- * c_i: the force pi ((a_i + a_{i-1})/2)^2 alpha k_i restoring the straight
- * shape, with the radii written through the element volumes (DyRen form,
- * valid after remeshing). A = alpha mu^2 / (m0 G^2); the Reneker form of the
- * group (equal volumes) is alpha pi mu^2 a0^2 / (m0 G^2 L0^2).
+ * Manual eq. of motion, term A_i k_i/4 (sqrt(V_i/l_i) +
+ * sqrt(V_{i-1}/l_{i-1}))^2 c_i: the force pi ((a_i + a_{i-1})/2)^2 alpha k_i
+ * restoring the straight shape, with the radii written through the element
+ * volumes (DyRen form, valid after remeshing). A = alpha mu^2 / (m0 G^2); the
+ * Reneker form of the group (equal volumes) is alpha pi mu^2 a0^2 / (m0 G^2
+ * L0^2).
  *
  * Applied to beads 1..n-2, which have an element on both sides. The leading
  * bead 0 has no downstream element and gets nothing; the original used a
@@ -27,9 +28,8 @@ typedef struct st_self {
 } st_self;
 
 static const js_param_decl st_params[] = {
-	{"tension", JS_PT_DOUBLE, NULL, JS_DIM_SURFACE_TENSION, JS_PF_MIN, 0.0,
-	 0.0, NULL,
-	 "surface tension coefficient alpha of the jet liquid against air"},
+    {"tension", JS_PT_DOUBLE, NULL, JS_DIM_SURFACE_TENSION, JS_PF_MIN, 0.0, 0.0,
+     NULL, "surface tension coefficient alpha of the jet liquid against air"},
 };
 
 static int st_create(const js_host *host, js_ctx *ctx, const js_params *p,
@@ -55,16 +55,16 @@ static int st_create(const js_host *host, js_ctx *ctx, const js_params *p,
 			   alpha * 1000.0);
 	/* evaluation order of spec Appendix A */
 	self->A = (alpha * (u->mu * u->mu)) / (u->m0 * (u->G * u->G));
-	const double ren = (((alpha * M_PI) * (u->mu * u->mu)) *
-			    (u->a0 * u->a0)) /
-			   ((u->m0 * (u->G * u->G)) * (u->L0 * u->L0));
+	const double ren =
+	    (((alpha * M_PI) * (u->mu * u->mu)) * (u->a0 * u->a0)) /
+	    ((u->m0 * (u->G * u->G)) * (u->L0 * u->L0));
 	host->report_group(ctx, "A", self->A, ren);
 	*out = self;
 	return JS_OK;
 }
 
-static int st_accel(void *self_, const js_eval *ev, js_state_view *d,
-		    size_t lo, size_t hi)
+static int st_accel(void *self_, const js_eval *ev, js_state_view *d, size_t lo,
+		    size_t hi)
 {
 	const st_self *self = self_;
 	const js_geometry *g = ev->g;
@@ -93,25 +93,25 @@ static void st_destroy(void *self)
 }
 
 static const js_force_ops st_ops = {
-	.needs = JS_NEED_CURVATURE,
-	.create = st_create,
-	.accel = st_accel,
-	.noise = NULL,
-	.destroy = st_destroy,
+    .needs = JS_NEED_CURVATURE,
+    .create = st_create,
+    .accel = st_accel,
+    .noise = NULL,
+    .destroy = st_destroy,
 };
 
 static const js_plugin st_plugin = {
-	.abi_major = JS_ABI_MAJOR,
-	.abi_minor = JS_ABI_MINOR,
-	.abi_flags = JS_ABI_FLAGS,
-	.kind = JS_PLUGIN_FORCE,
-	.name = "surface_tension",
-	.version = "1.0",
-	.summary = "surface tension A k S c pulling bent beads towards the "
-		   "centre of curvature (3-D)",
-	.params = st_params,
-	.nparams = JS_NPARAMS(st_params),
-	.ops = &st_ops,
+    .abi_major = JS_ABI_MAJOR,
+    .abi_minor = JS_ABI_MINOR,
+    .abi_flags = JS_ABI_FLAGS,
+    .kind = JS_PLUGIN_FORCE,
+    .name = "surface_tension",
+    .version = "1.0",
+    .summary = "surface tension A k S c pulling bent beads towards the "
+	       "centre of curvature (3-D)",
+    .params = st_params,
+    .nparams = JS_NPARAMS(st_params),
+    .ops = &st_ops,
 };
 
 JS_PLUGIN_MODULE(&st_plugin)

@@ -31,23 +31,23 @@ typedef struct visco {
 } visco;
 
 static const js_param_decl params[] = {
-	{"rheology", JS_PT_CHOICE, "maxwell", JS_DIM_NONE, 0, 0, 0,
-	 "maxwell|herschel_bulkley|kelvin_voigt",
-	 "stress law of the elements (manual: Maxwell)"},
-	{"kv_form", JS_PT_CHOICE, "consistent", JS_DIM_NONE, 0, 0, 0,
-	 "consistent|original",
-	 "kelvin_voigt: the exact time derivative of the strain rate, or the "
-	 "original's law without its -eps^2 term"},
-	{"yield_stress", JS_PT_DOUBLE, "0", JS_DIM_STRESS, 0, 0, 0, NULL,
-	 "yield stress Y added to the stress law"},
-	{"hb_consistency", JS_PT_DOUBLE, "1", JS_DIM_NONE,
-	 JS_PF_MIN | JS_PF_MIN_OPEN, 0, 0, NULL,
-	 "Herschel-Bulkley consistency K in units of the viscosity "
-	 "(K = hb_consistency * viscosity, in s^(n-1) times it)"},
-	{"hb_index", JS_PT_DOUBLE, "1", JS_DIM_NONE, JS_PF_MIN | JS_PF_MIN_OPEN,
-	 0, 0, NULL, "Herschel-Bulkley flow index n"},
-	{"tension_only", JS_PT_BOOL, "no", JS_DIM_NONE, 0, 0, 0, NULL,
-	 "transmit only tensile stress (version 1.21 with air drag)"},
+    {"rheology", JS_PT_CHOICE, "maxwell", JS_DIM_NONE, 0, 0, 0,
+     "maxwell|herschel_bulkley|kelvin_voigt",
+     "stress law of the elements (manual: Maxwell)"},
+    {"kv_form", JS_PT_CHOICE, "consistent", JS_DIM_NONE, 0, 0, 0,
+     "consistent|original",
+     "kelvin_voigt: the exact time derivative of the strain rate, or the "
+     "original's law without its -eps^2 term"},
+    {"yield_stress", JS_PT_DOUBLE, "0", JS_DIM_STRESS, 0, 0, 0, NULL,
+     "yield stress Y added to the stress law"},
+    {"hb_consistency", JS_PT_DOUBLE, "1", JS_DIM_NONE,
+     JS_PF_MIN | JS_PF_MIN_OPEN, 0, 0, NULL,
+     "Herschel-Bulkley consistency K in units of the viscosity "
+     "(K = hb_consistency * viscosity, in s^(n-1) times it)"},
+    {"hb_index", JS_PT_DOUBLE, "1", JS_DIM_NONE, JS_PF_MIN | JS_PF_MIN_OPEN, 0,
+     0, NULL, "Herschel-Bulkley flow index n"},
+    {"tension_only", JS_PT_BOOL, "no", JS_DIM_NONE, 0, 0, 0, NULL,
+     "transmit only tensile stress (version 1.21 with air drag)"},
 };
 
 static int create(const js_host *host, js_ctx *ctx, const js_params *p,
@@ -62,11 +62,12 @@ static int create(const js_host *host, js_ctx *ctx, const js_params *p,
 	const char *rheo = host->param(p, "rheology")->str;
 	v->hb = strcmp(rheo, "herschel_bulkley") == 0;
 	v->kv = strcmp(rheo, "kelvin_voigt") == 0;
-	v->kv_original = strcmp(host->param(p, "kv_form")->str, "original") == 0;
+	v->kv_original =
+	    strcmp(host->param(p, "kv_form")->str, "original") == 0;
 	v->nidx = v->hb ? host->param(p, "hb_index")->d : 1.0;
 	/* K_internal = (k mu) / (mu t0^(n-1)) */
 	v->K = v->hb ? host->param(p, "hb_consistency")->d /
-			       pow(u->t0, v->nidx - 1.0)
+			   pow(u->t0, v->nidx - 1.0)
 		     : 1.0;
 	v->tension_only = host->param(p, "tension_only")->b;
 	/* a host before ABI 2.1 (or a test's mock) derives nothing */
@@ -133,7 +134,8 @@ static int accel(void *self, const js_eval *ev, js_state_view *d, size_t lo,
 		}
 		double k = v->Fve / ev->m[i];
 		double f_up = k * vol[i] * (s_up / len[i]);
-		double f_dn = i > 0 ? k * vol[i - 1] * (s_dn / len[i - 1]) : 0.0;
+		double f_dn =
+		    i > 0 ? k * vol[i - 1] * (s_dn / len[i - 1]) : 0.0;
 		size_t dn = i > 0 ? i - 1 : 0;
 		d->vx[i] += -f_up * g->tx[i] + f_dn * g->tx[dn];
 		if (three) {
@@ -165,14 +167,15 @@ static int after_accel(void *self, const js_eval *ev, js_state_view *d,
 	const int three = ev->dim == 3;
 	for (size_t i = lo; i < hi && i + 1 < n; i++) {
 		size_t up = (ev->blocked != JS_NONE && i + 1 == ev->blocked)
-				    ? n - 1
-				    : i + 1;
+				? n - 1
+				: i + 1;
 		double da = (d->vx[i] - d->vx[up]) * g->tx[i];
 		if (three)
 			da += (d->vy[i] - d->vy[up]) * g->ty[i] +
 			      (d->vz[i] - d->vz[up]) * g->tz[i];
 		double eps = g->dv[i] / g->len[i];
-		double deps = da / g->len[i] - (v->kv_original ? 0.0 : eps * eps);
+		double deps =
+		    da / g->len[i] - (v->kv_original ? 0.0 : eps * eps);
 		if (v->ratios) {
 			double mu = ev->derived[v->id_mu][i];
 			double th = ev->derived[v->id_th][i];
@@ -190,25 +193,25 @@ static void destroy(void *self)
 }
 
 static const js_force_ops ops = {
-	.needs = 0,
-	.create = create,
-	.accel = accel,
-	.destroy = destroy,
-	.after_accel = after_accel,
+    .needs = 0,
+    .create = create,
+    .accel = accel,
+    .destroy = destroy,
+    .after_accel = after_accel,
 };
 
 static const js_plugin plugin = {
-	.abi_major = JS_ABI_MAJOR,
-	.abi_minor = JS_ABI_MINOR,
-	.abi_flags = JS_ABI_FLAGS,
-	.kind = JS_PLUGIN_FORCE,
-	.name = "viscoelastic",
-	.version = "1.0",
-	.summary = "viscoelastic elements (Maxwell, Herschel-Bulkley, "
-		   "Kelvin-Voigt)",
-	.params = params,
-	.nparams = JS_NPARAMS(params),
-	.ops = &ops,
+    .abi_major = JS_ABI_MAJOR,
+    .abi_minor = JS_ABI_MINOR,
+    .abi_flags = JS_ABI_FLAGS,
+    .kind = JS_PLUGIN_FORCE,
+    .name = "viscoelastic",
+    .version = "1.0",
+    .summary = "viscoelastic elements (Maxwell, Herschel-Bulkley, "
+	       "Kelvin-Voigt)",
+    .params = params,
+    .nparams = JS_NPARAMS(params),
+    .ops = &ops,
 };
 
 JS_PLUGIN_MODULE(&plugin)

@@ -37,15 +37,15 @@
 #include <jetspin/jetspin.h>
 
 #define ERK_MAX_STAGES 7
-#define ERK_SAFETY 0.9
-#define ERK_FAC_MAX 5.0
-#define ERK_FAC_MIN 0.2
+#define ERK_SAFETY     0.9
+#define ERK_FAC_MAX    5.0
+#define ERK_FAC_MIN    0.2
 
 struct erk;
 
 typedef struct erk_tableau {
 	int stages;
-	int q;           /* error estimate O(h^q) */
+	int q;		 /* error estimate O(h^q) */
 	const double *c; /* nodes */
 	const double *a; /* stages x stages, row i holds a_ij for j < i */
 	const double *b; /* weights of the propagated solution */
@@ -59,22 +59,22 @@ typedef struct erk {
 	const js_host *host;
 	js_ctx *ctx;
 	const erk_tableau *tab;
-	double t0;              /* s per internal time unit, for messages */
+	double t0; /* s per internal time unit, for messages */
 	/* by js_comp_kind; a plugin's component (JS_KIND_BEAD) takes rtol
 	 * and atol, a carried one is left out of the norm */
 	double rtol[4], atol[4];
-	double h_min, h_max;    /* internal; h_max 0 = none */
-	double alpha, beta;     /* controller exponents */
+	double h_min, h_max; /* internal; h_max 0 = none */
+	double alpha, beta;  /* controller exponents */
 	size_t cap, size;
 	double *k[ERK_MAX_STAGES];
 	double *ys, *ynew;
-	int have_fsal;          /* k[0] = f(t_fsal, y) */
+	int have_fsal; /* k[0] = f(t_fsal, y) */
 	double t_fsal;
-	int have_start;         /* ys = the last step's start, at t_start, */
-	double t_start;         /* and k[s-1] = f(t_start, ys) */
-	int have_dense;         /* the last accepted step's stages are kept */
-	double h_last;          /* its size */
-	double h_prop;          /* next step's proposal, 0 before the first */
+	int have_start; /* ys = the last step's start, at t_start, */
+	double t_start; /* and k[s-1] = f(t_start, ys) */
+	int have_dense; /* the last accepted step's stages are kept */
+	double h_last;	/* its size */
+	double h_prop;	/* next step's proposal, 0 before the first */
 	double err_prev;
 	/* Counts for a summary; nothing in the host takes them yet. */
 	unsigned long long naccept, nreject;
@@ -82,35 +82,31 @@ typedef struct erk {
 } erk;
 
 static const js_param_decl erk_params[] = {
-	{"rtol", JS_PT_DOUBLE, "1e-6", JS_DIM_NONE, JS_PF_MIN | JS_PF_MIN_OPEN,
-	 0.0, 0.0, NULL, "relative tolerance of every component"},
-	{"atol", JS_PT_DOUBLE, "1e-9", JS_DIM_NONE, JS_PF_MIN | JS_PF_MIN_OPEN,
-	 0.0, 0.0, NULL,
-	 "absolute tolerance of every component, in internal units (L0, "
-	 "L0/t0, G)"},
-	{"rtol_position", JS_PT_DOUBLE, "", JS_DIM_NONE,
-	 JS_PF_MIN | JS_PF_MIN_OPEN, 0.0, 0.0, NULL,
-	 "relative tolerance of positions (default rtol)"},
-	{"rtol_velocity", JS_PT_DOUBLE, "", JS_DIM_NONE,
-	 JS_PF_MIN | JS_PF_MIN_OPEN, 0.0, 0.0, NULL,
-	 "relative tolerance of velocities (default rtol)"},
-	{"rtol_stress", JS_PT_DOUBLE, "", JS_DIM_NONE,
-	 JS_PF_MIN | JS_PF_MIN_OPEN, 0.0, 0.0, NULL,
-	 "relative tolerance of stresses (default rtol)"},
-	{"atol_position", JS_PT_DOUBLE, "", JS_DIM_LENGTH,
-	 JS_PF_MIN | JS_PF_MIN_OPEN, 0.0, 0.0, NULL,
-	 "absolute tolerance of positions (default atol L0)"},
-	{"atol_velocity", JS_PT_DOUBLE, "", JS_DIM_VELOCITY,
-	 JS_PF_MIN | JS_PF_MIN_OPEN, 0.0, 0.0, NULL,
-	 "absolute tolerance of velocities (default atol L0/t0)"},
-	{"atol_stress", JS_PT_DOUBLE, "", JS_DIM_STRESS,
-	 JS_PF_MIN | JS_PF_MIN_OPEN, 0.0, 0.0, NULL,
-	 "absolute tolerance of stresses (default atol G)"},
-	{"h_min", JS_PT_DOUBLE, "", JS_DIM_TIME, JS_PF_MIN, 0.0, 0.0, NULL,
-	 "smallest step: a step that must shrink below it stops the run "
-	 "(default: only the resolution of t)"},
-	{"h_max", JS_PT_DOUBLE, "", JS_DIM_TIME, JS_PF_MIN | JS_PF_MIN_OPEN,
-	 0.0, 0.0, NULL, "largest step (default: none)"},
+    {"rtol", JS_PT_DOUBLE, "1e-6", JS_DIM_NONE, JS_PF_MIN | JS_PF_MIN_OPEN, 0.0,
+     0.0, NULL, "relative tolerance of every component"},
+    {"atol", JS_PT_DOUBLE, "1e-9", JS_DIM_NONE, JS_PF_MIN | JS_PF_MIN_OPEN, 0.0,
+     0.0, NULL,
+     "absolute tolerance of every component, in internal units (L0, "
+     "L0/t0, G)"},
+    {"rtol_position", JS_PT_DOUBLE, "", JS_DIM_NONE, JS_PF_MIN | JS_PF_MIN_OPEN,
+     0.0, 0.0, NULL, "relative tolerance of positions (default rtol)"},
+    {"rtol_velocity", JS_PT_DOUBLE, "", JS_DIM_NONE, JS_PF_MIN | JS_PF_MIN_OPEN,
+     0.0, 0.0, NULL, "relative tolerance of velocities (default rtol)"},
+    {"rtol_stress", JS_PT_DOUBLE, "", JS_DIM_NONE, JS_PF_MIN | JS_PF_MIN_OPEN,
+     0.0, 0.0, NULL, "relative tolerance of stresses (default rtol)"},
+    {"atol_position", JS_PT_DOUBLE, "", JS_DIM_LENGTH,
+     JS_PF_MIN | JS_PF_MIN_OPEN, 0.0, 0.0, NULL,
+     "absolute tolerance of positions (default atol L0)"},
+    {"atol_velocity", JS_PT_DOUBLE, "", JS_DIM_VELOCITY,
+     JS_PF_MIN | JS_PF_MIN_OPEN, 0.0, 0.0, NULL,
+     "absolute tolerance of velocities (default atol L0/t0)"},
+    {"atol_stress", JS_PT_DOUBLE, "", JS_DIM_STRESS, JS_PF_MIN | JS_PF_MIN_OPEN,
+     0.0, 0.0, NULL, "absolute tolerance of stresses (default atol G)"},
+    {"h_min", JS_PT_DOUBLE, "", JS_DIM_TIME, JS_PF_MIN, 0.0, 0.0, NULL,
+     "smallest step: a step that must shrink below it stops the run "
+     "(default: only the resolution of t)"},
+    {"h_max", JS_PT_DOUBLE, "", JS_DIM_TIME, JS_PF_MIN | JS_PF_MIN_OPEN, 0.0,
+     0.0, NULL, "largest step (default: none)"},
 };
 
 static inline void erk_destroy(void *self)
@@ -251,9 +247,8 @@ static inline int erk_step(void *self, js_system *sys, double t, double h_lim,
 		return rc;
 	double *y = H->sys_state(sys);
 	const unsigned char *kinds = H->sys_kinds(sys);
-	if (w->have_fsal &&
-	    (size != w->size || t != w->t_fsal ||
-	     memcmp(y, w->ynew, size * sizeof *y) != 0))
+	if (w->have_fsal && (size != w->size || t != w->t_fsal ||
+			     memcmp(y, w->ynew, size * sizeof *y) != 0))
 		w->have_fsal = 0;
 	if (!w->have_fsal && w->have_start && size == w->size &&
 	    t == w->t_start && memcmp(y, w->ys, size * sizeof *y) == 0) {
@@ -332,10 +327,10 @@ static inline int erk_step(void *self, js_system *sys, double t, double h_lim,
 		w->nreject++;
 		H->note_rejected(w->ctx);
 		rejected = 1;
-		double fac = isfinite(en) ? fmax(ERK_FAC_MIN,
-						 ERK_SAFETY *
-							 pow(en, -1.0 / tb->q))
-					  : ERK_FAC_MIN;
+		double fac =
+		    isfinite(en)
+			? fmax(ERK_FAC_MIN, ERK_SAFETY * pow(en, -1.0 / tb->q))
+			: ERK_FAC_MIN;
 		h *= fac;
 		if (w->h_min > 0.0 && h < w->h_min)
 			return H->error(w->ctx, JS_ERR_UNSTABLE,

@@ -27,23 +27,23 @@ static int step(void *self, js_system *sys, double t, double h, double *h_done,
 }
 
 static const js_integrator_ops ops = {
-	.order = 1,
-	.flags = 0,
-	.create = create,
-	.step = step,
-	.reset = rk_work_reset,
-	.destroy = rk_work_destroy,
+    .order = 1,
+    .flags = 0,
+    .create = create,
+    .step = step,
+    .reset = rk_work_reset,
+    .destroy = rk_work_destroy,
 };
 
 static const js_plugin plugin = {
-	.abi_major = JS_ABI_MAJOR,
-	.abi_minor = JS_ABI_MINOR,
-	.abi_flags = JS_ABI_FLAGS,
-	.kind = JS_PLUGIN_INTEGRATOR,
-	.name = "euler",
-	.version = "1.0",
-	.summary = "explicit Euler, fixed step, order 1",
-	.ops = &ops,
+    .abi_major = JS_ABI_MAJOR,
+    .abi_minor = JS_ABI_MINOR,
+    .abi_flags = JS_ABI_FLAGS,
+    .kind = JS_PLUGIN_INTEGRATOR,
+    .name = "euler",
+    .version = "1.0",
+    .summary = "explicit Euler, fixed step, order 1",
+    .ops = &ops,
 };
 
 JS_PLUGIN_MODULE(&plugin)

@@ -58,8 +58,8 @@ static int step(void *self, js_system *sys, double t, double h, double *h_done,
 	for (size_t e = 0; e < size; e++) {
 		long k = sde_wiener(w, e, n, kinds[e]);
 		double noise = kinds[e] == JS_KIND_VELOCITY && k >= 0
-				       ? b[e] * (sq * w->g[k])
-				       : 0.0;
+				   ? b[e] * (sq * w->g[k])
+				   : 0.0;
 		y[e] += h * a[e] + noise;
 	}
 	H->sys_constrain(sys, y);
@@ -73,24 +73,24 @@ static void reset(void *self)
 }
 
 static const js_integrator_ops ops = {
-	.order = 2,
-	.flags = JS_INT_STOCHASTIC,
-	.create = create,
-	.step = step,
-	.reset = reset,
-	.destroy = destroy,
+    .order = 2,
+    .flags = JS_INT_STOCHASTIC,
+    .create = create,
+    .step = step,
+    .reset = reset,
+    .destroy = destroy,
 };
 
 static const js_plugin plugin = {
-	.abi_major = JS_ABI_MAJOR,
-	.abi_minor = JS_ABI_MINOR,
-	.abi_flags = JS_ABI_FLAGS,
-	.kind = JS_PLUGIN_INTEGRATOR,
-	.name = "euler_maruyama",
-	.version = "1.0",
-	.summary = "Euler-Maruyama, fixed step, strong order 1 for additive "
-		   "noise (order 2 = twice the strong order)",
-	.ops = &ops,
+    .abi_major = JS_ABI_MAJOR,
+    .abi_minor = JS_ABI_MINOR,
+    .abi_flags = JS_ABI_FLAGS,
+    .kind = JS_PLUGIN_INTEGRATOR,
+    .name = "euler_maruyama",
+    .version = "1.0",
+    .summary = "Euler-Maruyama, fixed step, strong order 1 for additive "
+	       "noise (order 2 = twice the strong order)",
+    .ops = &ops,
 };
 
 JS_PLUGIN_MODULE(&plugin)

@@ -32,17 +32,12 @@ typedef struct method {
 } method;
 
 static const method methods[] = {
-	{"rkf45", &gsl_odeiv2_step_rkf45},
-	{"rkck", &gsl_odeiv2_step_rkck},
-	{"rk8pd", &gsl_odeiv2_step_rk8pd},
-	{"rk2", &gsl_odeiv2_step_rk2},
-	{"rk4", &gsl_odeiv2_step_rk4},
-	{"rk1imp", &gsl_odeiv2_step_rk1imp},
-	{"rk2imp", &gsl_odeiv2_step_rk2imp},
-	{"rk4imp", &gsl_odeiv2_step_rk4imp},
-	{"bsimp", &gsl_odeiv2_step_bsimp},
-	{"msadams", &gsl_odeiv2_step_msadams},
-	{"msbdf", &gsl_odeiv2_step_msbdf},
+    {"rkf45", &gsl_odeiv2_step_rkf45},	 {"rkck", &gsl_odeiv2_step_rkck},
+    {"rk8pd", &gsl_odeiv2_step_rk8pd},	 {"rk2", &gsl_odeiv2_step_rk2},
+    {"rk4", &gsl_odeiv2_step_rk4},	 {"rk1imp", &gsl_odeiv2_step_rk1imp},
+    {"rk2imp", &gsl_odeiv2_step_rk2imp}, {"rk4imp", &gsl_odeiv2_step_rk4imp},
+    {"bsimp", &gsl_odeiv2_step_bsimp},	 {"msadams", &gsl_odeiv2_step_msadams},
+    {"msbdf", &gsl_odeiv2_step_msbdf},
 };
 
 typedef struct gsl_int {
@@ -52,32 +47,32 @@ typedef struct gsl_int {
 	const char *name;
 	double rtol, atol, h_min, h_max, t0;
 	js_system *sys; /* of the current step, for the callbacks */
-	int rc;         /* first jetspin error seen inside a callback */
+	int rc;		/* first jetspin error seen inside a callback */
 	size_t size;
 	gsl_odeiv2_system gsys;
 	gsl_odeiv2_driver *drv;
-	int fresh;      /* drv reset since its last step */
-	double *yw;     /* GSL's copy of the state: the jet's stays untouched
-	                   until a step succeeds */
-	double *f0, *yj;/* Jacobian work */
+	int fresh;	 /* drv reset since its last step */
+	double *yw;	 /* GSL's copy of the state: the jet's stays untouched
+			    until a step succeeds */
+	double *f0, *yj; /* Jacobian work */
 	double h_prop;
 	unsigned long long naccept, nreject, njac;
 } gsl_int;
 
 static const js_param_decl params[] = {
-	{"method", JS_PT_CHOICE, "rkf45", JS_DIM_NONE, 0, 0.0, 0.0,
-	 "rkf45|rkck|rk8pd|rk2|rk4|rk1imp|rk2imp|rk4imp|bsimp|msadams|msbdf",
-	 "GSL stepper; rk1imp, rk2imp, rk4imp, bsimp and msbdf use a Jacobian "
-	 "by finite differences (size + 2 rhs evaluations each: small jets "
-	 "only)"},
-	{"rtol", JS_PT_DOUBLE, "1e-6", JS_DIM_NONE, JS_PF_MIN, 0.0, 0.0, NULL,
-	 "relative tolerance (GSL eps_rel)"},
-	{"atol", JS_PT_DOUBLE, "1e-9", JS_DIM_NONE, JS_PF_MIN, 0.0, 0.0, NULL,
-	 "absolute tolerance in internal units (GSL eps_abs)"},
-	{"h_min", JS_PT_DOUBLE, "", JS_DIM_TIME, JS_PF_MIN, 0.0, 0.0, NULL,
-	 "smallest step: a proposal below it stops the run (default: none)"},
-	{"h_max", JS_PT_DOUBLE, "", JS_DIM_TIME, JS_PF_MIN | JS_PF_MIN_OPEN,
-	 0.0, 0.0, NULL, "largest step (default: none)"},
+    {"method", JS_PT_CHOICE, "rkf45", JS_DIM_NONE, 0, 0.0, 0.0,
+     "rkf45|rkck|rk8pd|rk2|rk4|rk1imp|rk2imp|rk4imp|bsimp|msadams|msbdf",
+     "GSL stepper; rk1imp, rk2imp, rk4imp, bsimp and msbdf use a Jacobian "
+     "by finite differences (size + 2 rhs evaluations each: small jets "
+     "only)"},
+    {"rtol", JS_PT_DOUBLE, "1e-6", JS_DIM_NONE, JS_PF_MIN, 0.0, 0.0, NULL,
+     "relative tolerance (GSL eps_rel)"},
+    {"atol", JS_PT_DOUBLE, "1e-9", JS_DIM_NONE, JS_PF_MIN, 0.0, 0.0, NULL,
+     "absolute tolerance in internal units (GSL eps_abs)"},
+    {"h_min", JS_PT_DOUBLE, "", JS_DIM_TIME, JS_PF_MIN, 0.0, 0.0, NULL,
+     "smallest step: a proposal below it stops the run (default: none)"},
+    {"h_max", JS_PT_DOUBLE, "", JS_DIM_TIME, JS_PF_MIN | JS_PF_MIN_OPEN, 0.0,
+     0.0, NULL, "largest step (default: none)"},
 };
 
 static int func(double t, const double y[], double dydt[], void *params_)
@@ -197,9 +192,8 @@ static int alloc_gsl(gsl_int *g, size_t size, double h)
 	g->gsys.dimension = size;
 	g->gsys.params = g;
 	gsl_error_handler_t *old = gsl_set_error_handler_off();
-	g->drv = gsl_odeiv2_driver_alloc_standard_new(&g->gsys, g->type, h,
-						      g->atol, g->rtol, 1.0,
-						      0.0);
+	g->drv = gsl_odeiv2_driver_alloc_standard_new(
+	    &g->gsys, g->type, h, g->atol, g->rtol, 1.0, 0.0);
 	gsl_set_error_handler(old);
 	if (!g->drv) {
 		free_gsl(g);
@@ -280,8 +274,7 @@ static int step(void *self, js_system *sys, double t, double h_lim,
 				"step size %g s below h_min (%g s) at t = %g "
 				"s; loosen rtol/atol, lower h_min or look for "
 				"a singularity of the model there",
-				(tl - t) * g->t0, g->h_min * g->t0,
-				t * g->t0);
+				(tl - t) * g->t0, g->h_min * g->t0, t * g->t0);
 	}
 	if (g->h_max > 0.0)
 		h = fmin(h, g->h_max);
@@ -328,27 +321,27 @@ static int load(void *self, js_ckpt *ck)
 
 /* order 0: it is the chosen method's (1 for rk1imp .. 8 for rk8pd) */
 static const js_integrator_ops ops = {
-	.order = 0,
-	.flags = JS_INT_ADAPTIVE,
-	.create = create,
-	.step = step,
-	.reset = reset,
-	.destroy = destroy,
-	.save = save,
-	.load = load,
+    .order = 0,
+    .flags = JS_INT_ADAPTIVE,
+    .create = create,
+    .step = step,
+    .reset = reset,
+    .destroy = destroy,
+    .save = save,
+    .load = load,
 };
 
 static const js_plugin plugin = {
-	.abi_major = JS_ABI_MAJOR,
-	.abi_minor = JS_ABI_MINOR,
-	.abi_flags = JS_ABI_FLAGS,
-	.kind = JS_PLUGIN_INTEGRATOR,
-	.name = "gsl_odeiv2",
-	.version = "1.0",
-	.summary = "GSL ODE steppers (rkf45, rk8pd, msbdf, ...), adaptive step",
-	.params = params,
-	.nparams = JS_NPARAMS(params),
-	.ops = &ops,
+    .abi_major = JS_ABI_MAJOR,
+    .abi_minor = JS_ABI_MINOR,
+    .abi_flags = JS_ABI_FLAGS,
+    .kind = JS_PLUGIN_INTEGRATOR,
+    .name = "gsl_odeiv2",
+    .version = "1.0",
+    .summary = "GSL ODE steppers (rkf45, rk8pd, msbdf, ...), adaptive step",
+    .params = params,
+    .nparams = JS_NPARAMS(params),
+    .ops = &ops,
 };
 
 JS_PLUGIN_MODULE(&plugin)

@@ -19,7 +19,8 @@ static int step(void *self, js_system *sys, double t, double h, double *h_done,
 	int rc = rk_work_fit(w, n);
 	if (rc != JS_OK)
 		return rc;
-	double *y = H->sys_state(sys), *k1 = w->k[0], *k2 = w->k[1], *ys = w->ys;
+	double *y = H->sys_state(sys), *k1 = w->k[0], *k2 = w->k[1],
+	       *ys = w->ys;
 	if ((rc = H->sys_rhs(sys, t, y, k1)) != JS_OK)
 		return rc;
 	for (size_t i = 0; i < n; i++)
@@ -36,23 +37,23 @@ static int step(void *self, js_system *sys, double t, double h, double *h_done,
 }
 
 static const js_integrator_ops ops = {
-	.order = 2,
-	.flags = 0,
-	.create = create,
-	.step = step,
-	.reset = rk_work_reset,
-	.destroy = rk_work_destroy,
+    .order = 2,
+    .flags = 0,
+    .create = create,
+    .step = step,
+    .reset = rk_work_reset,
+    .destroy = rk_work_destroy,
 };
 
 static const js_plugin plugin = {
-	.abi_major = JS_ABI_MAJOR,
-	.abi_minor = JS_ABI_MINOR,
-	.abi_flags = JS_ABI_FLAGS,
-	.kind = JS_PLUGIN_INTEGRATOR,
-	.name = "heun",
-	.version = "1.0",
-	.summary = "Heun's method (explicit trapezoid), fixed step, order 2",
-	.ops = &ops,
+    .abi_major = JS_ABI_MAJOR,
+    .abi_minor = JS_ABI_MINOR,
+    .abi_flags = JS_ABI_FLAGS,
+    .kind = JS_PLUGIN_INTEGRATOR,
+    .name = "heun",
+    .version = "1.0",
+    .summary = "Heun's method (explicit trapezoid), fixed step, order 2",
+    .ops = &ops,
 };
 
 JS_PLUGIN_MODULE(&plugin)

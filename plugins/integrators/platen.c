@@ -66,15 +66,15 @@ typedef struct platen {
 } platen;
 
 static const js_param_decl params[] = {
-	{"scheme", JS_PT_CHOICE, "manual", JS_DIM_NONE, 0, 0.0, 0.0,
-	 "manual|directional|original",
-	 "manual: the manual's formula on every entry, supporting values at "
-	 "t + h (3 evaluations; strong order 1.5 while no two noisy entries "
-	 "are coupled, 1 for the stress and for coupled velocities); "
-	 "directional: supporting values along sqrt(3) b dZ/h (3 evaluations, "
-	 "strong order 1.5 with any coupling); original: version 1.21, "
-	 "positions and stress by Heun with the new velocities (5 "
-	 "evaluations, strong order 1)"},
+    {"scheme", JS_PT_CHOICE, "manual", JS_DIM_NONE, 0, 0.0, 0.0,
+     "manual|directional|original",
+     "manual: the manual's formula on every entry, supporting values at "
+     "t + h (3 evaluations; strong order 1.5 while no two noisy entries "
+     "are coupled, 1 for the stress and for coupled velocities); "
+     "directional: supporting values along sqrt(3) b dZ/h (3 evaluations, "
+     "strong order 1.5 with any coupling); original: version 1.21, "
+     "positions and stress by Heun with the new velocities (5 "
+     "evaluations, strong order 1)"},
 };
 
 static void destroy(void *self_)
@@ -141,7 +141,7 @@ static int step_manual(platen *self, js_system *sys, double t, double h,
 		double d = 0.0;
 		if (kinds[e] == JS_KIND_VELOCITY && k >= 0)
 			d = directional ? (0.5 * sq * b[e]) *
-						  (sqrt(3.0) * g[k] + g[k + 1])
+					      (sqrt(3.0) * g[k] + g[k + 1])
 					: b[e] * sq;
 		yp[e] = d;
 	}
@@ -163,7 +163,7 @@ static int step_manual(platen *self, js_system *sys, double t, double h,
 			diff = hd * (ap[e] - am[e]);
 		else /* dZ/(2 sq) = h (U1 + U2/sqrt 3)/4 */
 			diff = k >= 0 ? (ap[e] - am[e]) *
-					       (h4 * (g[k] + r3 * g[k + 1]))
+					    (h4 * (g[k] + r3 * g[k + 1]))
 				      : 0.0;
 		y[e] += (noise + diff) + h4 * ((ap[e] + 2.0 * a[e]) + am[e]);
 	}
@@ -195,10 +195,10 @@ static int step_original(platen *self, js_system *sys, double t, double h,
 	for (size_t e = 0; e < size; e++) {
 		long k = sde_wiener(w, e, n, kinds[e]);
 		if (kinds[e] == JS_KIND_VELOCITY && k >= 0)
-			yp[e] = y[e] + b[e] * (sq * g[k]) +
-				(ap[e] - am[e]) *
-					(h4 * (g[k] + r3 * g[k + 1])) +
-				h4 * ((ap[e] + 2.0 * a[e]) + am[e]);
+			yp[e] =
+			    y[e] + b[e] * (sq * g[k]) +
+			    (ap[e] - am[e]) * (h4 * (g[k] + r3 * g[k + 1])) +
+			    h4 * ((ap[e] + 2.0 * a[e]) + am[e]);
 		else
 			yp[e] = y[e] + h * a[e];
 	}
@@ -208,8 +208,8 @@ static int step_original(platen *self, js_system *sys, double t, double h,
 	/* ym <- x_new, v_new, s* */
 	for (size_t e = 0; e < size; e++)
 		ym[e] = kinds[e] == JS_KIND_POSITION
-				? y[e] + h2 * (a[e] + ap[e])
-				: yp[e];
+			    ? y[e] + h2 * (a[e] + ap[e])
+			    : yp[e];
 	H->sys_constrain(sys, ym);
 	if ((rc = H->sys_rhs(sys, t + h, ym, am)) != JS_OK)
 		return rc;
@@ -220,8 +220,8 @@ static int step_original(platen *self, js_system *sys, double t, double h,
 	return JS_OK;
 }
 
-static int step(void *self_, js_system *sys, double t, double h,
-		double *h_done, double *h_next)
+static int step(void *self_, js_system *sys, double t, double h, double *h_done,
+		double *h_next)
 {
 	platen *self = self_;
 	sde_work *w = &self->w;
@@ -236,8 +236,8 @@ static int step(void *self_, js_system *sys, double t, double h,
 		return rc;
 	H->sys_normals(sys, 0, w->g, 2 * (size_t)w->dim);
 	rc = self->scheme == SCHEME_ORIGINAL
-		     ? step_original(self, sys, t, h, size, n)
-		     : step_manual(self, sys, t, h, size, n);
+		 ? step_original(self, sys, t, h, size, n)
+		 : step_manual(self, sys, t, h, size, n);
 	if (rc != JS_OK)
 		return rc;
 	*h_done = *h_next = h;
@@ -251,26 +251,26 @@ static void reset(void *self)
 }
 
 static const js_integrator_ops ops = {
-	.order = 3,
-	.flags = JS_INT_STOCHASTIC,
-	.create = create,
-	.step = step,
-	.reset = reset,
-	.destroy = destroy,
+    .order = 3,
+    .flags = JS_INT_STOCHASTIC,
+    .create = create,
+    .step = step,
+    .reset = reset,
+    .destroy = destroy,
 };
 
 static const js_plugin plugin = {
-	.abi_major = JS_ABI_MAJOR,
-	.abi_minor = JS_ABI_MINOR,
-	.abi_flags = JS_ABI_FLAGS,
-	.kind = JS_PLUGIN_INTEGRATOR,
-	.name = "platen",
-	.version = "1.0",
-	.summary = "Platen's explicit scheme for additive noise, fixed step, "
-		   "strong order 1.5 (order 3 = twice the strong order)",
-	.params = params,
-	.nparams = JS_NPARAMS(params),
-	.ops = &ops,
+    .abi_major = JS_ABI_MAJOR,
+    .abi_minor = JS_ABI_MINOR,
+    .abi_flags = JS_ABI_FLAGS,
+    .kind = JS_PLUGIN_INTEGRATOR,
+    .name = "platen",
+    .version = "1.0",
+    .summary = "Platen's explicit scheme for additive noise, fixed step, "
+	       "strong order 1.5 (order 3 = twice the strong order)",
+    .params = params,
+    .nparams = JS_NPARAMS(params),
+    .ops = &ops,
 };
 
 JS_PLUGIN_MODULE(&plugin)

@@ -14,7 +14,7 @@ typedef struct rk_work {
 	js_ctx *ctx;
 	size_t cap;
 	double *k[RK_MAX_STAGES]; /* stage derivatives */
-	double *ys;               /* stage state */
+	double *ys;		  /* stage state */
 	int nk;
 } rk_work;
 

@@ -26,7 +26,7 @@ typedef struct sde_work {
 	int nvec;
 	size_t cap, gcap;
 	double *v[SDE_MAX_VEC]; /* state-sized work vectors */
-	double *g;              /* normals, 2 dim per bead */
+	double *g;		/* normals, 2 dim per bead */
 } sde_work;
 
 static inline int sde_work_init(sde_work *w, const js_host *host, js_ctx *ctx,

@@ -61,26 +61,26 @@ static void destroy(void *self)
 }
 
 static const js_nozzle_ops ops = {
-	.create = create,
-	.motion = motion,
-	.constrain = constrain,
-	.blocked_charge = blocked_charge,
-	.after_step = after_step,
-	.destroy = destroy,
-	.event = event,
+    .create = create,
+    .motion = motion,
+    .constrain = constrain,
+    .blocked_charge = blocked_charge,
+    .after_step = after_step,
+    .destroy = destroy,
+    .event = event,
 };
 
 static const js_plugin plugin = {
-	.abi_major = JS_ABI_MAJOR,
-	.abi_minor = JS_ABI_MINOR,
-	.abi_flags = JS_ABI_FLAGS,
-	.kind = JS_PLUGIN_NOZZLE,
-	.name = "fixed",
-	.version = "1.0",
-	.summary = "nozzle at rest at the origin, optional bead insertion",
-	.params = params,
-	.nparams = JS_NPARAMS(params),
-	.ops = &ops,
+    .abi_major = JS_ABI_MAJOR,
+    .abi_minor = JS_ABI_MINOR,
+    .abi_flags = JS_ABI_FLAGS,
+    .kind = JS_PLUGIN_NOZZLE,
+    .name = "fixed",
+    .version = "1.0",
+    .summary = "nozzle at rest at the origin, optional bead insertion",
+    .params = params,
+    .nparams = JS_NPARAMS(params),
+    .ops = &ops,
 };
 
 JS_PLUGIN_MODULE(&plugin)

@@ -22,15 +22,35 @@ typedef struct js_insertion {
 } js_insertion;
 
 #define JS_INSERTION_PARAMS                                                    \
-	{"insert", JS_PT_BOOL, "no", JS_DIM_NONE, 0, 0, 0, NULL,               \
+	{"insert",                                                             \
+	 JS_PT_BOOL,                                                           \
+	 "no",                                                                 \
+	 JS_DIM_NONE,                                                          \
+	 0,                                                                    \
+	 0,                                                                    \
+	 0,                                                                    \
+	 NULL,                                                                 \
 	 "inject new beads at the nozzle as the jet leaves it"},               \
-	{"insertion", JS_PT_CHOICE, "original", JS_DIM_NONE, 0, 0, 0,          \
-	 "original|manual",                                                    \
-	 "original: hold a new bead from 1.5 l_step with its charge faded "    \
-	 "in, release at 2 l_step; manual: insert and release at 2 l_step"},   \
-	{"drag_velocity", JS_PT_BOOL, "yes", JS_DIM_NONE, 0, 0, 0, NULL,       \
-	 "release with the dragging velocity v_s + (v_last - v_s)/2 "          \
-	 "(manual, version 1.20); no: with v_s (version 1.21 default)"}
+	    {"insertion",                                                      \
+	     JS_PT_CHOICE,                                                     \
+	     "original",                                                       \
+	     JS_DIM_NONE,                                                      \
+	     0,                                                                \
+	     0,                                                                \
+	     0,                                                                \
+	     "original|manual",                                                \
+	     "original: hold a new bead from 1.5 l_step with its charge "      \
+	     "faded "                                                          \
+	     "in, release at 2 l_step; manual: insert and release at 2 "       \
+	     "l_step"},                                                        \
+	{                                                                      \
+		"drag_velocity", JS_PT_BOOL, "yes", JS_DIM_NONE, 0, 0, 0,      \
+		    NULL,                                                      \
+		    "release with the dragging velocity v_s + (v_last - "      \
+		    "v_s)/2 "                                                  \
+		    "(manual, version 1.20); no: with v_s (version 1.21 "      \
+		    "default)"                                                 \
+	}
 
 static inline void js_insertion_init(js_insertion *in, const js_host *host,
 				     js_ctx *ctx, const js_params *p)
@@ -96,9 +116,9 @@ static inline void js_ins_release(js_insertion *in, const js_host *host,
 }
 
 /* After a step: release the held bead or insert a new one. */
-static inline int js_insertion_after_step(js_insertion *in,
-					  const js_host *host, js_ctx *ctx,
-					  js_jet *jet, int *changed)
+static inline int js_insertion_after_step(js_insertion *in, const js_host *host,
+					  js_ctx *ctx, js_jet *jet,
+					  int *changed)
 {
 	if (!in->enabled)
 		return JS_OK;

@@ -30,21 +30,21 @@ typedef struct rotating {
 } rotating;
 
 static const js_param_decl params[] = {
-	JS_INSERTION_PARAMS,
-	{"frequency", JS_PT_DOUBLE, NULL, JS_DIM_RATE, JS_PF_MIN, 0, 0, NULL,
-	 "angular frequency omega of the rotation (rad s^-1)"},
-	{"amplitude", JS_PT_DOUBLE, NULL, JS_DIM_LENGTH, JS_PF_MIN, 0, 0, NULL,
-	 "radius A of the circle described by the nozzle"},
-	{"phase", JS_PT_DOUBLE, "", JS_DIM_NONE, 0, 0, 0, NULL,
-	 "initial phase (rad); default: drawn from run.seed as the original "
-	 "does"},
-	{"phase_shift", JS_PT_DOUBLE, "0", JS_DIM_NONE, 0, 0, 0, NULL,
-	 "added to the initial phase, set or drawn (rad): the realizations of "
-	 "an ensemble ([sweep] vary = phase)"},
-	{"velocity", JS_PT_CHOICE, "kinematic", JS_DIM_NONE, 0, 0, 0,
-	 "kinematic|original",
-	 "transverse velocity of the nozzle bead: omega x r, or the "
-	 "original's separately integrated one"},
+    JS_INSERTION_PARAMS,
+    {"frequency", JS_PT_DOUBLE, NULL, JS_DIM_RATE, JS_PF_MIN, 0, 0, NULL,
+     "angular frequency omega of the rotation (rad s^-1)"},
+    {"amplitude", JS_PT_DOUBLE, NULL, JS_DIM_LENGTH, JS_PF_MIN, 0, 0, NULL,
+     "radius A of the circle described by the nozzle"},
+    {"phase", JS_PT_DOUBLE, "", JS_DIM_NONE, 0, 0, 0, NULL,
+     "initial phase (rad); default: drawn from run.seed as the original "
+     "does"},
+    {"phase_shift", JS_PT_DOUBLE, "0", JS_DIM_NONE, 0, 0, 0, NULL,
+     "added to the initial phase, set or drawn (rad): the realizations of "
+     "an ensemble ([sweep] vary = phase)"},
+    {"velocity", JS_PT_CHOICE, "kinematic", JS_DIM_NONE, 0, 0, 0,
+     "kinematic|original",
+     "transverse velocity of the nozzle bead: omega x r, or the "
+     "original's separately integrated one"},
 };
 
 /* gfortran's random_number (xoshiro256**, libgfortran >= 9), seeded the way
@@ -57,10 +57,9 @@ static uint64_t rotl(uint64_t x, int k)
 
 static double gfortran_first_uniform(long seed)
 {
-	static const uint64_t key[4] = {0xbd0c5b6e50c2df49ull,
-					0xd46061cd46e1df38ull,
-					0xbb4f4d4ed6103544ull,
-					0x114a583d0756ad39ull};
+	static const uint64_t key[4] = {
+	    0xbd0c5b6e50c2df49ull, 0xd46061cd46e1df38ull, 0xbb4f4d4ed6103544ull,
+	    0x114a583d0756ad39ull};
 	uint32_t put[8];
 	for (int i = 0; i < 8; i++)
 		put[i] = (uint32_t)(seed + 37 * i);
@@ -92,8 +91,7 @@ static int create(const js_host *host, js_ctx *ctx, const js_params *p,
 	ro->A = host->param(p, "amplitude")->s;
 	ro->phase = ph->set ? ph->d
 			    : 2.0 * M_PI *
-				      gfortran_first_uniform(
-					      (long)host->seed(ctx));
+				  gfortran_first_uniform((long)host->seed(ctx));
 	/* ABI 2.2: the needle of a nozzle array, its own phase if given */
 	const js_nozzle_site *site = host->nozzle_site(ctx);
 	ro->yc = site->y;
@@ -104,7 +102,7 @@ static int create(const js_host *host, js_ctx *ctx, const js_params *p,
 	if (shift != 0.0) /* not even -0 + 0 */
 		ro->phase += shift;
 	ro->original_velocity =
-		strcmp(host->param(p, "velocity")->str, "original") == 0;
+	    strcmp(host->param(p, "velocity")->str, "original") == 0;
 	host->report_group(ctx, "Ks", ro->Ks, NAN);
 	/* an image nozzle ([nozzle_array] mirror): the other's displacement
 	 * with one component negated, turning the other way (-Ks) */
@@ -177,28 +175,28 @@ static void destroy(void *self)
 }
 
 static const js_nozzle_ops ops = {
-	.create = create,
-	.init = init,
-	.motion = motion,
-	.constrain = constrain,
-	.blocked_charge = blocked_charge,
-	.after_step = after_step,
-	.destroy = destroy,
-	.event = event,
+    .create = create,
+    .init = init,
+    .motion = motion,
+    .constrain = constrain,
+    .blocked_charge = blocked_charge,
+    .after_step = after_step,
+    .destroy = destroy,
+    .event = event,
 };
 
 static const js_plugin plugin = {
-	.abi_major = JS_ABI_MAJOR,
-	.abi_minor = JS_ABI_MINOR,
-	.abi_flags = JS_ABI_FLAGS,
-	.kind = JS_PLUGIN_NOZZLE,
-	.name = "rotating",
-	.version = "1.0",
-	.summary = "nozzle circling the x axis (perturbation), optional bead "
-		   "insertion",
-	.params = params,
-	.nparams = JS_NPARAMS(params),
-	.ops = &ops,
+    .abi_major = JS_ABI_MAJOR,
+    .abi_minor = JS_ABI_MINOR,
+    .abi_flags = JS_ABI_FLAGS,
+    .kind = JS_PLUGIN_NOZZLE,
+    .name = "rotating",
+    .version = "1.0",
+    .summary = "nozzle circling the x axis (perturbation), optional bead "
+	       "insertion",
+    .params = params,
+    .nparams = JS_NPARAMS(params),
+    .ops = &ops,
 };
 
 JS_PLUGIN_MODULE(&plugin)

@@ -24,21 +24,21 @@
 #endif
 
 typedef enum js_bead_kind {
-	JS_BEAD_JET = 0,    /* a free bead of the jet */
-	JS_BEAD_COLLECTED,  /* frozen on the collector */
-	JS_BEAD_NOZZLE      /* the nozzle bead, n-1 */
+	JS_BEAD_JET = 0,   /* a free bead of the jet */
+	JS_BEAD_COLLECTED, /* frozen on the collector */
+	JS_BEAD_NOZZLE	   /* the nozzle bead, n-1 */
 } js_bead_kind;
 
 typedef struct js_bead {
-	double x, y, z;    /* cm; y = z = 0 in 1-D */
+	double x, y, z;	   /* cm; y = z = 0 in 1-D */
 	double vx, vy, vz; /* cm s^-1 */
-	double radius;     /* cm */
-	double stress;     /* g cm^-1 s^-2, of the element to the upstream bead */
-	double charge;     /* statC */
-	double mass;	   /* g */
+	double radius;	   /* cm */
+	double stress; /* g cm^-1 s^-2, of the element to the upstream bead */
+	double charge; /* statC */
+	double mass;   /* g */
 	js_bead_kind kind;
-	size_t row;        /* index in the jet */
-	size_t jet;	   /* its jet, 0-based (jet.h index) */
+	size_t row; /* index in the jet */
+	size_t jet; /* its jet, 0-based (jet.h index) */
 } js_bead;
 
 /* Rows of one frame; the buffer is kept between frames. */

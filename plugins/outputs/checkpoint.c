@@ -13,10 +13,10 @@ typedef struct ckpt {
 } ckpt;
 
 static const js_param_decl params[] = {
-	{"every", JS_PT_DOUBLE, NULL, JS_DIM_TIME, JS_PF_MIN | JS_PF_MIN_OPEN,
-	 0, 0, NULL, "interval between checkpoints"},
-	{"file", JS_PT_STRING, "checkpoint.jsck", JS_DIM_NONE, 0, 0, 0, NULL,
-	 "file name inside run.output_dir (each checkpoint replaces it)"},
+    {"every", JS_PT_DOUBLE, NULL, JS_DIM_TIME, JS_PF_MIN | JS_PF_MIN_OPEN, 0, 0,
+     NULL, "interval between checkpoints"},
+    {"file", JS_PT_STRING, "checkpoint.jsck", JS_DIM_NONE, 0, 0, 0, NULL,
+     "file name inside run.output_dir (each checkpoint replaces it)"},
 };
 
 static int create(const js_host *host, js_ctx *ctx, const js_params *p,
@@ -52,23 +52,23 @@ static void destroy(void *self)
 }
 
 static const js_output_ops ops = {
-	.create = create,
-	.write = write_ckpt,
-	.close = close_ckpt,
-	.destroy = destroy,
+    .create = create,
+    .write = write_ckpt,
+    .close = close_ckpt,
+    .destroy = destroy,
 };
 
 static const js_plugin plugin = {
-	.abi_major = JS_ABI_MAJOR,
-	.abi_minor = JS_ABI_MINOR,
-	.abi_flags = JS_ABI_FLAGS,
-	.kind = JS_PLUGIN_OUTPUT,
-	.name = "checkpoint",
-	.version = "1.0",
-	.summary = "restart files (atomic) at an interval and at the end",
-	.params = params,
-	.nparams = JS_NPARAMS(params),
-	.ops = &ops,
+    .abi_major = JS_ABI_MAJOR,
+    .abi_minor = JS_ABI_MINOR,
+    .abi_flags = JS_ABI_FLAGS,
+    .kind = JS_PLUGIN_OUTPUT,
+    .name = "checkpoint",
+    .version = "1.0",
+    .summary = "restart files (atomic) at an interval and at the end",
+    .params = params,
+    .nparams = JS_NPARAMS(params),
+    .ops = &ops,
 };
 
 JS_PLUGIN_MODULE(&plugin)

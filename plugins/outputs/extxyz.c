@@ -42,14 +42,14 @@ typedef struct extxyz {
 } extxyz;
 
 static const js_param_decl params[] = {
-	{"every", JS_PT_DOUBLE, "", JS_DIM_TIME, JS_PF_MIN | JS_PF_MIN_OPEN, 0,
-	 0, NULL, "interval between frames (default: every print time)"},
-	{"file", JS_PT_STRING, "traj.extxyz", JS_DIM_NONE, 0, 0, 0, NULL,
-	 "file name inside run.output_dir"},
+    {"every", JS_PT_DOUBLE, "", JS_DIM_TIME, JS_PF_MIN | JS_PF_MIN_OPEN, 0, 0,
+     NULL, "interval between frames (default: every print time)"},
+    {"file", JS_PT_STRING, "traj.extxyz", JS_DIM_NONE, 0, 0, 0, NULL,
+     "file name inside run.output_dir"},
 };
 
 static const char species[] = {
-	[JS_BEAD_JET] = 'C', [JS_BEAD_COLLECTED] = 'O', [JS_BEAD_NOZZLE] = 'N'};
+    [JS_BEAD_JET] = 'C', [JS_BEAD_COLLECTED] = 'O', [JS_BEAD_NOZZLE] = 'N'};
 
 static int create(const js_host *host, js_ctx *ctx, const js_params *p,
 		  void **self)
@@ -91,8 +91,7 @@ static int write_frame(void *self, const js_jet *jet)
 	const int several = x->beads.njets > 1;
 	if (several)
 		fputs(":jet:I:1", x->f);
-	fprintf(x->f, " Time=%.10g Step=%llu\n", jet->t * x->u->t0,
-		jet->nstep);
+	fprintf(x->f, " Time=%.10g Step=%llu\n", jet->t * x->u->t0, jet->nstep);
 	for (size_t i = 0; i < x->beads.n; i++) {
 		const js_bead *b = &x->beads.b[i];
 		fprintf(x->f,
@@ -131,24 +130,24 @@ static void destroy(void *self)
 }
 
 static const js_output_ops ops = {
-	.create = create,
-	.write = write_frame,
-	.close = close_file,
-	.destroy = destroy,
+    .create = create,
+    .write = write_frame,
+    .close = close_file,
+    .destroy = destroy,
 };
 
 static const js_plugin plugin = {
-	.abi_major = JS_ABI_MAJOR,
-	.abi_minor = JS_ABI_MINOR,
-	.abi_flags = JS_ABI_FLAGS,
-	.kind = JS_PLUGIN_OUTPUT,
-	.name = "extxyz",
-	.version = "1.0",
-	.summary = "trajectory in extended XYZ format for OVITO and ASE "
-		   "(traj.extxyz)",
-	.params = params,
-	.nparams = JS_NPARAMS(params),
-	.ops = &ops,
+    .abi_major = JS_ABI_MAJOR,
+    .abi_minor = JS_ABI_MINOR,
+    .abi_flags = JS_ABI_FLAGS,
+    .kind = JS_PLUGIN_OUTPUT,
+    .name = "extxyz",
+    .version = "1.0",
+    .summary = "trajectory in extended XYZ format for OVITO and ASE "
+	       "(traj.extxyz)",
+    .params = params,
+    .nparams = JS_NPARAMS(params),
+    .ops = &ops,
 };
 
 JS_PLUGIN_MODULE(&plugin)

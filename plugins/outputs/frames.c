@@ -18,10 +18,10 @@ typedef struct frames {
 } frames;
 
 static const js_param_decl params[] = {
-	{"every", JS_PT_DOUBLE, NULL, JS_DIM_TIME, JS_PF_MIN | JS_PF_MIN_OPEN,
-	 0, 0, NULL, "interval between frames"},
-	{"rescale", JS_PT_DOUBLE, "1", JS_DIM_NONE, JS_PF_MIN | JS_PF_MIN_OPEN,
-	 0, 0, NULL, "factor applied to the coordinates in cm"},
+    {"every", JS_PT_DOUBLE, NULL, JS_DIM_TIME, JS_PF_MIN | JS_PF_MIN_OPEN, 0, 0,
+     NULL, "interval between frames"},
+    {"rescale", JS_PT_DOUBLE, "1", JS_DIM_NONE, JS_PF_MIN | JS_PF_MIN_OPEN, 0,
+     0, NULL, "factor applied to the coordinates in cm"},
 };
 
 static int create(const js_host *host, js_ctx *ctx, const js_params *p,
@@ -52,8 +52,8 @@ static int write_frame(void *self, const js_jet *jet)
 	if (!out)
 		return f->host->error(f->ctx, JS_ERR_IO, "cannot open %s: %s",
 				      path, strerror(errno));
-	fprintf(out, "%10zu\nframe at time %20.10g %10llu\n",
-		js_xyz_atoms(jet), jet->t * f->t0, jet->nstep);
+	fprintf(out, "%10zu\nframe at time %20.10g %10llu\n", js_xyz_atoms(jet),
+		jet->t * f->t0, jet->nstep);
 	js_xyz_atoms_write(out, jet, f->scale, (size_t)-1);
 	int bad = ferror(out);
 	if (fclose(out) != 0 || bad)
@@ -68,22 +68,22 @@ static void destroy(void *self)
 }
 
 static const js_output_ops ops = {
-	.create = create,
-	.write = write_frame,
-	.destroy = destroy,
+    .create = create,
+    .write = write_frame,
+    .destroy = destroy,
 };
 
 static const js_plugin plugin = {
-	.abi_major = JS_ABI_MAJOR,
-	.abi_minor = JS_ABI_MINOR,
-	.abi_flags = JS_ABI_FLAGS,
-	.kind = JS_PLUGIN_OUTPUT,
-	.name = "frames",
-	.version = "1.0",
-	.summary = "one XYZ file per frame (frame%06d.xyz)",
-	.params = params,
-	.nparams = JS_NPARAMS(params),
-	.ops = &ops,
+    .abi_major = JS_ABI_MAJOR,
+    .abi_minor = JS_ABI_MINOR,
+    .abi_flags = JS_ABI_FLAGS,
+    .kind = JS_PLUGIN_OUTPUT,
+    .name = "frames",
+    .version = "1.0",
+    .summary = "one XYZ file per frame (frame%06d.xyz)",
+    .params = params,
+    .nparams = JS_NPARAMS(params),
+    .ops = &ops,
 };
 
 JS_PLUGIN_MODULE(&plugin)

@@ -8,11 +8,11 @@
 #include "table.h"
 
 static const js_param_decl params[] = {
-	{"keys", JS_PT_LIST, NULL, JS_DIM_NONE, 0, 0, 0, NULL,
-	 "print keys of the columns (the manual's output table); with "
-	 "several jets KEY.J is jet J's key (x.2, n.3) and KEY all jets' "
-	 "(docs/config.md \"Print keys of several jets\")"},
-	JS_TABLE_DIGITS("10"),
+    {"keys", JS_PT_LIST, NULL, JS_DIM_NONE, 0, 0, 0, NULL,
+     "print keys of the columns (the manual's output table); with "
+     "several jets KEY.J is jet J's key (x.2, n.3) and KEY all jets' "
+     "(docs/config.md \"Print keys of several jets\")"},
+    JS_TABLE_DIGITS("10"),
 };
 
 static int create(const js_host *host, js_ctx *ctx, const js_params *p,
@@ -45,22 +45,22 @@ static void destroy(void *self)
 }
 
 static const js_output_ops ops = {
-	.create = create,
-	.write = write_row,
-	.destroy = destroy,
+    .create = create,
+    .write = write_row,
+    .destroy = destroy,
 };
 
 static const js_plugin plugin = {
-	.abi_major = JS_ABI_MAJOR,
-	.abi_minor = JS_ABI_MINOR,
-	.abi_flags = JS_ABI_FLAGS,
-	.kind = JS_PLUGIN_OUTPUT,
-	.name = "log",
-	.version = "1.0",
-	.summary = "terminal table of print keys at every print time",
-	.params = params,
-	.nparams = JS_NPARAMS(params),
-	.ops = &ops,
+    .abi_major = JS_ABI_MAJOR,
+    .abi_minor = JS_ABI_MINOR,
+    .abi_flags = JS_ABI_FLAGS,
+    .kind = JS_PLUGIN_OUTPUT,
+    .name = "log",
+    .version = "1.0",
+    .summary = "terminal table of print keys at every print time",
+    .params = params,
+    .nparams = JS_NPARAMS(params),
+    .ops = &ops,
 };
 
 JS_PLUGIN_MODULE(&plugin)

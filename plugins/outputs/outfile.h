@@ -18,7 +18,7 @@
  * so that a long output_dir never writes to a truncated name. */
 static inline int js_out_path(const js_host *host, js_ctx *ctx, char *buf,
 			      size_t n, const char *fmt, ...)
-	__attribute__((format(printf, 5, 6)));
+    __attribute__((format(printf, 5, 6)));
 static inline int js_out_path(const js_host *host, js_ctx *ctx, char *buf,
 			      size_t n, const char *fmt, ...)
 {
@@ -59,8 +59,8 @@ static inline int js_out_mkdirs(const js_host *host, js_ctx *ctx,
 					   "cannot create folder %s: %s", buf,
 					   strerror(errno));
 		if (stat(buf, &st) != 0 || !S_ISDIR(st.st_mode))
-			return host->error(ctx, JS_ERR_IO,
-					   "%s is not a folder", buf);
+			return host->error(ctx, JS_ERR_IO, "%s is not a folder",
+					   buf);
 		*p = c;
 		if (c == '\0')
 			break;

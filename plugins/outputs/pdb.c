@@ -218,23 +218,23 @@ static void destroy(void *self)
 }
 
 static const js_output_ops ops = {
-	.create = create,
-	.write = write_frame,
-	.destroy = destroy,
+    .create = create,
+    .write = write_frame,
+    .destroy = destroy,
 };
 
 static const js_plugin plugin = {
-	.abi_major = JS_ABI_MAJOR,
-	.abi_minor = JS_ABI_MINOR,
-	.abi_flags = JS_ABI_FLAGS,
-	.kind = JS_PLUGIN_OUTPUT,
-	.name = "pdb",
-	.version = "1.0",
-	.summary = "one PDB and one PSF file per frame for VMD "
-		   "(frame%06d.pdb/.psf)",
-	.params = params,
-	.nparams = JS_NPARAMS(params),
-	.ops = &ops,
+    .abi_major = JS_ABI_MAJOR,
+    .abi_minor = JS_ABI_MINOR,
+    .abi_flags = JS_ABI_FLAGS,
+    .kind = JS_PLUGIN_OUTPUT,
+    .name = "pdb",
+    .version = "1.0",
+    .summary = "one PDB and one PSF file per frame for VMD "
+	       "(frame%06d.pdb/.psf)",
+    .params = params,
+    .nparams = JS_NPARAMS(params),
+    .ops = &ops,
 };
 
 JS_PLUGIN_MODULE(&plugin)

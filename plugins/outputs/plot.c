@@ -53,31 +53,31 @@ typedef struct plot {
 } plot;
 
 static const js_param_decl params[] = {
-	{"every", JS_PT_DOUBLE, "", JS_DIM_TIME,
-	 JS_PF_MIN | JS_PF_MIN_OPEN | JS_PF_PRINTS_TOO, 0, 0, NULL,
-	 "interval between pictures of the jet (JET_STEP.png, STEP the steps "
-	 "taken; default: the jet at the end only); the statistics are "
-	 "sampled at every print time (and at these pictures) either way"},
-	{"keys", JS_PT_LIST, "", JS_DIM_NONE, 0, 0, 0, NULL,
-	 "print keys drawn against time into STATS.png at the end (none: no "
-	 "statistics picture)"},
-	{"jet", JS_PT_STRING, "jet", JS_DIM_NONE, 0, 0, 0, NULL,
-	 "JET: base name of the pictures of the jet inside run.output_dir "
-	 "(JET.png is the final jet; JET.gp the script that drew it)"},
-	{"stats", JS_PT_STRING, "stats", JS_DIM_NONE, 0, 0, 0, NULL,
-	 "STATS: base name of the statistics picture inside run.output_dir "
-	 "(STATS.png, drawn by STATS.gp)"},
-	{"width", JS_PT_INT, "1200", JS_DIM_NONE, JS_PF_MIN | JS_PF_MAX, 200,
-	 10000, NULL, "width of the pictures in pixels"},
-	{"height", JS_PT_INT, "500", JS_DIM_NONE, JS_PF_MIN | JS_PF_MAX, 150,
-	 10000, NULL,
-	 "height of the jet picture and of each row of panels of the "
-	 "statistics picture, in pixels"},
-	{"terminal", JS_PT_CHOICE, "pngcairo", JS_DIM_NONE, 0, 0, 0,
-	 "pngcairo|png", "gnuplot terminal drawing the PNG files"},
-	{"gnuplot", JS_PT_STRING, "gnuplot", JS_DIM_NONE, 0, 0, 0, NULL,
-	 "the gnuplot program: a name looked up in PATH or a path, run "
-	 "directly, without a shell (no arguments, no shell syntax)"},
+    {"every", JS_PT_DOUBLE, "", JS_DIM_TIME,
+     JS_PF_MIN | JS_PF_MIN_OPEN | JS_PF_PRINTS_TOO, 0, 0, NULL,
+     "interval between pictures of the jet (JET_STEP.png, STEP the steps "
+     "taken; default: the jet at the end only); the statistics are "
+     "sampled at every print time (and at these pictures) either way"},
+    {"keys", JS_PT_LIST, "", JS_DIM_NONE, 0, 0, 0, NULL,
+     "print keys drawn against time into STATS.png at the end (none: no "
+     "statistics picture)"},
+    {"jet", JS_PT_STRING, "jet", JS_DIM_NONE, 0, 0, 0, NULL,
+     "JET: base name of the pictures of the jet inside run.output_dir "
+     "(JET.png is the final jet; JET.gp the script that drew it)"},
+    {"stats", JS_PT_STRING, "stats", JS_DIM_NONE, 0, 0, 0, NULL,
+     "STATS: base name of the statistics picture inside run.output_dir "
+     "(STATS.png, drawn by STATS.gp)"},
+    {"width", JS_PT_INT, "1200", JS_DIM_NONE, JS_PF_MIN | JS_PF_MAX, 200, 10000,
+     NULL, "width of the pictures in pixels"},
+    {"height", JS_PT_INT, "500", JS_DIM_NONE, JS_PF_MIN | JS_PF_MAX, 150, 10000,
+     NULL,
+     "height of the jet picture and of each row of panels of the "
+     "statistics picture, in pixels"},
+    {"terminal", JS_PT_CHOICE, "pngcairo", JS_DIM_NONE, 0, 0, 0, "pngcairo|png",
+     "gnuplot terminal drawing the PNG files"},
+    {"gnuplot", JS_PT_STRING, "gnuplot", JS_DIM_NONE, 0, 0, 0, NULL,
+     "the gnuplot program: a name looked up in PATH or a path, run "
+     "directly, without a shell (no arguments, no shell syntax)"},
 };
 
 /* Runs prog with the arguments args (NULL-terminated) with execvp, not
@@ -181,8 +181,8 @@ static int gnuplot(plot *p, js_status kind, const char *const *args,
 {
 	char shown[2 * JS_PATH_MAX + 64], msg[1024];
 	int w = snprintf(shown, sizeof shown, "%s", p->gnuplot);
-	for (const char *const *a = args; *a && w >= 0 &&
-					  (size_t)w < sizeof shown; a++)
+	for (const char *const *a = args;
+	     *a && w >= 0 && (size_t)w < sizeof shown; a++)
 		w += snprintf(shown + w, sizeof shown - (size_t)w, " %s", *a);
 	if (w < 0 || (size_t)w >= sizeof shown)
 		return p->host->error(p->ctx, kind, "gnuplot command too long");
@@ -191,18 +191,19 @@ static int gnuplot(plot *p, js_status kind, const char *const *args,
 		return JS_OK;
 	if (st == 127 || st == 126)
 		return p->host->error(
-			p->ctx, kind,
-			"cannot run gnuplot ('%s' exited with %d: %s): install "
-			"it (Debian: apt-get install gnuplot-nox), give its "
-			"path as gnuplot = ... (a program, run without a "
-			"shell), or remove this section",
-			shown, st, msg[0] ? msg : "no output");
+		    p->ctx, kind,
+		    "cannot run gnuplot ('%s' exited with %d: %s): install "
+		    "it (Debian: apt-get install gnuplot-nox), give its "
+		    "path as gnuplot = ... (a program, run without a "
+		    "shell), or remove this section",
+		    shown, st, msg[0] ? msg : "no output");
 	if (st < 0)
 		return p->host->error(p->ctx, kind,
 				      "%s: '%s' could not be started or was "
 				      "killed%s%s",
 				      what, shown, msg[0] ? ": " : "", msg);
-	return p->host->error(p->ctx, kind, "%s: '%s' failed (exit status "
+	return p->host->error(p->ctx, kind,
+			      "%s: '%s' failed (exit status "
 			      "%d)%s%s",
 			      what, shown, st, msg[0] ? ": " : "", msg);
 }
@@ -218,8 +219,8 @@ static int create(const js_host *host, js_ctx *ctx, const js_params *p,
 	g->ctx = ctx;
 	g->u = host->units(ctx);
 	g->frames = host->param(p, "every")->set;
-	g->every = g->frames ? host->param(p, "every")->d / host->units(ctx)->t0
-			     : 0.0;
+	g->every =
+	    g->frames ? host->param(p, "every")->d / host->units(ctx)->t0 : 0.0;
 	g->gnuplot = host->param(p, "gnuplot")->str;
 	g->terminal = host->param(p, "terminal")->str;
 	g->jet_name = host->param(p, "jet")->str;
@@ -241,7 +242,8 @@ static int create(const js_host *host, js_ctx *ctx, const js_params *p,
 			return host->error(ctx, JS_ERR_NOMEM, "out of memory");
 	}
 	for (size_t i = 0; i < g->nkeys; i++)
-		if ((rc = host->obs_find(ctx, k->items[i], &g->keys[i])) != JS_OK)
+		if ((rc = host->obs_find(ctx, k->items[i], &g->keys[i])) !=
+		    JS_OK)
 			return rc;
 	/* only the root rank draws, so only it needs gnuplot */
 	if (!host->is_root(ctx))
@@ -279,8 +281,7 @@ static void put_quoted(FILE *f, const char *s)
 	fputc('\'', f);
 }
 
-static void put_terminal(const plot *g, FILE *f, long height,
-			 const char *png)
+static void put_terminal(const plot *g, FILE *f, long height, const char *png)
 {
 	fprintf(f, "set terminal %s size %ld,%ld noenhanced\n", g->terminal,
 		g->width, height);
@@ -303,8 +304,9 @@ static double tic_step(double v)
 static void jet_script(plot *g, FILE *f, const js_jet *jet, const char *png)
 {
 	const js_beads *s = &g->beads;
-	fprintf(f, "# the jet at t = %.10g s (step %llu), drawn by jetspin's "
-		   "plot output\n",
+	fprintf(f,
+		"# the jet at t = %.10g s (step %llu), drawn by jetspin's "
+		"plot output\n",
 		jet->t * g->u->t0, jet->nstep);
 	put_terminal(g, f, g->height, png);
 	double rmin = INFINITY, rmax = 0.0;
@@ -372,8 +374,7 @@ static void jet_script(plot *g, FILE *f, const js_jet *jet, const char *png)
 static void stats_script(plot *g, FILE *f, const char *png)
 {
 	size_t cols = g->nkeys > 1 ? 2 : 1, nr = (g->nkeys + 1) / cols;
-	fputs("# print keys against time, drawn by jetspin's plot output\n",
-	      f);
+	fputs("# print keys against time, drawn by jetspin's plot output\n", f);
 	put_terminal(g, f, g->height * (long)nr, png);
 	fputs("$stats << EOD\n", f);
 	for (size_t r = 0; r < g->nrows; r++) {
@@ -405,11 +406,11 @@ static int draw(plot *g, const char *name, const char *png_name,
 		const js_jet *jet)
 {
 	char gp[JS_PATH_MAX], png[JS_PATH_MAX], tmp[JS_PATH_MAX];
-	int rc = js_out_path(g->host, g->ctx, gp, sizeof gp, "%s/%s.gp",
-			     g->dir, name);
+	int rc = js_out_path(g->host, g->ctx, gp, sizeof gp, "%s/%s.gp", g->dir,
+			     name);
 	if (rc == JS_OK)
-		rc = js_out_path(g->host, g->ctx, tmp, sizeof tmp, "%s.tmp",
-				 gp);
+		rc =
+		    js_out_path(g->host, g->ctx, tmp, sizeof tmp, "%s.tmp", gp);
 	if (rc == JS_OK)
 		rc = js_out_path(g->host, g->ctx, png, sizeof png, "%s/%s.png",
 				 g->dir, png_name);
@@ -460,11 +461,12 @@ static int write_frame(void *self, const js_jet *jet)
 	if (!g->frames)
 		return JS_OK;
 	/* called at print times too (JS_PF_PRINTS_TOO): a picture only on the
-	 * core's schedule of `every` (loop.c), restarted as checkpoint.c does */
+	 * core's schedule of `every` (loop.c), restarted as checkpoint.c does
+	 */
 	if (g->resumed) {
 		g->resumed = 0;
-		g->next_frame = (floor(jet->t / g->every * (1.0 + 1e-12)) + 1.0) *
-				g->every;
+		g->next_frame =
+		    (floor(jet->t / g->every * (1.0 + 1e-12)) + 1.0) * g->every;
 	}
 	if (jet->t < g->next_frame - 1e-9 * g->every)
 		return JS_OK;
@@ -521,8 +523,8 @@ static int save(void *self, js_ckpt *ck)
 		rc = g->host->ckpt_write(ck, &id, sizeof id);
 	}
 	if (rc == JS_OK && g->nrows)
-		rc = g->host->ckpt_write(ck, g->rows, g->nrows * (g->nkeys + 1) *
-							       sizeof *g->rows);
+		rc = g->host->ckpt_write(
+		    ck, g->rows, g->nrows * (g->nkeys + 1) * sizeof *g->rows);
 	return rc;
 }
 
@@ -548,8 +550,10 @@ static int load(void *self, js_ckpt *ck)
 	double *rows = NULL;
 	if (rc == JS_OK && nrows) {
 		rows = malloc(nrows * w * sizeof *rows);
-		rc = rows ? g->host->ckpt_read(ck, rows, nrows * w * sizeof *rows)
-			  : g->host->error(g->ctx, JS_ERR_NOMEM, "out of memory");
+		rc =
+		    rows
+			? g->host->ckpt_read(ck, rows, nrows * w * sizeof *rows)
+			: g->host->error(g->ctx, JS_ERR_NOMEM, "out of memory");
 	}
 	if (rc == JS_OK && same) {
 		free(g->rows);
@@ -558,33 +562,34 @@ static int load(void *self, js_ckpt *ck)
 		return JS_OK;
 	}
 	if (rc == JS_OK && nrows)
-		g->host->warn(g->ctx, "keys changed on --restart: the statistics "
-				      "picture starts at the restart");
+		g->host->warn(g->ctx,
+			      "keys changed on --restart: the statistics "
+			      "picture starts at the restart");
 	free(rows);
 	return rc;
 }
 
 static const js_output_ops ops = {
-	.create = create,
-	.write = write_frame,
-	.close = close_plot,
-	.destroy = destroy,
-	.save = save,
-	.load = load,
+    .create = create,
+    .write = write_frame,
+    .close = close_plot,
+    .destroy = destroy,
+    .save = save,
+    .load = load,
 };
 
 static const js_plugin plugin = {
-	.abi_major = JS_ABI_MAJOR,
-	.abi_minor = JS_ABI_MINOR,
-	.abi_flags = JS_ABI_FLAGS,
-	.kind = JS_PLUGIN_OUTPUT,
-	.name = "plot",
-	.version = "1.0",
-	.summary = "PNG pictures of the jet and of print keys against time, "
-		   "with gnuplot",
-	.params = params,
-	.nparams = JS_NPARAMS(params),
-	.ops = &ops,
+    .abi_major = JS_ABI_MAJOR,
+    .abi_minor = JS_ABI_MINOR,
+    .abi_flags = JS_ABI_FLAGS,
+    .kind = JS_PLUGIN_OUTPUT,
+    .name = "plot",
+    .version = "1.0",
+    .summary = "PNG pictures of the jet and of print keys against time, "
+	       "with gnuplot",
+    .params = params,
+    .nparams = JS_NPARAMS(params),
+    .ops = &ops,
 };
 
 JS_PLUGIN_MODULE(&plugin)

@@ -17,16 +17,16 @@ typedef struct statdat {
 } statdat;
 
 static const js_param_decl params[] = {
-	{"keys", JS_PT_LIST, NULL, JS_DIM_NONE, 0, 0, 0, NULL,
-	 "print keys of the columns (the manual's output table); with "
-	 "several jets KEY.J is jet J's key (x.2, n.3) and KEY all jets' "
-	 "(docs/config.md \"Print keys of several jets\")"},
-	JS_TABLE_DIGITS("16"),
-	{"file", JS_PT_STRING, "statout.dat", JS_DIM_NONE, 0, 0, 0, NULL,
-	 "file name inside run.output_dir"},
-	{"format", JS_PT_CHOICE, "table", JS_DIM_NONE, 0, 0, 0, "table|csv",
-	 "table: aligned columns with a '#' header line; csv: comma "
-	 "separated with a header row"},
+    {"keys", JS_PT_LIST, NULL, JS_DIM_NONE, 0, 0, 0, NULL,
+     "print keys of the columns (the manual's output table); with "
+     "several jets KEY.J is jet J's key (x.2, n.3) and KEY all jets' "
+     "(docs/config.md \"Print keys of several jets\")"},
+    JS_TABLE_DIGITS("16"),
+    {"file", JS_PT_STRING, "statout.dat", JS_DIM_NONE, 0, 0, 0, NULL,
+     "file name inside run.output_dir"},
+    {"format", JS_PT_CHOICE, "table", JS_DIM_NONE, 0, 0, 0, "table|csv",
+     "table: aligned columns with a '#' header line; csv: comma "
+     "separated with a header row"},
 };
 
 static int create(const js_host *host, js_ctx *ctx, const js_params *p,
@@ -83,24 +83,24 @@ static void destroy(void *self)
 }
 
 static const js_output_ops ops = {
-	.create = create,
-	.write = write_row,
-	.close = close_file,
-	.destroy = destroy,
+    .create = create,
+    .write = write_row,
+    .close = close_file,
+    .destroy = destroy,
 };
 
 static const js_plugin plugin = {
-	.abi_major = JS_ABI_MAJOR,
-	.abi_minor = JS_ABI_MINOR,
-	.abi_flags = JS_ABI_FLAGS,
-	.kind = JS_PLUGIN_OUTPUT,
-	.name = "statdat",
-	.version = "1.0",
-	.summary = "statistics file of print keys at every print time "
-		   "(statout.dat)",
-	.params = params,
-	.nparams = JS_NPARAMS(params),
-	.ops = &ops,
+    .abi_major = JS_ABI_MAJOR,
+    .abi_minor = JS_ABI_MINOR,
+    .abi_flags = JS_ABI_FLAGS,
+    .kind = JS_PLUGIN_OUTPUT,
+    .name = "statdat",
+    .version = "1.0",
+    .summary = "statistics file of print keys at every print time "
+	       "(statout.dat)",
+    .params = params,
+    .nparams = JS_NPARAMS(params),
+    .ops = &ops,
 };
 
 JS_PLUGIN_MODULE(&plugin)

@@ -12,8 +12,10 @@
 #include <jetspin/jetspin.h>
 
 #define JS_TABLE_DIGITS(def)                                                   \
-	{"digits", JS_PT_INT, def, JS_DIM_NONE, JS_PF_MIN | JS_PF_MAX, 6, 17,  \
-	 NULL, "significant digits of every number"}
+	{                                                                      \
+		"digits", JS_PT_INT, def, JS_DIM_NONE, JS_PF_MIN | JS_PF_MAX,  \
+		    6, 17, NULL, "significant digits of every number"          \
+	}
 
 typedef struct js_table {
 	const js_host *host;
@@ -118,10 +120,9 @@ static inline int js_table_row(js_table *t, FILE *f, const char *what,
 	int bad = fflush(f) != 0;
 	int e = errno;
 	if (bad || ferror(f))
-		return t->host->error(t->ctx, JS_ERR_IO,
-				      "cannot write row %lu to %s: %s", t->rows,
-				      what, bad && e ? strerror(e)
-						     : "write error");
+		return t->host->error(
+		    t->ctx, JS_ERR_IO, "cannot write row %lu to %s: %s",
+		    t->rows, what, bad && e ? strerror(e) : "write error");
 	return JS_OK;
 }
 

@@ -45,14 +45,14 @@ typedef struct vtk {
 } vtk;
 
 static const js_param_decl params[] = {
-	{"every", JS_PT_DOUBLE, "", JS_DIM_TIME, JS_PF_MIN | JS_PF_MIN_OPEN, 0,
-	 0, NULL, "interval between frames (default: every print time)"},
-	{"prefix", JS_PT_STRING, "jet_", JS_DIM_NONE, 0, 0, 0, NULL,
-	 "start of the frame file names inside run.output_dir, followed by "
-	 "the frame number and .vtp; may name a subfolder (vtk/jet_)"},
-	{"collection", JS_PT_STRING, "jet.pvd", JS_DIM_NONE, 0, 0, 0, NULL,
-	 "ParaView collection file inside run.output_dir listing every frame "
-	 "with its time"},
+    {"every", JS_PT_DOUBLE, "", JS_DIM_TIME, JS_PF_MIN | JS_PF_MIN_OPEN, 0, 0,
+     NULL, "interval between frames (default: every print time)"},
+    {"prefix", JS_PT_STRING, "jet_", JS_DIM_NONE, 0, 0, 0, NULL,
+     "start of the frame file names inside run.output_dir, followed by "
+     "the frame number and .vtp; may name a subfolder (vtk/jet_)"},
+    {"collection", JS_PT_STRING, "jet.pvd", JS_DIM_NONE, 0, 0, 0, NULL,
+     "ParaView collection file inside run.output_dir listing every frame "
+     "with its time"},
 };
 
 static int create(const js_host *host, js_ctx *ctx, const js_params *p,
@@ -93,8 +93,8 @@ static void write_array(FILE *f, const char *name, const js_beads *s,
 		"format=\"ascii\">\n",
 		name);
 	for (size_t i = 0; i < s->n; i++) {
-		const double *row = (const double *)((const char *)&s->b[i] +
-						     off);
+		const double *row =
+		    (const double *)((const char *)&s->b[i] + off);
 		fprintf(f, "%s%.12g", i % 6 ? " " : "          ", *row);
 		if (i % 6 == 5 || i + 1 == s->n)
 			fputc('\n', f);
@@ -111,8 +111,8 @@ static void write_vectors(FILE *f, const char *name, const js_beads *s,
 		fprintf(f, " Name=\"%s\"", name);
 	fprintf(f, " NumberOfComponents=\"3\" format=\"ascii\">\n");
 	for (size_t i = 0; i < s->n; i++) {
-		const double *r = (const double *)((const char *)&s->b[i] +
-						   off);
+		const double *r =
+		    (const double *)((const char *)&s->b[i] + off);
 		fprintf(f, "%s  %.12g %.12g %.12g\n", indent, r[0], r[1], r[2]);
 	}
 	fprintf(f, "%s</DataArray>\n", indent);
@@ -196,21 +196,23 @@ static void write_piece(vtk *v, FILE *f, double t, const js_jet *jet)
 	size_t lines = 0;
 	for (size_t j = 0; j < s->njets; j++)
 		lines += line_points(s, j) ? 1 : 0;
-	fprintf(f, "<?xml version=\"1.0\"?>\n"
-		   "<VTKFile type=\"PolyData\" version=\"0.1\" "
-		   "byte_order=\"LittleEndian\">\n"
-		   "  <PolyData>\n"
-		   "    <FieldData>\n"
-		   "      <DataArray type=\"Float64\" Name=\"TimeValue\" "
-		   "NumberOfTuples=\"1\" format=\"ascii\">%.15g</DataArray>\n"
-		   "    </FieldData>\n",
+	fprintf(f,
+		"<?xml version=\"1.0\"?>\n"
+		"<VTKFile type=\"PolyData\" version=\"0.1\" "
+		"byte_order=\"LittleEndian\">\n"
+		"  <PolyData>\n"
+		"    <FieldData>\n"
+		"      <DataArray type=\"Float64\" Name=\"TimeValue\" "
+		"NumberOfTuples=\"1\" format=\"ascii\">%.15g</DataArray>\n"
+		"    </FieldData>\n",
 		t);
 	fprintf(f,
 		"    <Piece NumberOfPoints=\"%zu\" NumberOfVerts=\"0\" "
 		"NumberOfLines=\"%zu\" NumberOfStrips=\"0\" "
 		"NumberOfPolys=\"0\">\n",
 		s->n, lines);
-	fprintf(f, "      <PointData Scalars=\"radius\" Vectors=\"velocity\">\n");
+	fprintf(f,
+		"      <PointData Scalars=\"radius\" Vectors=\"velocity\">\n");
 	write_array(f, "radius", s, offsetof(js_bead, radius));
 	write_array(f, "stress", s, offsetof(js_bead, stress));
 	write_vectors(f, "velocity", s, offsetof(js_bead, vx), "        ");
@@ -310,7 +312,8 @@ static int save(void *self, js_ckpt *ck)
 	uint64_t n = v->nframes;
 	int rc = v->host->ckpt_write(ck, &n, sizeof n);
 	if (rc == JS_OK && n)
-		rc = v->host->ckpt_write(ck, v->times, v->nframes * sizeof *v->times);
+		rc = v->host->ckpt_write(ck, v->times,
+					 v->nframes * sizeof *v->times);
 	return rc;
 }
 
@@ -338,25 +341,25 @@ static int load(void *self, js_ckpt *ck)
 }
 
 static const js_output_ops ops = {
-	.create = create,
-	.write = write_frame,
-	.destroy = destroy,
-	.save = save,
-	.load = load,
+    .create = create,
+    .write = write_frame,
+    .destroy = destroy,
+    .save = save,
+    .load = load,
 };
 
 static const js_plugin plugin = {
-	.abi_major = JS_ABI_MAJOR,
-	.abi_minor = JS_ABI_MINOR,
-	.abi_flags = JS_ABI_FLAGS,
-	.kind = JS_PLUGIN_OUTPUT,
-	.name = "vtk",
-	.version = "1.0",
-	.summary = "the jet for ParaView: one .vtp file per frame and a .pvd "
-		   "collection",
-	.params = params,
-	.nparams = JS_NPARAMS(params),
-	.ops = &ops,
+    .abi_major = JS_ABI_MAJOR,
+    .abi_minor = JS_ABI_MINOR,
+    .abi_flags = JS_ABI_FLAGS,
+    .kind = JS_PLUGIN_OUTPUT,
+    .name = "vtk",
+    .version = "1.0",
+    .summary = "the jet for ParaView: one .vtp file per frame and a .pvd "
+	       "collection",
+    .params = params,
+    .nparams = JS_NPARAMS(params),
+    .ops = &ops,
 };
 
 JS_PLUGIN_MODULE(&plugin)

@@ -23,15 +23,14 @@ typedef struct xyz {
 } xyz;
 
 static const js_param_decl params[] = {
-	{"every", JS_PT_DOUBLE, NULL, JS_DIM_TIME, JS_PF_MIN | JS_PF_MIN_OPEN,
-	 0, 0, NULL, "interval between frames"},
-	{"maxnum", JS_PT_INT, "100", JS_DIM_NONE, JS_PF_MIN | JS_PF_MAX, 1, 1e7,
-	 NULL,
-	 "atoms per frame: beads from the leading one, padded at the origin"},
-	{"rescale", JS_PT_DOUBLE, "1", JS_DIM_NONE, JS_PF_MIN | JS_PF_MIN_OPEN,
-	 0, 0, NULL, "factor applied to the coordinates in cm"},
-	{"file", JS_PT_STRING, "traj.xyz", JS_DIM_NONE, 0, 0, 0, NULL,
-	 "file name inside run.output_dir"},
+    {"every", JS_PT_DOUBLE, NULL, JS_DIM_TIME, JS_PF_MIN | JS_PF_MIN_OPEN, 0, 0,
+     NULL, "interval between frames"},
+    {"maxnum", JS_PT_INT, "100", JS_DIM_NONE, JS_PF_MIN | JS_PF_MAX, 1, 1e7,
+     NULL, "atoms per frame: beads from the leading one, padded at the origin"},
+    {"rescale", JS_PT_DOUBLE, "1", JS_DIM_NONE, JS_PF_MIN | JS_PF_MIN_OPEN, 0,
+     0, NULL, "factor applied to the coordinates in cm"},
+    {"file", JS_PT_STRING, "traj.xyz", JS_DIM_NONE, 0, 0, 0, NULL,
+     "file name inside run.output_dir"},
 };
 
 static int create(const js_host *host, js_ctx *ctx, const js_params *p,
@@ -96,24 +95,24 @@ static void destroy(void *self)
 }
 
 static const js_output_ops ops = {
-	.create = create,
-	.write = write_frame,
-	.close = close_file,
-	.destroy = destroy,
+    .create = create,
+    .write = write_frame,
+    .close = close_file,
+    .destroy = destroy,
 };
 
 static const js_plugin plugin = {
-	.abi_major = JS_ABI_MAJOR,
-	.abi_minor = JS_ABI_MINOR,
-	.abi_flags = JS_ABI_FLAGS,
-	.kind = JS_PLUGIN_OUTPUT,
-	.name = "xyz",
-	.version = "1.0",
-	.summary = "trajectory in XYZ format with a constant atom count "
-		   "(traj.xyz)",
-	.params = params,
-	.nparams = JS_NPARAMS(params),
-	.ops = &ops,
+    .abi_major = JS_ABI_MAJOR,
+    .abi_minor = JS_ABI_MINOR,
+    .abi_flags = JS_ABI_FLAGS,
+    .kind = JS_PLUGIN_OUTPUT,
+    .name = "xyz",
+    .version = "1.0",
+    .summary = "trajectory in XYZ format with a constant atom count "
+	       "(traj.xyz)",
+    .params = params,
+    .nparams = JS_NPARAMS(params),
+    .ops = &ops,
 };
 
 JS_PLUGIN_MODULE(&plugin)

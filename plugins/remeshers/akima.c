@@ -62,11 +62,11 @@
  * each old bead's value goes unchanged to the new bead whose element holds
  * the old bead's arc-length position. The original shifted the kept
  * volumes by one or two indices and lost that many beads' worth per
- * refinement (spec §8.2, §11.11): not reproduced. Its decision guard (refine only when the estimated bead
- * count grows) is kept in this form: a remesh must give the stretch more
- * elements than it had (estimated from the polygon before any fitting, so
- * the test costs O(n)). That matters with spacing = threshold, the
- * original's choice, where resampling would otherwise merge short elements
+ * refinement (spec §8.2, §11.11): not reproduced. Its decision guard (refine
+ * only when the estimated bead count grows) is kept in this form: a remesh must
+ * give the stretch more elements than it had (estimated from the polygon before
+ * any fitting, so the test costs O(n)). That matters with spacing = threshold,
+ * the original's choice, where resampling would otherwise merge short elements
  * into long ones or just shuffle beads; with the default spacing it only
  * leaves alone a long element among many much shorter than l_step.
  *
@@ -94,7 +94,7 @@ typedef struct ak_self {
 	const js_host *host;
 	js_ctx *ctx;
 	double threshold, spacing, every, start, anchor; /* internal units */
-	double lstep;       /* l_step, internal */
+	double lstep;					 /* l_step, internal */
 	js_bead_comp tag;   /* `anchor`: 1 on an anchor bead */
 	js_bead_comp fresh; /* `anchor_new`: 1 on a bead not yet seen */
 	double since;	    /* inserted length since the last tag; -1 before
@@ -104,57 +104,56 @@ typedef struct ak_self {
 	double min_frac;    /* shortest new element, in units of spacing */
 	int lose_volume;    /* volume_loss = original */
 	double next_due;    /* earliest time of the next test */
-	double t0;          /* time unit, s, for messages */
+	double t0;	    /* time unit, s, for messages */
 	unsigned long long retry; /* no test before this step (after a skip) */
 	int warned;
 } ak_self;
 
 static const js_param_decl ak_params[] = {
-	{"threshold", JS_PT_DOUBLE, NULL, JS_DIM_LENGTH,
-	 JS_PF_MIN | JS_PF_MIN_OPEN, 0.0, 0.0, NULL,
-	 "remesh when an element of the free jet is longer than this"},
-	{"every", JS_PT_DOUBLE, "0", JS_DIM_TIME, JS_PF_MIN, 0.0, 0.0, NULL,
-	 "shortest time between two remeshes; 0 tests at every step (an O(n) "
-	 "scan). After a remesh the test waits this long, then runs at every "
-	 "step until the next remesh, as the original's counter did (1.20 "
-	 "defaulted to 100 time steps, 1.21 made it mandatory)"},
-	{"start", JS_PT_DOUBLE, "0", JS_DIM_TIME, JS_PF_MIN, 0.0, 0.0, NULL,
-	 "no remeshing before this time"},
-	{"spacing", JS_PT_DOUBLE, "", JS_DIM_LENGTH,
-	 JS_PF_MIN | JS_PF_MIN_OPEN, 0.0, 0.0, NULL,
-	 "element length of the new mesh, at most the threshold; default "
-	 "l_step (the manual); the original spaced at the threshold"},
-	{"anchor", JS_PT_DOUBLE, "", JS_DIM_LENGTH,
-	 JS_PF_MIN | JS_PF_MIN_OPEN, 0.0, 0.0, NULL,
-	 "tag one inserted bead per this much inserted jet (and the initial "
-	 "jet's interior beads this far apart); tagged beads are material "
-	 "anchors that every remesh keeps in place and splits the stretch at "
-	 "(the original's `dynamic refinement anchor`; its default was 5 "
-	 "l_step; default here: none). Shorter than l_step: 5 l_step, as the "
-	 "original"},
-	{"corner", JS_PT_DOUBLE, "90", JS_DIM_NONE, JS_PF_MIN | JS_PF_MAX,
-	 0.0, 180.0, NULL,
-	 "turning angle (degrees) above which a bead is kept and the spline "
-	 "broken there"},
-	{"min_fraction", JS_PT_DOUBLE, "0.25", JS_DIM_NONE,
-	 JS_PF_MIN | JS_PF_MIN_OPEN | JS_PF_MAX | JS_PF_MAX_OPEN, 0.0, 1.0,
-	 NULL,
-	 "new elements shorter than this fraction of the spacing are merged "
-	 "with a neighbour"},
-	{"volume_loss", JS_PT_CHOICE, "none", JS_DIM_NONE, 0, 0.0, 0.0,
-	 "none|original",
-	 "none: the jet keeps its volume, mass and charge (the manual); "
-	 "original: as the original code (spec section 8.2), the kept "
-	 "nozzle-side volumes move one bead towards the nozzle (two while no "
-	 "bead is frozen) and the last ones are dropped, so each remesh loses "
-	 "about one inserted bead of volume, mass and charge"},
+    {"threshold", JS_PT_DOUBLE, NULL, JS_DIM_LENGTH, JS_PF_MIN | JS_PF_MIN_OPEN,
+     0.0, 0.0, NULL,
+     "remesh when an element of the free jet is longer than this"},
+    {"every", JS_PT_DOUBLE, "0", JS_DIM_TIME, JS_PF_MIN, 0.0, 0.0, NULL,
+     "shortest time between two remeshes; 0 tests at every step (an O(n) "
+     "scan). After a remesh the test waits this long, then runs at every "
+     "step until the next remesh, as the original's counter did (1.20 "
+     "defaulted to 100 time steps, 1.21 made it mandatory)"},
+    {"start", JS_PT_DOUBLE, "0", JS_DIM_TIME, JS_PF_MIN, 0.0, 0.0, NULL,
+     "no remeshing before this time"},
+    {"spacing", JS_PT_DOUBLE, "", JS_DIM_LENGTH, JS_PF_MIN | JS_PF_MIN_OPEN,
+     0.0, 0.0, NULL,
+     "element length of the new mesh, at most the threshold; default "
+     "l_step (the manual); the original spaced at the threshold"},
+    {"anchor", JS_PT_DOUBLE, "", JS_DIM_LENGTH, JS_PF_MIN | JS_PF_MIN_OPEN, 0.0,
+     0.0, NULL,
+     "tag one inserted bead per this much inserted jet (and the initial "
+     "jet's interior beads this far apart); tagged beads are material "
+     "anchors that every remesh keeps in place and splits the stretch at "
+     "(the original's `dynamic refinement anchor`; its default was 5 "
+     "l_step; default here: none). Shorter than l_step: 5 l_step, as the "
+     "original"},
+    {"corner", JS_PT_DOUBLE, "90", JS_DIM_NONE, JS_PF_MIN | JS_PF_MAX, 0.0,
+     180.0, NULL,
+     "turning angle (degrees) above which a bead is kept and the spline "
+     "broken there"},
+    {"min_fraction", JS_PT_DOUBLE, "0.25", JS_DIM_NONE,
+     JS_PF_MIN | JS_PF_MIN_OPEN | JS_PF_MAX | JS_PF_MAX_OPEN, 0.0, 1.0, NULL,
+     "new elements shorter than this fraction of the spacing are merged "
+     "with a neighbour"},
+    {"volume_loss", JS_PT_CHOICE, "none", JS_DIM_NONE, 0, 0.0, 0.0,
+     "none|original",
+     "none: the jet keeps its volume, mass and charge (the manual); "
+     "original: as the original code (spec section 8.2), the kept "
+     "nozzle-side volumes move one bead towards the nozzle (two while no "
+     "bead is frozen) and the last ones are dropped, so each remesh loses "
+     "about one inserted bead of volume, mass and charge"},
 };
 
 static const js_bead_decl ak_beads[] = {
-	{"anchor", JS_DIM_NONE, JS_BEAD_EXTENSIVE | JS_BEAD_DISCRETE, 0.0,
-	 "1 on an anchor bead of the dynamic refinement (remesh.anchor)"},
-	{"anchor_new", JS_DIM_NONE, 0, 1.0,
-	 "1 on a bead the remesher has not yet seen (for the anchor tags)"},
+    {"anchor", JS_DIM_NONE, JS_BEAD_EXTENSIVE | JS_BEAD_DISCRETE, 0.0,
+     "1 on an anchor bead of the dynamic refinement (remesh.anchor)"},
+    {"anchor_new", JS_DIM_NONE, 0, 1.0,
+     "1 on a bead the remesher has not yet seen (for the anchor tags)"},
 };
 
 static int ak_create(const js_host *host, js_ctx *ctx, const js_params *p,
@@ -175,10 +174,10 @@ static int ak_create(const js_host *host, js_ctx *ctx, const js_params *p,
 	double sp = spacing->set ? spacing->s : u->Lstep;
 	if (!(sp > 0.0) || sp > thr->s)
 		return host->error(
-			ctx, JS_ERR_CONFIG,
-			"spacing %g cm is longer than threshold %g cm: every "
-			"remesh would leave elements to remesh again",
-			sp * u->L0, thr->d);
+		    ctx, JS_ERR_CONFIG,
+		    "spacing %g cm is longer than threshold %g cm: every "
+		    "remesh would leave elements to remesh again",
+		    sp * u->L0, thr->d);
 	ak_self *s = calloc(1, sizeof *s);
 	if (!s)
 		return host->error(ctx, JS_ERR_NOMEM, "out of memory");
@@ -226,8 +225,8 @@ static void ak_destroy(void *self)
  * masses and charges follow the volumes at the jet's densities. Rows
  * a..r0-1 are the new elements, r0 the first kept one, nn the new bead
  * count. */
-static void lose_volume_as_original(js_jet *jet, size_t a, size_t r0,
-				    size_t nn, double Vreplaced)
+static void lose_volume_as_original(js_jet *jet, size_t a, size_t r0, size_t nn,
+				    double Vreplaced)
 {
 	const size_t shift = a > 0 ? 1 : 2;
 	if (r0 + shift >= nn)
@@ -362,9 +361,9 @@ static int fit_init(ak_fit *f, const double *x, const double *y, size_t n)
 	}
 	if (n < 2)
 		return JS_OK;
-	const gsl_interp_type *t = n >= gsl_interp_type_min_size(gsl_interp_akima)
-					   ? gsl_interp_akima
-					   : gsl_interp_linear;
+	const gsl_interp_type *t =
+	    n >= gsl_interp_type_min_size(gsl_interp_akima) ? gsl_interp_akima
+							    : gsl_interp_linear;
 	f->g = gsl_interp_alloc(t, n);
 	if (!f->g)
 		return JS_ERR_NOMEM;
@@ -411,38 +410,39 @@ static double fit_eval_ext(const ak_fit *f, double s)
 	return y < f->ymin ? f->ymin : y > f->ymax ? f->ymax : y;
 }
 
-/* ---- the remesh ------------------------------------------------------------ */
+/* ---- the remesh ------------------------------------------------------------
+ */
 
 /* Work arrays of one remesh, all freed by work_free. */
 typedef struct ak_work {
-	int dim, npos;        /* 1 or 3, and the position components */
-	size_t n, ne;         /* beads; elements of the chain */
-	int blocked;          /* a bead is blocked at the nozzle */
-	size_t a, b, ib;      /* the stretch: elements a..b-1; ib = b - a */
-	js_state_view v;      /* the jet's state before the remesh */
-	double *src[6];       /* its bead components */
-	double eps;           /* arc lengths closer than this coincide */
-	size_t me;            /* element data of the window */
-	double vold;          /* volume of the replaced elements */
-	int ncp;              /* bead components: x[,y,z], vx[,vy,vz] */
-	size_t K;             /* knots of the fit window */
-	size_t *row;          /* jet row of each knot */
-	double *S;            /* arc length of each knot from bead a */
-	double *kc[6];        /* knot components */
+	int dim, npos;	 /* 1 or 3, and the position components */
+	size_t n, ne;	 /* beads; elements of the chain */
+	int blocked;	 /* a bead is blocked at the nozzle */
+	size_t a, b, ib; /* the stretch: elements a..b-1; ib = b - a */
+	js_state_view v; /* the jet's state before the remesh */
+	double *src[6];	 /* its bead components */
+	double eps;	 /* arc lengths closer than this coincide */
+	size_t me;	 /* element data of the window */
+	double vold;	 /* volume of the replaced elements */
+	int ncp;	 /* bead components: x[,y,z], vx[,vy,vz] */
+	size_t K;	 /* knots of the fit window */
+	size_t *row;	 /* jet row of each knot */
+	double *S;	 /* arc length of each knot from bead a */
+	double *kc[6];	 /* knot components */
 	unsigned char *corner, *fixed;
-	size_t P, pcap;       /* points of the new stretch, a and b included */
-	double *ps;           /* arc-length coordinate of each point */
-	size_t *pold;         /* knot index of a kept old bead, or AK_NEW */
-	double *pc[6];        /* point components */
-	double *fx, *fy[6];   /* deduplicated knots of one piece */
-	double *ts, *tl;      /* arc-length table of one segment */
+	size_t P, pcap;	    /* points of the new stretch, a and b included */
+	double *ps;	    /* arc-length coordinate of each point */
+	size_t *pold;	    /* knot index of a kept old bead, or AK_NEW */
+	double *pc[6];	    /* point components */
+	double *fx, *fy[6]; /* deduplicated knots of one piece */
+	double *ts, *tl;    /* arc-length table of one segment */
 	size_t tcap;
-	double *ex, *ey[4];   /* element data: midpoint, st, radius, m/V, q/V */
-	size_t *erow;         /* jet row of each element datum */
+	double *ex, *ey[4]; /* element data: midpoint, st, radius, m/V, q/V */
+	size_t *erow;	    /* jet row of each element datum */
 	double *est, *evol, *em, *eq, *elen; /* new elements */
-	size_t ncomps;        /* the plugins' per-bead components */
+	size_t ncomps; /* the plugins' per-bead components */
 	js_bead_info *comps;
-	double *ecomp;        /* their values on the new elements, E each */
+	double *ecomp; /* their values on the new elements, E each */
 } ak_work;
 
 static void work_free(ak_work *w)
@@ -561,7 +561,8 @@ static int place_segment(ak_work *w, const ak_fit *fit, size_t i, size_t j,
 					  : s0 + len * ((double)m / (double)M);
 			double d2 = 0.0;
 			for (int c = 0; c < npos; c++) {
-				cur[c] = m == M ? w->kc[c][j] : fit_eval(&fit[c], t);
+				cur[c] =
+				    m == M ? w->kc[c][j] : fit_eval(&fit[c], t);
 				double d = cur[c] - prev[c];
 				d2 += d * d;
 				prev[c] = cur[c];
@@ -611,7 +612,8 @@ static int merge_short(ak_work *w, double lim, int dim)
 		size_t jmin = AK_NEW;
 		double lmin = lim;
 		for (size_t j = 0; j + 1 < w->P; j++) {
-			if (w->pold[j] != AK_NEW && w->pold[j + 1] == w->pold[j] + 1)
+			if (w->pold[j] != AK_NEW &&
+			    w->pold[j + 1] == w->pold[j] + 1)
 				continue;
 			double l = pt_dist(w, j, j + 1, dim);
 			if (l < lmin) {
@@ -659,9 +661,8 @@ static void move_discrete(const ak_work *w, const double *old, size_t nr,
  * stress, extensive ones like the mass (per volume, times the new volumes,
  * their sum over the replaced rows ro..ro+nr-1 conserved), discrete ones
  * moved whole (move_discrete). */
-static int remesh_components(const ak_self *s, const js_jet *jet,
-			     ak_work *w, size_t me, size_t E, size_t ro,
-			     size_t nr)
+static int remesh_components(const ak_self *s, const js_jet *jet, ak_work *w,
+			     size_t me, size_t E, size_t ro, size_t nr)
 {
 	const js_host *host = s->host;
 	w->ncomps = host->bead_count(s->ctx);
@@ -692,7 +693,8 @@ static int remesh_components(const ak_self *s, const js_jet *jet,
 			return rc;
 		double *out = w->ecomp + c * E;
 		for (size_t j = 0; j < E; j++) {
-			out[j] = fit_eval_ext(&f, 0.5 * (w->ps[j] + w->ps[j + 1]));
+			out[j] =
+			    fit_eval_ext(&f, 0.5 * (w->ps[j] + w->ps[j + 1]));
 			if (bounded)
 				out[j] = clamp(out[j], f.ymin, f.ymax);
 			if (ext)
@@ -712,8 +714,10 @@ static int remesh_components(const ak_self *s, const js_jet *jet,
 }
 
 /* Outcomes of the steps of a remesh besides JS_OK and the errors. */
-enum { AK_SKIP = 1, /* nothing to remesh */
-       AK_ABANDON = 2 /* the new mesh would be bad: keep the old one */ };
+enum {
+	AK_SKIP = 1,   /* nothing to remesh */
+	AK_ABANDON = 2 /* the new mesh would be bad: keep the old one */
+};
 
 /* The stretch to remesh: elements a..b-1, from the first bead after the
  * frozen ones to the last element longer than the threshold. */
@@ -984,7 +988,8 @@ static void tail_copy(js_jet *jet, double *save, size_t tail, size_t r,
 	const size_t nc = (size_t)jet->ncomp;
 	double *cols[3] = {jet->m, jet->q, jet->vol};
 	for (size_t c = 0; c < nc + 3; c++) {
-		double *row = c < nc ? jet->state + c * n + r : cols[c - nc] + r;
+		double *row =
+		    c < nc ? jet->state + c * n + r : cols[c - nc] + r;
 		double *keep = save + c * tail;
 		if (back)
 			memcpy(row, keep, tail * sizeof *save);
@@ -999,12 +1004,12 @@ static int write_chain(ak_self *s, js_jet *jet, ak_work *w)
 {
 	const size_t n = w->n, a = w->a, P = w->P, E = P - 1;
 	const size_t tail = n - w->b, nn = n - (w->b - a - 1) + (P - 2);
-	double *save = malloc(((size_t)jet->ncomp + 3) * (tail ? tail : 1) *
-			      sizeof *save);
+	double *save =
+	    malloc(((size_t)jet->ncomp + 3) * (tail ? tail : 1) * sizeof *save);
 	unsigned char *sfr = malloc(tail ? tail : 1);
-	int rc = save && sfr ? JS_OK
-			     : s->host->error(s->ctx, JS_ERR_NOMEM,
-					      "out of memory");
+	int rc = save && sfr
+		     ? JS_OK
+		     : s->host->error(s->ctx, JS_ERR_NOMEM, "out of memory");
 	if (rc == JS_OK) {
 		tail_copy(jet, save, tail, w->b, n, 0);
 		memcpy(sfr, jet->frozen + w->b, tail);
@@ -1028,7 +1033,7 @@ static int write_chain(ak_self *s, js_jet *jet, ak_work *w)
 			jet->q[r] = w->eq[j];
 			for (size_t c = 0; c < w->ncomps; c++)
 				js_bead_values(jet, w->comps[c].bead)[r] =
-					w->ecomp[c * E + j];
+				    w->ecomp[c * E + j];
 		}
 		const size_t r0 = a + E;
 		tail_copy(jet, save, tail, r0, nn, 1);
@@ -1072,12 +1077,13 @@ static int ak_remesh(ak_self *s, js_jet *jet, int *changed)
 	work_free(&w);
 	if (rc == AK_ABANDON) {
 		if (!s->warned)
-			s->host->warn(s->ctx,
-				      "remesh at t = %g s skipped: the new mesh "
-				      "would have an element shorter than %g "
-				      "spacing or a non-finite value; retried "
-				      "after 100 steps (warned once)",
-				      jet->t * s->t0, s->min_frac);
+			s->host->warn(
+			    s->ctx,
+			    "remesh at t = %g s skipped: the new mesh "
+			    "would have an element shorter than %g "
+			    "spacing or a non-finite value; retried "
+			    "after 100 steps (warned once)",
+			    jet->t * s->t0, s->min_frac);
 		s->warned = 1;
 		/* the same jet would fail again at the next step: give it
 		 * time */

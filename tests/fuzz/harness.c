@@ -31,7 +31,7 @@
 
 static js_registry g_reg;
 static int g_ready;
-static FILE *g_null; /* legacy warnings go through the real code path */
+static FILE *g_null;   /* legacy warnings go through the real code path */
 static js_comm g_comm; /* one communicator (MPI is initialised once) */
 
 int jsf_init(const char *plugin_dir)
@@ -109,11 +109,13 @@ static int bind_section(js_run *r, const char *sec, js_ctx **out)
 			 pe->line, sec);
 	} else if (sk->mandatory_plugin) {
 		return js_diag_set(d, JS_ERR_CONFIG,
-				   "%s: missing mandatory value: plugin", where);
+				   "%s: missing mandatory value: plugin",
+				   where);
 	} else {
 		name = sk->def ? sk->def : sec + strlen(sk->name);
 	}
-	const js_plugin *p = js_registry_find(&r->reg, sk->kind, name, where, d);
+	const js_plugin *p =
+	    js_registry_find(&r->reg, sk->kind, name, where, d);
 	if (!p)
 		return JS_ERR_CONFIG;
 	js_ctx *c = calloc(1, sizeof *c);
@@ -137,8 +139,7 @@ static int bind_section(js_run *r, const char *sec, js_ctx **out)
 	return JS_OK;
 }
 
-typedef int (*create_fn)(const js_host *, js_ctx *, const js_params *,
-			 void **);
+typedef int (*create_fn)(const js_host *, js_ctx *, const js_params *, void **);
 
 static create_fn create_of(const js_plugin *p)
 {
@@ -159,11 +160,12 @@ static create_fn create_of(const js_plugin *p)
 static int create_ctx(js_run *r, js_ctx *c)
 {
 	create_fn fn = create_of(c->plugin);
-	int rc = fn ? fn(js_host_for_kind(c->plugin->kind), c, c->params,
-			 &c->self)
-		    : JS_ERR;
+	int rc =
+	    fn ? fn(js_host_for_kind(c->plugin->kind), c, c->params, &c->self)
+	       : JS_ERR;
 	if (rc != JS_OK && r->d->status == JS_OK)
-		js_diag_set(r->d, rc, "[%s] %s: could not be created (status %d)",
+		js_diag_set(r->d, rc,
+			    "[%s] %s: could not be created (status %d)",
 			    c->section, c->plugin->name, rc);
 	return rc == JS_OK ? JS_OK : r->d->status;
 }
@@ -171,8 +173,9 @@ static int create_ctx(js_run *r, js_ctx *c)
 /* Outputs whose create() neither writes nor starts anything. */
 static int output_safe(const js_plugin *p)
 {
-	static const char *const ok[] = {"log", "statdat", "xyz", "frames",
-					 "checkpoint", "extxyz", "vtk", "pdb"};
+	static const char *const ok[] = {"log",	   "statdat",	 "xyz",
+					 "frames", "checkpoint", "extxyz",
+					 "vtk",	   "pdb"};
 	for (size_t i = 0; i < sizeof ok / sizeof ok[0]; i++)
 		if (strcmp(p->name, ok[i]) == 0)
 			return 1;
@@ -227,11 +230,11 @@ static int setup(js_run *r)
 	    js_params_build(&r->jet_p, &r->cfg, "jet", js_jet_decl,
 			    js_jet_ndecl, NULL, NULL, d) != JS_OK)
 		return d->status;
-	r->dim = strcmp(js_params_get(r->run_p, "model")->str, "1d") == 0 ? 1
-									   : 3;
+	r->dim =
+	    strcmp(js_params_get(r->run_p, "model")->str, "1d") == 0 ? 1 : 3;
 	r->seed = (unsigned long)js_params_get(r->run_p, "seed")->i;
 	r->check_ranks =
-		(unsigned long long)js_params_get(r->run_p, "check_ranks")->i;
+	    (unsigned long long)js_params_get(r->run_p, "check_ranks")->i;
 	if (js_units_from_jet(r, d) != JS_OK)
 		return d->status;
 	js_params_rescale(r->run_p, &r->units);
@@ -254,9 +257,9 @@ static int setup(js_run *r)
 		    !strcmp(name, "nozzle_array") || js_section_kind(name))
 			continue;
 		(void)js_edit_distance(name, "output.NAME");
-		return js_diag_set(d, JS_ERR_CONFIG,
-				   "%s:%d: [%s]: unknown section",
-				   r->cfg.sec[s].file, r->cfg.sec[s].line, name);
+		return js_diag_set(
+		    d, JS_ERR_CONFIG, "%s:%d: [%s]: unknown section",
+		    r->cfg.sec[s].file, r->cfg.sec[s].line, name);
 	}
 	int have_nozzle = 0;
 	for (size_t s = 0; s < r->cfg.nsec; s++) {
@@ -357,22 +360,22 @@ static int setup(js_run *r)
 	}
 	for (size_t k = 0; k < r->noutputs; k++) {
 		const js_value *every =
-			js_params_get(r->outputs[k]->params, "every");
+		    js_params_get(r->outputs[k]->params, "every");
 		if (every && every->set) {
 			r->outputs[k]->every = every->d / r->units.t0;
 			if (r->outputs[k]->every < r->dt * (1.0 - 1e-9))
 				return js_diag_set(d, JS_ERR_CONFIG,
-						   "%s:%d: %s.every", every->file,
-						   every->line,
+						   "%s:%d: %s.every",
+						   every->file, every->line,
 						   r->outputs[k]->section);
 		}
 	}
 	for (size_t a = 0; a < r->noutputs; a++)
 		for (size_t b = a + 1; b < r->noutputs; b++) {
 			const js_value *fa =
-				js_params_get(r->outputs[a]->params, "file");
+			    js_params_get(r->outputs[a]->params, "file");
 			const js_value *fb =
-				js_params_get(r->outputs[b]->params, "file");
+			    js_params_get(r->outputs[b]->params, "file");
 			if (fa && fb && fa->set && fb->set && fa->str &&
 			    fb->str && !strcmp(fa->str, fb->str))
 				return js_diag_set(d, JS_ERR_CONFIG,
@@ -387,7 +390,8 @@ static int setup(js_run *r)
 	return JS_OK;
 }
 
-/* ---- one input -------------------------------------------------------------- */
+/* ---- one input --------------------------------------------------------------
+ */
 
 static int read_input(js_run *r, const uint8_t *data, size_t size, int format)
 {
@@ -396,23 +400,21 @@ static int read_input(js_run *r, const uint8_t *data, size_t size, int format)
 	 * written, truncated, stat'ed and opened by path) was a sixth of
 	 * fuzz_legacy's time in system calls */
 	static char empty[1];
-	FILE *fp = size ? fmemopen((void *)data, size, "r")
-			: fmemopen(empty, 1, "r");
+	FILE *fp =
+	    size ? fmemopen((void *)data, size, "r") : fmemopen(empty, 1, "r");
 	if (!fp)
 		abort();
 	if (!size)
 		(void)fgetc(fp); /* at the end: an empty file */
-	int rc = format == JSF_LEGACY
-			 ? js_legacy_read_stream(&r->cfg, fp, "input.dat",
-						 g_null, d)
-			 : js_config_read_ini_stream(&r->cfg, fp, "fuzz.ini",
-						     d);
+	int rc =
+	    format == JSF_LEGACY
+		? js_legacy_read_stream(&r->cfg, fp, "input.dat", g_null, d)
+		: js_config_read_ini_stream(&r->cfg, fp, "fuzz.ini", d);
 	fclose(fp);
 	return rc;
 }
 
-int jsf_check(const uint8_t *data, size_t size, int format, char *msg,
-	      size_t n)
+int jsf_check(const uint8_t *data, size_t size, int format, char *msg, size_t n)
 {
 	if (!g_ready && jsf_init(NULL) != 0)
 		abort();

@@ -3,11 +3,11 @@
  * regression replay (replay.c, built with the project's compiler as a ctest).
  *
  * One input is read as an INI case file (js_config_read_ini_stream on an
- * in-memory stream) or as a JETSPIN input.dat (js_legacy_read_stream, the same),
- * then validated the way js_run_setup() does it, without touching the file
- * system: [run] and [jet] against core/sections.c's tables, the units, every
- * plugin section bound through the registry and checked against its table,
- * the plugins created and destroyed (outputs only where create() touches
+ * in-memory stream) or as a JETSPIN input.dat (js_legacy_read_stream, the
+ * same), then validated the way js_run_setup() does it, without touching the
+ * file system: [run] and [jet] against core/sections.c's tables, the units,
+ * every plugin section bound through the registry and checked against its
+ * table, the plugins created and destroyed (outputs only where create() touches
  * neither files nor processes), and for small jets the initial jet and one
  * right-hand-side evaluation. Everything is freed before returning.
  */

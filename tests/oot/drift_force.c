@@ -9,8 +9,8 @@ typedef struct drift {
 } drift;
 
 static const js_param_decl params[] = {
-	{"accel", JS_PT_DOUBLE, NULL, JS_DIM_ACCEL, 0, 0, 0, NULL,
-	 "constant acceleration along x"},
+    {"accel", JS_PT_DOUBLE, NULL, JS_DIM_ACCEL, 0, 0, 0, NULL,
+     "constant acceleration along x"},
 };
 
 static int create(const js_host *host, js_ctx *ctx, const js_params *p,
@@ -42,22 +42,22 @@ static void destroy(void *self)
 /* Designated initialisers: public structs only grow at the end, so a
  * plugin written this way builds unchanged against later headers. */
 static const js_force_ops ops = {
-	.create = create,
-	.accel = accel,
-	.destroy = destroy,
+    .create = create,
+    .accel = accel,
+    .destroy = destroy,
 };
 
 static const js_plugin plugin = {
-	.abi_major = JS_ABI_MAJOR,
-	.abi_minor = JS_ABI_MINOR,
-	.abi_flags = JS_ABI_FLAGS,
-	.kind = JS_PLUGIN_FORCE,
-	.name = "drift_force",
-	.version = "1.0",
-	.summary = "constant acceleration along x (out-of-tree test plugin)",
-	.params = params,
-	.nparams = JS_NPARAMS(params),
-	.ops = &ops,
+    .abi_major = JS_ABI_MAJOR,
+    .abi_minor = JS_ABI_MINOR,
+    .abi_flags = JS_ABI_FLAGS,
+    .kind = JS_PLUGIN_FORCE,
+    .name = "drift_force",
+    .version = "1.0",
+    .summary = "constant acceleration along x (out-of-tree test plugin)",
+    .params = params,
+    .nparams = JS_NPARAMS(params),
+    .ops = &ops,
 };
 
 JS_PLUGIN_MODULE(&plugin)

@@ -4,13 +4,13 @@
 #include <jetspin/jetspin.h>
 
 static const js_plugin plugin = {
-	.abi_major = 1,
-	.abi_minor = 1,
-	.abi_flags = JS_ABI_FLAGS,
-	.kind = JS_PLUGIN_FORCE,
-	.name = "old_force",
-	.version = "1.0",
-	.summary = "built for ABI 1.1",
+    .abi_major = 1,
+    .abi_minor = 1,
+    .abi_flags = JS_ABI_FLAGS,
+    .kind = JS_PLUGIN_FORCE,
+    .name = "old_force",
+    .version = "1.0",
+    .summary = "built for ABI 1.1",
 };
 
 JS_PLUGIN_MODULE(&plugin)

@@ -22,21 +22,21 @@ static void destroy(void *self)
 }
 
 static const js_force_ops ops = {
-	.needs = 0,
-	.create = create,
-	.accel = accel,
-	.destroy = destroy,
+    .needs = 0,
+    .create = create,
+    .accel = accel,
+    .destroy = destroy,
 };
 
 static const js_plugin plugin = {
-	.abi_major = 99,
-	.abi_minor = 0,
-	.abi_flags = JS_ABI_FLAGS,
-	.kind = JS_PLUGIN_FORCE,
-	.name = "future_force",
-	.version = "1.0",
-	.summary = "built for ABI 99",
-	.ops = &ops,
+    .abi_major = 99,
+    .abi_minor = 0,
+    .abi_flags = JS_ABI_FLAGS,
+    .kind = JS_PLUGIN_FORCE,
+    .name = "future_force",
+    .version = "1.0",
+    .summary = "built for ABI 99",
+    .ops = &ops,
 };
 
 JS_PLUGIN_MODULE(&plugin)

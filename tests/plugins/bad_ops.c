@@ -13,20 +13,20 @@ static void destroy(void *self)
 }
 
 static const js_force_ops ops = {
-	.needs = 0,
-	.create = create,
-	.destroy = destroy,
+    .needs = 0,
+    .create = create,
+    .destroy = destroy,
 };
 
 static const js_plugin plugin = {
-	.abi_major = JS_ABI_MAJOR,
-	.abi_minor = JS_ABI_MINOR,
-	.abi_flags = JS_ABI_FLAGS,
-	.kind = JS_PLUGIN_FORCE,
-	.name = "no_accel",
-	.version = "1.0",
-	.summary = "lacks accel",
-	.ops = &ops,
+    .abi_major = JS_ABI_MAJOR,
+    .abi_minor = JS_ABI_MINOR,
+    .abi_flags = JS_ABI_FLAGS,
+    .kind = JS_PLUGIN_FORCE,
+    .name = "no_accel",
+    .version = "1.0",
+    .summary = "lacks accel",
+    .ops = &ops,
 };
 
 JS_PLUGIN_MODULE(&plugin)

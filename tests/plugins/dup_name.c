@@ -23,23 +23,23 @@ static void destroy(void *self)
 }
 
 static const js_integrator_ops ops = {
-	.order = 2,
-	.flags = 0,
-	.create = create,
-	.step = step,
-	.reset = reset,
-	.destroy = destroy,
+    .order = 2,
+    .flags = 0,
+    .create = create,
+    .step = step,
+    .reset = reset,
+    .destroy = destroy,
 };
 
 static const js_plugin plugin = {
-	.abi_major = JS_ABI_MAJOR,
-	.abi_minor = JS_ABI_MINOR,
-	.abi_flags = JS_ABI_FLAGS,
-	.kind = JS_PLUGIN_INTEGRATOR,
-	.name = "heun",
-	.version = "9.9",
-	.summary = "an impostor",
-	.ops = &ops,
+    .abi_major = JS_ABI_MAJOR,
+    .abi_minor = JS_ABI_MINOR,
+    .abi_flags = JS_ABI_FLAGS,
+    .kind = JS_PLUGIN_INTEGRATOR,
+    .name = "heun",
+    .version = "9.9",
+    .summary = "an impostor",
+    .ops = &ops,
 };
 
 JS_PLUGIN_MODULE(&plugin)

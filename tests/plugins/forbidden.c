@@ -14,10 +14,10 @@ typedef struct misbehave {
 } misbehave;
 
 static const js_param_decl params[] = {
-	{"call", JS_PT_CHOICE, "jet_insert", JS_DIM_NONE, 0, 0, 0,
-	 "jet_insert|note_release|open_output", "the forbidden function"},
-	{"when", JS_PT_CHOICE, "create", JS_DIM_NONE, 0, 0, 0, "create|accel",
-	 "where it is called"},
+    {"call", JS_PT_CHOICE, "jet_insert", JS_DIM_NONE, 0, 0, 0,
+     "jet_insert|note_release|open_output", "the forbidden function"},
+    {"when", JS_PT_CHOICE, "create", JS_DIM_NONE, 0, 0, 0, "create|accel",
+     "where it is called"},
 };
 
 static int forbidden_call(misbehave *m)
@@ -58,22 +58,22 @@ static void destroy(void *self)
 }
 
 static const js_force_ops ops = {
-	.create = create,
-	.accel = when_accel,
-	.destroy = destroy,
+    .create = create,
+    .accel = when_accel,
+    .destroy = destroy,
 };
 
 static const js_plugin plugin = {
-	.abi_major = JS_ABI_MAJOR,
-	.abi_minor = JS_ABI_MINOR,
-	.abi_flags = JS_ABI_FLAGS,
-	.kind = JS_PLUGIN_FORCE,
-	.name = "misbehave",
-	.version = "1.0",
-	.summary = "calls a host function forces may not call",
-	.params = params,
-	.nparams = JS_NPARAMS(params),
-	.ops = &ops,
+    .abi_major = JS_ABI_MAJOR,
+    .abi_minor = JS_ABI_MINOR,
+    .abi_flags = JS_ABI_FLAGS,
+    .kind = JS_PLUGIN_FORCE,
+    .name = "misbehave",
+    .version = "1.0",
+    .summary = "calls a host function forces may not call",
+    .params = params,
+    .nparams = JS_NPARAMS(params),
+    .ops = &ops,
 };
 
 JS_PLUGIN_MODULE(&plugin)

@@ -22,21 +22,21 @@ static void destroy(void *self)
 }
 
 static const js_force_ops ops = {
-	.needs = 0,
-	.create = create,
-	.accel = accel,
-	.destroy = destroy,
+    .needs = 0,
+    .create = create,
+    .accel = accel,
+    .destroy = destroy,
 };
 
 static const js_plugin plugin = {
-	.abi_major = JS_ABI_MAJOR,
-	.abi_minor = JS_ABI_MINOR,
-	.abi_flags = JS_ABI_FLAGS,
-	.kind = JS_PLUGIN_FORCE,
-	.name = "needs_missing",
-	.version = "1.0",
-	.summary = "references an undefined symbol",
-	.ops = &ops,
+    .abi_major = JS_ABI_MAJOR,
+    .abi_minor = JS_ABI_MINOR,
+    .abi_flags = JS_ABI_FLAGS,
+    .kind = JS_PLUGIN_FORCE,
+    .name = "needs_missing",
+    .version = "1.0",
+    .summary = "references an undefined symbol",
+    .ops = &ops,
 };
 
 JS_PLUGIN_MODULE(&plugin)

@@ -11,10 +11,10 @@
 #include <jetspin/jetspin.h>
 
 static const js_param_decl params[] = {
-	{"seconds", JS_PT_DOUBLE, "1", JS_DIM_NONE, JS_PF_MIN | JS_PF_MAX, 0,
-	 60, NULL, "wall time create() takes"},
-	{"marker", JS_PT_STRING, NULL, JS_DIM_NONE, 0, 0, 0, NULL,
-	 "file written when create() starts"},
+    {"seconds", JS_PT_DOUBLE, "1", JS_DIM_NONE, JS_PF_MIN | JS_PF_MAX, 0, 60,
+     NULL, "wall time create() takes"},
+    {"marker", JS_PT_STRING, NULL, JS_DIM_NONE, 0, 0, 0, NULL,
+     "file written when create() starts"},
 };
 
 static double now(void)
@@ -53,22 +53,22 @@ static void destroy(void *self)
 }
 
 static const js_force_ops ops = {
-	.create = create,
-	.accel = accel,
-	.destroy = destroy,
+    .create = create,
+    .accel = accel,
+    .destroy = destroy,
 };
 
 static const js_plugin plugin = {
-	.abi_major = JS_ABI_MAJOR,
-	.abi_minor = JS_ABI_MINOR,
-	.abi_flags = JS_ABI_FLAGS,
-	.kind = JS_PLUGIN_FORCE,
-	.name = "slow_setup",
-	.version = "1.0",
-	.summary = "a create() that takes a while (signal test plugin)",
-	.params = params,
-	.nparams = JS_NPARAMS(params),
-	.ops = &ops,
+    .abi_major = JS_ABI_MAJOR,
+    .abi_minor = JS_ABI_MINOR,
+    .abi_flags = JS_ABI_FLAGS,
+    .kind = JS_PLUGIN_FORCE,
+    .name = "slow_setup",
+    .version = "1.0",
+    .summary = "a create() that takes a while (signal test plugin)",
+    .params = params,
+    .nparams = JS_NPARAMS(params),
+    .ops = &ops,
 };
 
 JS_PLUGIN_MODULE(&plugin)

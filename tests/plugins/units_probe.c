@@ -6,10 +6,10 @@
 #include <jetspin/jetspin.h>
 
 static const js_param_decl params[] = {
-	{"field", JS_PT_DOUBLE, NULL, JS_DIM_CGS(0, -2, 0, 1),
-	 JS_PF_MIN | JS_PF_MIN_OPEN, 0, 0, NULL, "magnetic field B (gauss)"},
-	{"rate", JS_PT_DOUBLE, "250", JS_DIM_CGS(0, 0, -1, 0), 0, 0, 0, NULL,
-	 "a rate, declared by its dimensions"},
+    {"field", JS_PT_DOUBLE, NULL, JS_DIM_CGS(0, -2, 0, 1),
+     JS_PF_MIN | JS_PF_MIN_OPEN, 0, 0, NULL, "magnetic field B (gauss)"},
+    {"rate", JS_PT_DOUBLE, "250", JS_DIM_CGS(0, 0, -1, 0), 0, 0, 0, NULL,
+     "a rate, declared by its dimensions"},
 };
 
 static int create(const js_host *host, js_ctx *ctx, const js_params *p,
@@ -36,23 +36,23 @@ static void destroy(void *self)
 }
 
 static const js_force_ops ops = {
-	.create = create,
-	.accel = accel,
-	.destroy = destroy,
+    .create = create,
+    .accel = accel,
+    .destroy = destroy,
 };
 
 static const js_plugin plugin = {
-	.abi_major = JS_ABI_MAJOR,
-	.abi_minor = JS_ABI_MINOR,
-	.abi_flags = JS_ABI_FLAGS,
-	.kind = JS_PLUGIN_FORCE,
-	.name = "units_probe",
-	.version = "1.0",
-	.summary = "declares a field in gauss and a rate by their CGS "
-		   "dimensions",
-	.params = params,
-	.nparams = JS_NPARAMS(params),
-	.ops = &ops,
+    .abi_major = JS_ABI_MAJOR,
+    .abi_minor = JS_ABI_MINOR,
+    .abi_flags = JS_ABI_FLAGS,
+    .kind = JS_PLUGIN_FORCE,
+    .name = "units_probe",
+    .version = "1.0",
+    .summary = "declares a field in gauss and a rate by their CGS "
+	       "dimensions",
+    .params = params,
+    .nparams = JS_NPARAMS(params),
+    .ops = &ops,
 };
 
 JS_PLUGIN_MODULE(&plugin)
