@@ -37,7 +37,7 @@ js_script_test(stability check_stability.py)
 js_script_test(field_lorentz check_field_lorentz.py)
 js_script_test(job_time check_job_time.py)
 # wall-clock limits: alone, so that other tests do not stretch its jobs
-set_tests_properties(job_time PROPERTIES RUN_SERIAL TRUE)
+set_tests_properties(job_time PROPERTIES RUN_SERIAL TRUE LABELS heavy)
 js_script_test(compare check_compare.py)
 js_script_test(ensemble check_ensemble.py)
 set_tests_properties(case3_log PROPERTIES LABELS heavy)
@@ -84,5 +84,9 @@ js_script_test(multijet check_multijet.py)
 js_script_test(multijet_outputs check_multijet_out.py)
 js_script_test(runaway check_runaway.py)
 js_script_test(multijet_mirror check_multijet_mirror.py)
+# 5 ms of two jets in both summation orders (34 s release, 169 s under ASan)
+# and the run-away stops (14 s, 66 s): heavy. hard_cases still takes the
+# run-away stop under the sanitizers (high-charge-3d).
+set_tests_properties(multijet_mirror runaway PROPERTIES LABELS heavy)
 js_script_test(format check_format.py)
 set_tests_properties(format PROPERTIES SKIP_RETURN_CODE 77)
