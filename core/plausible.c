@@ -107,7 +107,8 @@ static int stop_runaway(js_run *r, const js_jet *j, const char *what,
 	return js_diag_set(
 	    r->d, JS_ERR_RUNAWAY,
 	    "run-away guard: stopped at t = %.10g s (step %llu): %s; its "
-	    "tip, the leading free bead %llu (of %zu), is at x = %g cm, %g "
+	    "tip, the leading free bead (bead %zu of the %zu in flight, "
+	    "counted from the collector end), is at x = %g cm, %g "
 	    "cm off the axis%s. %s, and the bead model (no contact between "
 	    "crossing segments) lets the coils pass through each other: "
 	    "the state is no longer a physical jet (docs/model.md, Run-away "
@@ -117,9 +118,9 @@ static int stop_runaway(js_run *r, const js_jet *j, const char *what,
 	    "(jet.density_charge) or field, a stiffer jet "
 	    "(jet.elastic_modulus), a weaker air flow against the jet "
 	    "(air.velocity: a drying jet runs away in it, docs/model.md)",
-	    r->jet.t * r->units.t0, r->jet.nstep, what,
-	    r->obs.removed_total + tip, j->n - 1, v.x[tip] * L0, yz, comps, why,
-	    r->output_dir, name, r->output_dir, name, key, limit_suggest);
+	    r->jet.t * r->units.t0, r->jet.nstep, what, tip + 1, j->n - 1,
+	    v.x[tip] * L0, yz, comps, why, r->output_dir, name, r->output_dir,
+	    name, key, limit_suggest);
 }
 
 int js_plausible_step(js_run *r)

@@ -43,7 +43,7 @@ d, code, msg = case("runaway-lp", ["--set", "run.max_path_ratio=3"])
 t.check(code == 4, "max_path_ratio 3: exit %d, expected 4 (%s)" % (code, msg))
 for part in ("run-away guard: stopped at t = ", "(step ", "the jet in flight is ",
              "times the nozzle-collector distance 16 cm, above run.max_path_ratio = 3",
-             "its tip, the leading free bead 0 (of ", "polymer_fraction = 0.9", "coiling on itself",
+             "its tip, the leading free bead (bead 1 of the ", "polymer_fraction = 0.9", "coiling on itself",
              "no contact between crossing segments", "checkpoint written to ",
              "--set run.max_path_ratio=6", "jet.density_charge"):
     t.check(part in msg, "the message names %r: %r" % (part, msg))
