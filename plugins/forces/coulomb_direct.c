@@ -339,6 +339,24 @@ static int chain_rows(coulomb *c, size_t p0, size_t n, size_t r0, size_t r1,
  * multiple of W, so the lanes, blocks and order of a row depend only on
  * the two jets' own beads: two jets that are mirror images give sums that
  * are mirror images bit for bit, and the rows [lo, hi) change nothing. */
+/* Rows [lo, hi): the accelerations Q q_i (/ m_i) times the summed
+ * terms in c->sum (component k at k nr); with pair_mass = downstream the
+ * masses are in the sums already. */
+static void add_sums(const coulomb *c, const js_eval *ev, js_state_view *d,
+		     size_t lo, size_t hi, int dim3)
+{
+	const size_t nr = hi - lo;
+	for (size_t i = lo; i < hi; i++) {
+		double k = c->downstream_mass ? c->Q * ev->q[i]
+					      : c->Q * ev->q[i] / ev->m[i];
+		d->vx[i] += k * c->sum[i - lo];
+		if (dim3) {
+			d->vy[i] += k * c->sum[nr + i - lo];
+			d->vz[i] += k * c->sum[2 * nr + i - lo];
+		}
+	}
+}
+
 static int accel_jets(coulomb *c, const js_eval *ev, js_state_view *d,
 		      size_t lo, size_t hi)
 {
@@ -420,15 +438,7 @@ static int accel_jets(coulomb *c, const js_eval *ev, js_state_view *d,
 				 dim3, c->soften, c->downstream_mass, s3, hs);
 		}
 	}
-	for (size_t i = lo; i < hi; i++) {
-		double k = c->downstream_mass ? c->Q * ev->q[i]
-					      : c->Q * ev->q[i] / ev->m[i];
-		d->vx[i] += k * c->sum[i - lo];
-		if (dim3) {
-			d->vy[i] += k * c->sum[nr + i - lo];
-			d->vz[i] += k * c->sum[2 * nr + i - lo];
-		}
-	}
+	add_sums(c, ev, d, lo, hi, dim3);
 	return JS_OK;
 }
 
@@ -529,15 +539,7 @@ static int accel(void *self, const js_eval *ev, js_state_view *d, size_t lo,
 		}
 	}
 	/* pair_mass = downstream: the masses are in the sums already */
-	for (size_t i = lo; i < hi; i++) {
-		double k = c->downstream_mass ? c->Q * ev->q[i]
-					      : c->Q * ev->q[i] / ev->m[i];
-		d->vx[i] += k * c->sum[i - lo];
-		if (dim3) {
-			d->vy[i] += k * c->sum[nr + i - lo];
-			d->vz[i] += k * c->sum[2 * nr + i - lo];
-		}
-	}
+	add_sums(c, ev, d, lo, hi, dim3);
 	return JS_OK;
 }
 
