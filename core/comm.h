@@ -18,6 +18,9 @@ typedef struct js_comm {
 	size_t bufcap;
 } js_comm;
 
+/* Starts the layer. Returns 0, -1 when MPI cannot start, or, in the serial
+ * build, the number of processes (> 1) an MPI launcher says it started:
+ * they would all write the same files, so the caller must refuse to run. */
 int js_comm_init(js_comm *c, int *argc, char ***argv);
 void js_comm_finalize(js_comm *c);
 

@@ -4,12 +4,28 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* The size of the job an MPI launcher started this process in: Open MPI's
+ * mpirun sets OMPI_COMM_WORLD_SIZE, MPICH's hydra and Slurm's PMI set
+ * PMI_SIZE. 1 when neither is set. */
+static int launched_size(void)
+{
+	const char *names[] = {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"};
+	for (size_t k = 0; k < sizeof names / sizeof names[0]; k++) {
+		const char *v = getenv(names[k]);
+		long n = v ? strtol(v, NULL, 10) : 0;
+		if (n > 1)
+			return n > 1000000 ? 1000000 : (int)n;
+	}
+	return 1;
+}
+
 int js_comm_init(js_comm *c, int *argc, char ***argv)
 {
 	memset(c, 0, sizeof *c);
 	c->size = 1;
 	c->world = 1;
-	return 0;
+	int n = launched_size();
+	return n > 1 ? n : 0;
 }
 
 int js_comm_split(js_comm *parent, int color, js_comm *out)

@@ -96,7 +96,18 @@ int main(int argc, char **argv)
 	run.wall_start = js_wall_seconds(); /* run.job_time counts from here */
 	js_diag d;
 	js_diag_clear(&d);
-	if (js_comm_init(&run.comm, &argc, &argv) != 0) {
+	int started = js_comm_init(&run.comm, &argc, &argv);
+	if (started > 1) {
+		fprintf(stderr,
+			"jetspin: error: this jetspin was built without MPI, "
+			"but an MPI launcher started %d copies of it: each "
+			"would run the whole case and write the same files. "
+			"Run one process, or rebuild with MPI (Open MPI "
+			"installed, cmake -DJETSPIN_MPI=ON)\n",
+			started);
+		return 2;
+	}
+	if (started != 0) {
 		fprintf(stderr, "jetspin: cannot start the MPI layer\n");
 		return 1;
 	}

@@ -12,6 +12,8 @@
 2. Ranks: two jets of 250 beads (rows and Coulomb tiles split between
    ranks) give byte-identical statistics and trajectories on 1, 2 and 3
    MPI ranks, with the state hashed at every step (run.check_ranks = 1).
+   A serial build started by mpirun on 2 ranks refuses to run (exit 2):
+   the copies would write the same files.
 3. Repulsion: of three jets 1 cm apart (configs/multijet-line3.ini) the
    outer tips stand further out at 1 ms than the single jet's tip moved by
    their needle's offset by more than 5e-3 cm (achieved: 0.0145 and 0.0139
@@ -73,7 +75,8 @@ ARGS = ["--config", HARD3, "--set", "jet.points=250", "--set", "jet.initial_leng
         "--set", "output.frames.every=1e-7", "--set", "output.frames.rescale=1e8",
         "--set", "nozzle_array.layout=line", "--set", "nozzle_array.count=2",
         "--set", "nozzle_array.spacing=1"]
-if mpirun:
+with_mpi = "MPI" in subprocess.run([JETSPIN, "--version"], capture_output=True, text=True).stdout
+if mpirun and with_mpi:
     blobs = {}
     for np in (1, 2, 3):
         d = tmpdir("mj-mpi%d" % np)
@@ -87,6 +90,15 @@ if mpirun:
     t.check(len(n[-1]) == 502, "two chains of 251 beads: %d" % len(n[-1]))
     for f, b in blobs.items():
         t.check(b[0] is not None and all(x == b[0] for x in b), "%s identical on 1, 2 and 3 ranks" % f)
+elif mpirun:
+    d = tmpdir("mj-serial")
+    p = subprocess.run([mpirun, "-np", "2", JETSPIN] + ARGS + ["--set", "run.output_dir=" + d],
+                       env=env, capture_output=True, text=True)
+    t.check(p.returncode != 0 and "built without MPI" in p.stderr and not os.listdir(d),
+            "a serial jetspin on 2 ranks refuses and writes nothing: %d %s" % (p.returncode, p.stderr[-300:]))
+    p = subprocess.run([JETSPIN] + ARGS + ["--set", "run.output_dir=" + d],
+                       env=dict(env, OMPI_COMM_WORLD_SIZE="2"), capture_output=True, text=True)
+    t.check(p.returncode == 2, "serial build, OMPI_COMM_WORLD_SIZE=2: exit %d" % p.returncode)
 else:
     print("mpirun not found: the ranks check is skipped")
 
