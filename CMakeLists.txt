@@ -37,9 +37,11 @@ if(JETSPIN_NATIVE)
   add_compile_options(-march=native)
 endif()
 if(JETSPIN_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
-                      -fno-sanitize-recover=undefined)
-  add_link_options(-fsanitize=address,undefined)
+  # GCC's `undefined` leaves out float-cast-overflow, the UB the fuzzers
+  # found in plugins (a double too large for the integer it is cast to)
+  add_compile_options(-fsanitize=address,undefined,float-cast-overflow
+                      -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined,float-cast-overflow)
 endif()
 
 set(JS_PLUGIN_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/jetspin/plugins)

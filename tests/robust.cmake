@@ -8,34 +8,15 @@ js_unit_test(test_edit_distance)
 set_tests_properties(test_edit_distance PROPERTIES LABELS robust)
 
 # The harness' code path built with the project's compiler: every input
-# found by the fuzzers stays a regression test. GCC's -fsanitize=undefined
-# leaves out float-cast-overflow (the UB the fuzzers found in plugins), so
-# the replay and a copy of every plugin are built with it in every build
-# type; the copies go to tests/fuzzplugins, not to the plugin folder.
-set(JS_FUZZ_UB -fsanitize=float-cast-overflow -fno-sanitize-recover=float-cast-overflow)
+# found by the fuzzers stays a regression test, replayed with the build's
+# own plugins. The sanitizer build (JETSPIN_SANITIZE, which adds
+# float-cast-overflow to GCC's UBSan) is the one that checks them for UB;
+# the release build checks that they fail cleanly, without a crash.
 add_executable(fuzz_replay ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/replay.c
                            ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/harness.c)
 target_link_libraries(fuzz_replay PRIVATE jetspin_core)
 target_include_directories(fuzz_replay PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/fuzz)
-target_compile_options(fuzz_replay PRIVATE ${JS_FUZZ_UB})
-target_link_options(fuzz_replay PRIVATE ${JS_FUZZ_UB})
-set(JS_FUZZ_PLUGIN_DIR ${PROJECT_BINARY_DIR}/tests/fuzzplugins)
-file(GLOB JS_FUZZ_PLUGIN_SRC CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/plugins/*/*.c)
-foreach(src ${JS_FUZZ_PLUGIN_SRC})
-  get_filename_component(base ${src} NAME_WE)
-  add_library(fz_${base} MODULE ${src})
-  set_target_properties(fz_${base} PROPERTIES PREFIX "" OUTPUT_NAME js_${base}
-    C_VISIBILITY_PRESET hidden LIBRARY_OUTPUT_DIRECTORY ${JS_FUZZ_PLUGIN_DIR})
-  target_include_directories(fz_${base} PRIVATE
-    ${PROJECT_SOURCE_DIR}/include ${PROJECT_BINARY_DIR}/include)
-  target_compile_options(fz_${base} PRIVATE ${JS_FUZZ_UB})
-  target_link_options(fz_${base} PRIVATE ${JS_FUZZ_UB})
-  target_link_libraries(fz_${base} PRIVATE m)
-  if(base MATCHES "^(gsl_|akima|bem_)")
-    target_link_libraries(fz_${base} PRIVATE GSL::gsl)
-  endif()
-  add_dependencies(fuzz_replay fz_${base})
-endforeach()
+set(JS_FUZZ_PLUGIN_DIR ${PROJECT_BINARY_DIR}/plugins)
 add_test(NAME fuzz_regressions
   COMMAND fuzz_replay ${JS_FUZZ_PLUGIN_DIR}
           ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions)
