@@ -11,7 +11,10 @@ bash "$here/scripts/build.sh" "$here/build"
 (cd "$here/build" && ctest --output-on-failure -j"$(nproc)" -LE long)
 # serial: Open MPI itself leaks at MPI_Init/MPI_Finalize, which LeakSanitizer
 # would report as ours
-bash "$here/scripts/build.sh" "$here/build-sanitize" -DJETSPIN_SANITIZE=ON -DJETSPIN_MPI=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo
+# -g1: line tables, all a sanitizer report needs; full -g doubles the
+# compile time of the unrolled pair kernels (variable tracking)
+bash "$here/scripts/build.sh" "$here/build-sanitize" -DJETSPIN_SANITIZE=ON -DJETSPIN_MPI=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	-DCMAKE_C_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG"
 # plugins stay mapped so that sanitizer reports can name their frames
 (cd "$here/build-sanitize" &&
 	JETSPIN_NO_DLCLOSE=1 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
