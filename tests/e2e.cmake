@@ -29,7 +29,11 @@ js_script_test(case2_log check_case2.py)
 js_script_test(case2_prefix check_case2.py 0.1)
 js_script_test(case3_log check_case3.py)
 js_script_test(restart check_restart.py)
-js_script_test(restart_exact check_restart_exact.py)
+# in three parts, so that the two without MPI share the cores with the
+# other tests (58 s alone on a Zen 3 as one test)
+js_script_test(restart_exact check_restart_exact.py case5 case4)
+js_script_test(restart_exact_demo check_restart_exact.py demo adaptive rules)
+js_script_test(restart_exact_mpi check_restart_exact.py mpi)
 js_script_test(convert check_convert.py)
 js_script_test(sweep check_sweep.py)
 set_tests_properties(sweep PROPERTIES RUN_SERIAL TRUE)
@@ -49,10 +53,11 @@ set_tests_properties(case2_log PROPERTIES LABELS long)
 # `heavy`: long loops of code the other tests already cover, run by the
 # release pass and skipped by the sanitizer pass (which is 3-5x slower)
 set_tests_properties(case1_reference case2_prefix PROPERTIES LABELS heavy)
-# SIGTERM at a set size of a file, and 2-rank runs waiting on each other:
-# alone, so that a loaded machine does not stretch them (and the sanitizer
-# pass, which skips `heavy`, keeps the suite inside its time)
-set_tests_properties(restart_exact PROPERTIES LABELS heavy RUN_SERIAL TRUE)
+# 2-rank runs waiting on each other: alone, so that a loaded machine does
+# not stretch them (and the sanitizer pass, which skips `heavy`, keeps the
+# suite inside its time)
+set_tests_properties(restart_exact restart_exact_demo PROPERTIES LABELS heavy)
+set_tests_properties(restart_exact_mpi PROPERTIES LABELS heavy RUN_SERIAL TRUE)
 if(JS_WITH_MPI)
   js_script_test(mpi_ranks check_mpi.py)
   # MPI ranks that busy-wait starve when another test shares the cores:
