@@ -5,6 +5,12 @@
  * MPI_Allgatherv per array joins them. Every row is summed by exactly one
  * rank in one order, so the result is bitwise independent of the number of
  * ranks.
+ *
+ * A process that no MPI launcher started (no mpirun, srun or hydra
+ * variable in its environment) does not start MPI at all: it is one rank,
+ * impl is NULL and every call below is the one-process one. An Open MPI
+ * singleton MPI_Init costs 0.6 s of wall time, paid by every command
+ * (--version, a config error, a 1-ms case) and every test.
  */
 #include "comm.h"
 
@@ -14,6 +20,31 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
+
+/* whether an MPI launcher started this process: Open MPI's mpirun,
+ * MPICH's hydra, Slurm's srun (PMI or PMIx) set one of these */
+static int launched(void)
+{
+	const char *names[] = {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMI_RANK",
+			       "PMIX_RANK"};
+	for (size_t k = 0; k < sizeof names / sizeof names[0]; k++)
+		if (getenv(names[k]))
+			return 1;
+	return 0;
+}
+
+static int alone(const js_comm *c)
+{
+	return c->impl == NULL;
+}
+
+static int setup_alone(js_comm *c)
+{
+	c->size = 1;
+	c->counts = calloc(1, sizeof *c->counts);
+	c->displs = calloc(1, sizeof *c->displs);
+	return (c->counts && c->displs) ? 0 : -1;
+}
 
 static MPI_Comm mpi(const js_comm *c)
 {
@@ -39,15 +70,19 @@ int js_comm_init(js_comm *c, int *argc, char ***argv)
 	memset(c, 0, sizeof *c);
 	int inited = 0;
 	MPI_Initialized(&inited);
+	c->world = 1;
+	if (!inited && !launched())
+		return setup_alone(c);
 	if (!inited && MPI_Init(argc, argv) != MPI_SUCCESS)
 		return -1;
-	c->world = 1;
 	return setup(c, MPI_COMM_WORLD);
 }
 
 int js_comm_split(js_comm *parent, int color, js_comm *out)
 {
 	memset(out, 0, sizeof *out);
+	if (alone(parent))
+		return setup_alone(out);
 	MPI_Comm sub;
 	if (MPI_Comm_split(mpi(parent), color, parent->rank, &sub) !=
 	    MPI_SUCCESS)
@@ -71,9 +106,10 @@ void js_comm_free(js_comm *c)
 void js_comm_finalize(js_comm *c)
 {
 	js_comm_free(c);
-	int fin = 0;
+	int inited = 0, fin = 0;
+	MPI_Initialized(&inited);
 	MPI_Finalized(&fin);
-	if (!fin)
+	if (inited && !fin)
 		MPI_Finalize();
 }
 
@@ -130,6 +166,11 @@ int js_comm_alltoallv(js_comm *c, const double *send, const int *scount,
 		      const int *sdispl, double *recv, const int *rcount,
 		      const int *rdispl)
 {
+	if (alone(c)) { /* what MPI_Alltoallv does on one rank */
+		memcpy(recv + rdispl[0], send + sdispl[0],
+		       (size_t)scount[0] * sizeof *send);
+		return 0;
+	}
 	return MPI_Alltoallv(send, scount, sdispl, MPI_DOUBLE, recv, rcount,
 			     rdispl, MPI_DOUBLE, mpi(c)) == MPI_SUCCESS
 		   ? 0
@@ -139,19 +180,24 @@ int js_comm_alltoallv(js_comm *c, const double *send, const int *scount,
 int js_comm_any(js_comm *c, int flag)
 {
 	int in = flag != 0, out = 0;
+	if (alone(c))
+		return in;
 	MPI_Allreduce(&in, &out, 1, MPI_INT, MPI_LOR, mpi(c));
 	return out;
 }
 
 int js_comm_bcast(js_comm *c, void *data, size_t n)
 {
+	if (alone(c))
+		return 0;
 	return MPI_Bcast(data, (int)n, MPI_BYTE, 0, mpi(c)) == MPI_SUCCESS ? 0
 									   : -1;
 }
 
 void js_comm_barrier(js_comm *c)
 {
-	MPI_Barrier(mpi(c));
+	if (!alone(c))
+		MPI_Barrier(mpi(c));
 }
 
 int js_comm_same_everywhere(js_comm *c, const void *data, size_t n)
@@ -161,6 +207,8 @@ int js_comm_same_everywhere(js_comm *c, const void *data, size_t n)
 	for (size_t i = 0; i < n; i++)
 		h = (h ^ p[i]) * 1099511628211ull;
 	uint64_t mn = 0, mx = 0;
+	if (alone(c))
+		return 1;
 	MPI_Allreduce(&h, &mn, 1, MPI_UINT64_T, MPI_MIN, mpi(c));
 	MPI_Allreduce(&h, &mx, 1, MPI_UINT64_T, MPI_MAX, mpi(c));
 	return mn == mx;
@@ -171,6 +219,8 @@ int js_comm_same_everywhere(js_comm *c, const void *data, size_t n)
 struct js_counter {
 	MPI_Win win;
 	long *base;
+	long next; /* one process without MPI: the counter itself */
+	int alone;
 };
 
 js_counter *js_counter_create(js_comm *c)
@@ -178,6 +228,9 @@ js_counter *js_counter_create(js_comm *c)
 	js_counter *k = calloc(1, sizeof *k);
 	if (!k)
 		return NULL;
+	k->alone = alone(c);
+	if (k->alone)
+		return k;
 	MPI_Aint size = c->rank == 0 ? (MPI_Aint)sizeof(long) : 0;
 	if (MPI_Win_allocate(size, sizeof(long), MPI_INFO_NULL, mpi(c),
 			     &k->base, &k->win) != MPI_SUCCESS) {
@@ -193,6 +246,8 @@ js_counter *js_counter_create(js_comm *c)
 long js_counter_next(js_counter *k)
 {
 	long one = 1, got = 0;
+	if (k->alone)
+		return k->next++;
 	MPI_Win_lock(MPI_LOCK_SHARED, 0, 0, k->win);
 	MPI_Fetch_and_op(&one, &got, MPI_LONG, 0, 0, MPI_SUM, k->win);
 	MPI_Win_unlock(0, k->win);
@@ -203,6 +258,7 @@ void js_counter_free(js_counter *k)
 {
 	if (!k)
 		return;
-	MPI_Win_free(&k->win);
+	if (!k->alone)
+		MPI_Win_free(&k->win);
 	free(k);
 }
