@@ -1,7 +1,9 @@
 /* bench/coulomb/bench_coulomb.c - speed of the Coulomb plugins.
  *
- * usage: bench_coulomb [--quick] [--pairs] LABEL=BUILD_DIR [LABEL=...]
- * (--pairs: table 1 only)
+ * usage: bench_coulomb [--quick] [--pairs] [--v121] LABEL=BUILD_DIR [...]
+ * (--pairs: table 1 only; --v121: table 1 with case 5's version-1.21
+ * profile, softening = radius and pair_mass = downstream, on the same jet
+ * with unequal radii and masses, and N = 690, case 5's steady state)
  *
  * Loads coulomb_direct and coulomb_tree from each BUILD_DIR/plugins through
  * the mock host of tests/coulomb_oracle.h (so it links only libdl and libm)
@@ -40,6 +42,7 @@ static double cpu_seconds(void)
 }
 
 static js_units units;
+static int v121; /* --v121: softening = radius, pair_mass = downstream */
 
 typedef struct build {
 	const char *label, *dir;
@@ -51,13 +54,26 @@ static void whip_jet(ch_jet *j, size_t n)
 	ch_jet_init(j, 3, n);
 	double len = 2.0 * (double)n * units.Lstep;
 	ch_jet_whip(j, len, 0.3 * len, 6.0);
-	ch_jet_eval(j, &units, -1, 0);
+	if (v121) /* refined beads: radii and masses vary along the jet */
+		for (size_t i = 0; i < n; i++) {
+			double u = (double)i / (double)(n > 1 ? n - 1 : 1);
+			j->rad[i] = units.a0s * (0.05 + 0.95 * u);
+			j->m[i] = 0.05 + 0.95 * u * u;
+		}
+	ch_jet_eval(j, &units, -1, v121);
 }
 
 static int load(ch_force *f, const build *b, const char *name, const char *tol)
 {
 	if (ch_load(f, b->dir, name, units, 3) != 0)
 		return -1;
+	if (v121 && !tol) {
+		const char *e = getenv("V121_ONLY");
+		if (!e || strcmp(e, "mass") != 0)
+			ch_set(f, "softening", "radius");
+		if (!e || strcmp(e, "soft") != 0)
+			ch_set(f, "pair_mass", "downstream");
+	}
 	if (tol) {
 		ch_set(f, "tolerance", tol);
 		ch_set(f, "direct_below", "0"); /* the tree itself */
@@ -99,9 +115,10 @@ static double time_eval(ch_force *f, ch_jet *j, size_t lo, size_t hi,
 
 static void table_pairs(const build *b, int nb, FILE *dat)
 {
-	static const size_t ns[] = {100, 150, 300, 1000, 3000};
-	printf("\n1. coulomb_direct: pair interactions per second per core "
-	       "(N (N-1) per evaluation)\n\n");
+	static const size_t ns[] = {100, 150, 300, 690, 1000, 3000};
+	printf("\n1. coulomb_direct%s: pair interactions per second per core "
+	       "(N (N-1) per evaluation)\n\n",
+	       v121 ? " (softening = radius, pair_mass = downstream)" : "");
 	printf("%8s", "N");
 	for (int k = 0; k < nb; k++)
 		printf("  %14s %9s %10s", b[k].label, "ns/pair", "ns/distinct");
@@ -326,11 +343,16 @@ int main(int argc, char **argv)
 			pairs_only = 1;
 			continue;
 		}
+		if (strcmp(argv[a], "--v121") == 0) {
+			pairs_only = v121 = 1;
+			continue;
+		}
 		char *eq = strchr(argv[a], '=');
 		if (!eq || nb == 4) {
-			fprintf(stderr,
-				"usage: bench_coulomb [--quick] [--pairs] "
-				"LABEL=BUILD_DIR ...\n");
+			fprintf(
+			    stderr,
+			    "usage: bench_coulomb [--quick] [--pairs] [--v121] "
+			    "LABEL=BUILD_DIR ...\n");
 			return 2;
 		}
 		*eq = '\0';
@@ -339,8 +361,9 @@ int main(int argc, char **argv)
 		nb++;
 	}
 	if (!nb) {
-		fprintf(stderr, "usage: bench_coulomb [--quick] [--pairs] "
-				"LABEL=BUILD_DIR ...\n");
+		fprintf(stderr,
+			"usage: bench_coulomb [--quick] [--pairs] [--v121] "
+			"LABEL=BUILD_DIR ...\n");
 		return 2;
 	}
 	units = ch_case3_units();

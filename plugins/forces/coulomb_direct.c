@@ -48,10 +48,11 @@
  * picks the fastest the CPU supports, so the portable build runs at the
  * machine's speed; JETSPIN_SIMD=sse2|avx2|avx512 forces one (the tests run
  * each). Every variant keeps eight lanes, so SSE2 and AVX-512 give the
- * same bits; AVX2 computes 1/R^3 (and the softened factor) from float
- * estimates refined in double instead (simd.h), without division or sqrt,
- * which are slow on the CPUs whose best is AVX2: within a few ulp of the
- * others (1e-14 of the oracle, tests/test_coulomb.c), bitwise independent
+ * same bits; AVX2 computes 1/R^3 from a float estimate refined in double
+ * instead (simd.h), without division or sqrt, which are slow on the CPUs
+ * whose best is AVX2 (the softened factor keeps them: its two chained
+ * estimates were slower still, coulomb_direct_kernel.h): within a few ulp of
+ * the others (1e-14 of the oracle, tests/test_coulomb.c), bitwise independent
  * of the rank count all the same. The run log names the variant. sqrt
  * goes through intrinsics because the compiler will not vectorise libm's
  * sqrt while -fmath-errno is in force.

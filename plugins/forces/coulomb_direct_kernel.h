@@ -35,21 +35,19 @@ typedef int64_t KNAME(vm) __attribute__((vector_size(8 * KW)));
 #define VSEL(m, a, b) ((vn)(((vm)(a) & (m)) | ((vm)(b) & ~(m))))
 
 /* f = 1/R^3, or 1/((R + a)^2 R) with a = rad[max(i, j)] = rad[j]
- * when softened: by division and sqrt (the same bits in every
- * variant), or where the variant has them (AVX2) by the estimates
- * refined in double, which avoid both */
-#ifdef KRSQRT
-#define PAIR_FACTOR(f, d2, j)                                                  \
-	do {                                                                   \
-		if (soften) {                                                  \
-			vn y_ = KRSQRT(d2);                                    \
-			vn z_ = KRCP(d2 * y_ + VLOAD(rad + (j)));              \
-			(f) = y_ * (z_ * z_);                                  \
-		} else {                                                       \
-			(f) = KRINV3(d2);                                      \
-		}                                                              \
-	} while (0)
+ * when softened, by sqrt and division (the same f from the same R^2 in
+ * every variant); where the variant has it (AVX2), 1/R^3 by the float
+ * estimate refined in double instead, which avoids both. The softened
+ * factor keeps sqrt and division on AVX2 too: the two refined estimates
+ * it would need (1/R, then 1/(R + a)) make a dependent chain that the
+ * pair loop waits on, and on AMD Zen 3 it ran 2.7 times slower than the
+ * divider (case 5's profile at N = 690, 5.0 -> 1.85 ns per distinct pair;
+ * bench/coulomb --v121) */
+#ifdef KRINV3
+#define FACTOR_HARD(d2) KRINV3(d2)
 #else
+#define FACTOR_HARD(d2) (VSPLAT(1.0) / ((d2)*KSQRT(d2)))
+#endif
 #define PAIR_FACTOR(f, d2, j)                                                  \
 	do {                                                                   \
 		if (soften) {                                                  \
@@ -57,10 +55,9 @@ typedef int64_t KNAME(vm) __attribute__((vector_size(8 * KW)));
 			vn s_ = d_ + VLOAD(rad + (j));                         \
 			(f) = VSPLAT(1.0) / (s_ * s_ * d_);                    \
 		} else {                                                       \
-			(f) = VSPLAT(1.0) / ((d2)*KSQRT(d2));                  \
+			(f) = FACTOR_HARD(d2);                                 \
 		}                                                              \
 	} while (0)
-#endif
 
 /* a b + c and c - a b: fused where the variant has FMA (AVX2, whose
  * bits differ from the others' anyway), else the product rounded and
@@ -437,6 +434,7 @@ static void KNAME(cross)(const coulomb *c, size_t i0, size_t i1, size_t ja,
 
 #undef LANESUM
 #undef PAIR_FACTOR
+#undef FACTOR_HARD
 #undef MADD
 #undef NMADD
 #undef VSEL

@@ -63,8 +63,8 @@
  * variant is only chosen where the CPU reports both) without division or
  * square root, which are slow on the AVX2-only
  * CPUs (AMD family 23: a 4-wide vsqrtpd or vdivpd issues every 8-16
- * cycles): the float estimate y0 of 1/sqrt(x) or 1/x (rsqrtps, rcpps:
- * relative error below 1.5 2^-12), then in double the residual e of y0
+ * cycles): the float estimate y0 of 1/sqrt(x) (rsqrtps: relative error
+ * below 1.5 2^-12), then in double the residual e of y0
  * (y0^2 and y0 x are exact or rounded once) and the Taylor series of the
  * exact correction in e, to e^4: the first term left out, about e^5, is
  * below 1e-17, so the result is within a few ulp (not the correctly
@@ -76,9 +76,10 @@
  *   vrinv3_avx2(x): x^(-3/2) = y0^3 (1 - e)^(-3/2), e = 1 - x y0^2 (one
  *                   fused rounding), the cubic in e by Estrin's scheme
  *                   (two independent FMAs, then one), which shortens the
- *                   dependent chain the pair loop waits on;
- *   vrsqrt_avx2(x): x^(-1/2) = y0 (1 - e)^(-1/2);
- *   vrcp_avx2(x):   1/x = y0 / (1 - e), e = 1 - x y0. */
+ *                   dependent chain the pair loop waits on.
+ * (The softened factor of version 1.21 keeps sqrt and division, which
+ * were faster than refined estimates of 1/R and then 1/(R + a) on AMD
+ * Zen 3: coulomb_direct_kernel.h.) */
 #define VEST_AVX2(x, op)                                                       \
 	_mm256_cvtps_pd(                                                       \
 	    op(_mm_max_ps(_mm256_cvtpd_ps(x), _mm_set1_ps(FLT_MIN))))
@@ -96,27 +97,6 @@
 					      _mm256_set1_pd(1.5));            \
 		__m256d rp_ = _mm256_fmadd_pd(re2_, rh_, rl_);                 \
 		(__typeof__(v))_mm256_fmadd_pd(rye_, rp_, ry3_);               \
-	})
-#define vrsqrt_avx2(v)                                                         \
-	({                                                                     \
-		__m256d rx_ = (__m256d)(v);                                    \
-		__m256d ry_ = VEST_AVX2(rx_, _mm_rsqrt_ps);                    \
-		__m256d re_ = 1.0 - rx_ * (ry_ * ry_);                         \
-		__m256d rp_ = _mm256_set1_pd(35.0 / 128.0);                    \
-		rp_ = rp_ * re_ + 5.0 / 16.0;                                  \
-		rp_ = rp_ * re_ + 3.0 / 8.0;                                   \
-		rp_ = rp_ * re_ + 0.5;                                         \
-		(__typeof__(v))(ry_ + ry_ * (rp_ * re_));                      \
-	})
-#define vrcp_avx2(v)                                                           \
-	({                                                                     \
-		__m256d rx_ = (__m256d)(v);                                    \
-		__m256d ry_ = VEST_AVX2(rx_, _mm_rcp_ps);                      \
-		__m256d re_ = 1.0 - rx_ * ry_;                                 \
-		__m256d rp_ = re_ + 1.0;                                       \
-		rp_ = rp_ * re_ + 1.0;                                         \
-		rp_ = rp_ * re_ + 1.0;                                         \
-		(__typeof__(v))(ry_ + ry_ * (rp_ * re_));                      \
 	})
 #endif
 

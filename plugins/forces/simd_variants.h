@@ -4,10 +4,9 @@
  *   KNAME(x)  the name of x in this variant (x_sse2, x_avx2, x_avx512)
  *   KW        the doubles of one register of the variant (2, 4 or 8)
  *   KSQRT(v)  the packed sqrt of one such register,
- *   KRSQRT(v), KRCP(v), KRINV3(v)  (AVX2 only) x^(-1/2), 1/x and
- *             x^(-3/2) without a division or a square root (simd.h), to a
- *             few ulp: a kernel that uses them gives other bits in that
- *             variant than in the others.
+ *   KRINV3(v)  (AVX2 only) x^(-3/2) without a division or a square root
+ *             (simd.h), to a few ulp: a kernel that uses it gives other
+ *             bits in that variant than in the others.
  *   KFMA(a, b, c), KFNMA(a, b, c)  (AVX2 only, built with FMA) a b + c and
  *             c - a b with one rounding; kernels fall back to the product
  *             and the sum where they are not defined.
@@ -34,8 +33,6 @@
 #define KNAME(x) x##_avx2
 #define KW	 4
 #define KSQRT	 vsqrt_avx2
-#define KRSQRT	 vrsqrt_avx2
-#define KRCP	 vrcp_avx2
 #define KRINV3	 vrinv3_avx2
 #define KFMA(a, b, c)                                                          \
 	((__typeof__(a))_mm256_fmadd_pd((__m256d)(a), (__m256d)(b),            \
@@ -47,8 +44,6 @@
 #undef KNAME
 #undef KW
 #undef KSQRT
-#undef KRSQRT
-#undef KRCP
 #undef KRINV3
 #undef KFMA
 #undef KFNMA
