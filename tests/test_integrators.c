@@ -1169,16 +1169,13 @@ static double dense_gap(const plug *p, double h, double *ends)
 	js_system s, r;
 	kepler_init(&s, 2);
 	kepler_init(&r, 2);
-	inst g, f;
+	inst g;
 	inst_init(&g, p);
-	inst_init(&f, p);
 	/* loose: the steps of h are taken whole */
 	inst_set(&g, "rtol", 1.0);
 	inst_set(&g, "atol", 1.0);
-	inst_set(&f, "rtol", 1.0);
-	inst_set(&f, "atol", 1.0);
 	double y0[8], y1[8], y[8], hd, hn;
-	if (inst_create(&g) != 0 || inst_create(&f) != 0)
+	if (inst_create(&g) != 0)
 		goto out;
 	memcpy(y0, s.y, s.size * sizeof *y0);
 	CHECK(p->ops->dense(g.self, 0.5, y) == JS_ERR,
@@ -1197,9 +1194,17 @@ static double dense_gap(const plug *p, double h, double *ends)
 	for (int k = 0; k < 2; k++) {
 		double th = k ? 0.7 : 0.3;
 		memcpy(r.y, y0, r.size * sizeof *y0);
-		p->ops->reset(f.self);
-		if (do_step(&f, &r, 0.3, th * h, &hd, &hn) != JS_OK ||
-		    p->ops->dense(g.self, th, y) != JS_OK) {
+		/* a fresh instance: its first step is the one asked for (a
+		 * used one clips it to its controller's proposal) */
+		inst f;
+		inst_init(&f, p);
+		inst_set(&f, "rtol", 1.0);
+		inst_set(&f, "atol", 1.0);
+		int ok = inst_create(&f) == 0 &&
+			 do_step(&f, &r, 0.3, th * h, &hd, &hn) == JS_OK &&
+			 hd == th * h && p->ops->dense(g.self, th, y) == JS_OK;
+		inst_free(&f);
+		if (!ok) {
 			gap = INFINITY;
 			break;
 		}
@@ -1211,16 +1216,15 @@ static double dense_gap(const plug *p, double h, double *ends)
 	      "%s: dense output after reset()", p->pl->name);
 out:
 	inst_free(&g);
-	inst_free(&f);
 	sys_free(&s);
 	sys_free(&r);
 	return gap;
 }
 
-/* The dense output (ABI 2.1) of bs32 (cubic Hermite, order 3) and dp54
- * (order 4): against steps of theta h it differs by O(h^(order + 1)),
- * so halving h divides the gap by 2^(order + 1); it meets both ends of
- * the step. */
+/* The dense output (ABI 2.1) of bs32 (cubic Hermite, order 3), dp54
+ * (order 4) and he21 (Heun's continuous extension, order 2): against steps of
+ * theta h it differs by O(h^(order + 1)), so halving h divides the gap by
+ * 2^(order + 1); it meets both ends of the step. */
 static void test_dense(const plug *p, int order)
 {
 	if (!p->pl || !p->ops->dense) {
@@ -1233,8 +1237,9 @@ static void test_dense(const plug *p, int order)
 	printf("%s dense output: gap %.3e at h 0.1, %.3e at h 0.05 (slope "
 	       "%.2f), ends %.1e\n",
 	       p->pl->name, g1, g2, sl, fmax(e1, e2));
-	/* achieved: slope 3.86 (bs32), 4.85 (dp54); the ends exact (0) in
-	 * both (dp54: y0 + (y1 - y0), within an ulp of |y| <= 1.8) */
+	/* achieved: slope 3.86 (bs32), 4.85 (dp54), 2.65 (he21, order 2);
+	 * the ends exact (0) in all three (dp54: y0 + (y1 - y0), within an ulp
+	 * of |y| <= 1.8) */
 	CHECK(sl > order + 0.5 && sl < order + 1.6,
 	      "%s: dense output gap slope %.2f, expected %d", p->pl->name, sl,
 	      order + 1);
@@ -1559,6 +1564,7 @@ static void test_descriptors(const plug *plugs, const char *const *names,
 	    {"euler_maruyama", 2, JS_INT_STOCHASTIC},
 	    {"bs32", 3, JS_INT_ADAPTIVE},
 	    {"dp54", 5, JS_INT_ADAPTIVE},
+	    {"he21", 2, JS_INT_ADAPTIVE},
 	    {"gsl_odeiv2", 0, JS_INT_ADAPTIVE},
 	};
 	for (size_t i = 0; i < n; i++) {
@@ -1592,7 +1598,8 @@ int main(int argc, char **argv)
 		return 2;
 	}
 	static const char *const names[] = {"platen", "euler_maruyama", "bs32",
-					    "dp54",   "gsl_odeiv2",	"heun"};
+					    "dp54",   "gsl_odeiv2",	"heun",
+					    "he21"};
 	enum { N_PLUGS = sizeof names / sizeof names[0] };
 	plug plugs[N_PLUGS];
 	for (size_t i = 0; i < N_PLUGS; i++)
@@ -1610,6 +1617,11 @@ int main(int argc, char **argv)
 	test_tolerance(&plugs[3], 8, 12, 39.0);
 	test_rejection(&plugs[2], 3);
 	test_rejection(&plugs[3], 6);
+	/* he21: achieved 37.0 to 39.8 tol, slope 0.993 (2026-12-21) */
+	test_tolerance(&plugs[6], 4, 8, 100.0);
+	test_rejection(&plugs[6], 2);
+	test_dense(&plugs[6], 2);
+	test_adaptive_events(&plugs[6], NULL);
 	test_dense(&plugs[2], 3);
 	test_dense(&plugs[3], 4);
 	test_adaptive_events(&plugs[2], NULL);

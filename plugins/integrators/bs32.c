@@ -29,7 +29,14 @@ static void dense(const erk *w, double theta, double *y)
 		y[i] = h00 * y0[i] + h01 * y1[i] + h10 * f0[i] + h11 * f1[i];
 }
 
-static const erk_tableau tableau = {4, 3, c, a, b, e, dense};
+static const erk_tableau tableau = {.stages = 4,
+				    .q = 3,
+				    .c = c,
+				    .a = a,
+				    .b = b,
+				    .e = e,
+				    .fsal = 1,
+				    .dense = dense};
 
 static int create(const js_host *host, js_ctx *ctx, const js_params *p,
 		  void **self)

@@ -98,7 +98,14 @@ static void dense(const erk *w, double theta, double *y)
 	}
 }
 
-static const erk_tableau tableau = {7, 5, c, a, b, e, dense};
+static const erk_tableau tableau = {.stages = 7,
+				    .q = 5,
+				    .c = c,
+				    .a = a,
+				    .b = b,
+				    .e = e,
+				    .fsal = 1,
+				    .dense = dense};
 
 static int create(const js_host *host, js_ctx *ctx, const js_params *p,
 		  void **self)

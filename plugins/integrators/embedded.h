@@ -1,6 +1,6 @@
-/* embedded.h - explicit embedded Runge-Kutta pairs with FSAL, shared by the
- * adaptive plugins bs32 and dp54: their parameter table, the error norm and
- * the step-size controller.
+/* embedded.h - explicit embedded Runge-Kutta pairs, shared by the adaptive
+ * plugins bs32, dp54 (both FSAL) and he21 (not): their parameter table, the
+ * error norm and the step-size controller.
  *
  * Error norm: the RMS over all state entries of err_i / sc_i with
  * sc_i = atol_k + rtol_k max(|y_i|, |y_new_i|), k the entry's kind
@@ -16,7 +16,9 @@
  *
  * FSAL: the last stage of an accepted step is f(t + h, y_new), the first
  * stage of the next one. It is kept while the state, the time and the size
- * are those the plugin left; reset() drops it.
+ * are those the plugin left; reset() drops it. A pair without FSAL (he21)
+ * evaluates f(t, y) at the start of every step, so that an event, which
+ * changes the state and with it f, costs no extra evaluation there.
  *
  * The start of the last accepted step (t, y) and its first stage f(t, y)
  * are kept too (in ys and k[s-1]): the loop takes a step that crossed an
@@ -50,6 +52,7 @@ typedef struct erk_tableau {
 	const double *a; /* stages x stages, row i holds a_ij for j < i */
 	const double *b; /* weights of the propagated solution */
 	const double *e; /* b - b_hat: weights of the error estimate */
+	int fsal;	 /* last stage = f(t + h, y_new) (c = 1, a = b) */
 	/* the dense output of the last accepted step at theta into y, from
 	 * erk_y0, erk_y1, erk_stage and erk_h (below) */
 	void (*dense)(const struct erk *w, double theta, double *y);
@@ -162,7 +165,7 @@ static inline int erk_create(const js_host *host, js_ctx *ctx,
 	}
 	/* erk_step evaluates the last stage at y_new */
 	const double *last = tab->a + (size_t)(tab->stages - 1) * tab->stages;
-	for (int j = 0; j < tab->stages; j++)
+	for (int j = 0; tab->fsal && j < tab->stages; j++)
 		if (last[j] != tab->b[j] || tab->c[tab->stages - 1] != 1.0) {
 			erk_destroy(w);
 			return host->error(ctx, JS_ERR_PLUGIN,
@@ -252,10 +255,13 @@ static inline int erk_step(void *self, js_system *sys, double t, double h_lim,
 		w->have_fsal = 0;
 	if (!w->have_fsal && w->have_start && size == w->size &&
 	    t == w->t_start && memcmp(y, w->ys, size * sizeof *y) == 0) {
-		/* the last step retaken from its start: f(t, y) is known */
-		double *k0 = w->k[0];
-		w->k[0] = w->k[s - 1];
-		w->k[s - 1] = k0;
+		/* the last step retaken from its start: f(t, y) is known (in
+		 * k[s-1] after the FSAL swap; without FSAL still in k[0]) */
+		if (tb->fsal) {
+			double *k0 = w->k[0];
+			w->k[0] = w->k[s - 1];
+			w->k[s - 1] = k0;
+		}
 		w->have_fsal = 1;
 		w->t_fsal = t;
 	}
@@ -275,7 +281,7 @@ static inline int erk_step(void *self, js_system *sys, double t, double h_lim,
 	for (;;) {
 		/* stages 1..s-1; the last (FSAL) one is evaluated at ynew */
 		for (int i = 1; i < s; i++) {
-			double *yi = i == s - 1 ? w->ynew : w->ys;
+			double *yi = tb->fsal && i == s - 1 ? w->ynew : w->ys;
 			const double *ai = tb->a + (size_t)i * (size_t)s;
 			for (size_t e = 0; e < size; e++) {
 				double acc = 0.0;
@@ -291,6 +297,15 @@ static inline int erk_step(void *self, js_system *sys, double t, double h_lim,
 				w->have_fsal = 0;
 				return rc;
 			}
+		}
+		if (!tb->fsal) {
+			for (size_t e = 0; e < size; e++) {
+				double acc = 0.0;
+				for (int j = 0; j < s; j++)
+					acc += tb->b[j] * w->k[j][e];
+				w->ynew[e] = y[e] + h * acc;
+			}
+			H->sys_constrain(sys, w->ynew);
 		}
 		double en = erk_error(w, kinds, y, size, h);
 		if (en <= 1.0) {
@@ -310,10 +325,16 @@ static inline int erk_step(void *self, js_system *sys, double t, double h_lim,
 			w->t_start = t;
 			w->h_last = h;
 			memcpy(y, w->ynew, size * sizeof *y);
-			double *k0 = w->k[0];
-			w->k[0] = w->k[s - 1];
-			w->k[s - 1] = k0;
-			w->t_fsal = t + h;
+			if (tb->fsal) {
+				double *k0 = w->k[0];
+				w->k[0] = w->k[s - 1];
+				w->k[s - 1] = k0;
+				w->t_fsal = t + h;
+			} else {
+				/* k[0] stays f(t, ys), for a retake and the
+				 * dense output */
+				w->have_fsal = 0;
+			}
 			w->err_prev = fmax(en, 1e-4);
 			w->h_prop = hn;
 			w->naccept++;
@@ -359,7 +380,8 @@ static inline void erk_reset(void *self)
 
 /* The last accepted step, for the dense outputs: its start and end, its
  * size and stage i (0 .. s-1) as it was evaluated (after the FSAL swap,
- * the first stage is in k[s-1] and the last in k[0]). */
+ * the first stage is in k[s-1] and the last in k[0]; without FSAL each
+ * stage is where it was evaluated). */
 static inline const double *erk_y0(const erk *w)
 {
 	return w->ys;
@@ -378,6 +400,8 @@ static inline double erk_h(const erk *w)
 static inline const double *erk_stage(const erk *w, int i)
 {
 	int s = w->tab->stages;
+	if (!w->tab->fsal)
+		return w->k[i];
 	return w->k[i == 0 ? s - 1 : i == s - 1 ? 0 : i];
 }
 
