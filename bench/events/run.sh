@@ -4,8 +4,13 @@
 # relative error of the 0.03..0.05 s means of vn vc yz n angl lp rc (the rows
 # at 0.04 and 0.05 s: the interval keys cover 0.03..0.05 s), against the
 # original's log (Heun at 1e-8 s, tests/data/log-input-3.txt) and against
-# jetspin's own dp54 at rtol 1e-9. atol = rtol 1e-3 throughout.
+# jetspin's own dp54 at rtol 1e-9. atol = rtol 1e-3 throughout. The xyz
+# frames (case3.ini: every 1e-4 s) are written at the print times only:
+# the measurement reads the log, and each frame time is a stop of the
+# adaptive step (500 stops in 0.05 s, 22 % of bs32's run at rtol 1e-3).
 #   bash bench/events/run.sh [BUILD] [OUT]
+# REPEAT=N (default 1) runs the whole list N times, round after round (the
+# settings interleaved), and reports the least user CPU of each.
 # JETSPIN_SIMD in the environment chooses the Coulomb kernel as for a run.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
@@ -14,17 +19,31 @@ out=${2:-$build/bench-events}
 mkdir -p "$out"
 run() { # plugin rtol
 	local o=$out/$1-$2
-	/usr/bin/time -f "%U" -o "$o.cpu" "$build/jetspin" \
+	/usr/bin/time -f "%U" -o "$o.cpu1" "$build/jetspin" \
 		--config "$root/configs/case3.ini" --set run.output_dir="$o" \
 		--set run.final_time=0.05 --set run.print_time=0.01 \
+		--set output.xyz.every=0.01 \
 		--set integrator.plugin="$1" --set integrator.rtol="$2" \
 		--set integrator.atol="$(python3 -c "print($2 * 1e-3)")" \
 		> "$o.log" 2>&1
+	if [ -f "$o.cpu" ] && [ "$round" -gt 1 ]; then
+		python3 -c "import sys; a, b = (float(open(f).read().split()[-1]) for f in sys.argv[1:]); print(min(a, b))" \
+			"$o.cpu" "$o.cpu1" > "$o.cpu2" && mv "$o.cpu2" "$o.cpu"
+	else
+		tail -n1 "$o.cpu1" > "$o.cpu"
+	fi
 }
 echo "# $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(date -u '+%Y-%m-%d %H:%M'), load $(cut -d' ' -f1-3 /proc/loadavg)"
+CASES="he21 2e-2 he21 1.5e-2 he21 1e-2 he21 3e-3 he21 1e-3 bs32 1e-2 bs32 1e-3 bs32 3e-4 bs32 1e-4 dp54 1e-3 dp54 1e-4 dp54 1e-5 dp54 1e-6"
+export CASES
+round=1
 run dp54 1e-9
-for c in "bs32 1e-2" "bs32 1e-3" "bs32 3e-4" "bs32 1e-4" "dp54 1e-3" "dp54 1e-4" "dp54 1e-5" "dp54 1e-6"; do
-	run $c
+for round in $(seq 1 "${REPEAT:-1}"); do
+	set -- $CASES
+	while [ $# -gt 0 ]; do
+		run "$1" "$2"
+		shift 2
+	done
 done
 python3 - "$root" "$out" <<'PY'
 import os, sys
@@ -43,9 +62,8 @@ orig = means(log_rows(os.path.join(root, "tests", "data", "log-input-3.txt")))
 ref = means(jetspin_rows(os.path.join(out, "dp54-1e-9.log")))
 print("%-6s %6s %7s %8s %7s %7s  %-14s %-14s" % ("method", "rtol", "steps", "rhs", "rhs/st",
       "cpu s", "vs original", "vs dp54 1e-9"))
-for c in ["bs32 1e-2", "bs32 1e-3", "bs32 3e-4", "bs32 1e-4", "dp54 1e-3", "dp54 1e-4",
-          "dp54 1e-5", "dp54 1e-6", "dp54 1e-9"]:
-    p, rt = c.split()
+w = os.environ["CASES"].split() + ["dp54", "1e-9"]
+for p, rt in zip(w[0::2], w[1::2]):
     base = os.path.join(out, "%s-%s" % (p, rt))
     steps = rhs = 0
     for line in open(base + ".log"):
