@@ -9,6 +9,11 @@ else()
 endif()
 
 add_library(jetspin_core STATIC ${JS_CORE_SOURCES})
+# geometry.c's element loop vectorises only when sqrt need not set errno and
+# a comparison need not keep its place for the FP exception flags; neither
+# changes a result (no reassociation, no contraction: the same numbers).
+set_source_files_properties(geometry.c PROPERTIES COMPILE_OPTIONS
+  "-fno-math-errno;-fno-trapping-math")
 target_include_directories(jetspin_core PUBLIC
   ${PROJECT_SOURCE_DIR}/include ${PROJECT_BINARY_DIR}/include
   ${CMAKE_CURRENT_SOURCE_DIR})

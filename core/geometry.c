@@ -106,40 +106,46 @@ static inline double proj3(double wx, double wy, double wz, double tx,
  * problem), and |w| <= 8 eps |a||b| counts as straight. On generic bent jets
  * both give the same k to ~1e-15..1e-12; on example 3 the spurious kicks
  * change x of the leading bead by 8e-9 (relative) at t = 1e-4 s. */
-static void curvature_at(const double *p1, const double *p2, const double *p3,
-			 double *k, double *cx, double *cy, double *cz)
+/* The curvature and the unit vector to the centre at beads i0..i1-1
+ * (neighbours i-1 and i+1) by the construction above, with the tests as
+ * selects, so that the loop vectorises: a lane that is straight (or not
+ * finite) computes on and is then set to straight (k = 0, c = 0). Every
+ * operation is correctly rounded in every lane: the numbers of one bead
+ * at a time, bit for bit. */
+static void curvature_rows(const double *restrict x, const double *restrict y,
+			   const double *restrict z, size_t i0, size_t i1,
+			   double *restrict k, double *restrict cx,
+			   double *restrict cy, double *restrict cz)
 {
-	*k = *cx = *cy = *cz = 0.0;
-	const double a[3] = {p3[0] - p2[0], p3[1] - p2[1], p3[2] - p2[2]};
-	const double b[3] = {p1[0] - p2[0], p1[1] - p2[1], p1[2] - p2[2]};
-	const double w[3] = {a[1] * b[2] - a[2] * b[1],
-			     a[2] * b[0] - a[0] * b[2],
-			     a[0] * b[1] - a[1] * b[0]};
-	const double aa = (a[0] * a[0] + a[1] * a[1]) + a[2] * a[2];
-	const double bb = (b[0] * b[0] + b[1] * b[1]) + b[2] * b[2];
-	const double ww = (w[0] * w[0] + w[1] * w[1]) + w[2] * w[2];
-	/* coincident points (aa or bb = 0) give ww = 0 as well */
 	const double lim = JS_GEOM_COLLINEAR * JS_GEOM_COLLINEAR;
-	if (!(ww > lim * (aa * bb)) || !(ww > 0.0))
-		return;
-	const double s[3] = {aa * b[0] - bb * a[0], aa * b[1] - bb * a[1],
-			     aa * b[2] - bb * a[2]};
-	const double den = 2.0 * ww;
-	const double dx = (s[1] * w[2] - s[2] * w[1]) / den;
-	const double dy = (s[2] * w[0] - s[0] * w[2]) / den;
-	const double dz = (s[0] * w[1] - s[1] * w[0]) / den;
-	const double r = sqrt((dx * dx + dy * dy) + dz * dz);
-	const double kk = 1.0 / r;
-	const double ux = dx / r, uy = dy / r, uz = dz / r;
-	/* overflow or underflow for absurd scales: not resolved, straight
-	 * (the original's final NaN test plays the same role) */
-	if (!isfinite(kk) || !(kk > 0.0) || !isfinite(ux) || !isfinite(uy) ||
-	    !isfinite(uz))
-		return;
-	*k = kk;
-	*cx = ux;
-	*cy = uy;
-	*cz = uz;
+	for (size_t i = i0; i < i1; i++) {
+		const double a0 = x[i + 1] - x[i], a1 = y[i + 1] - y[i],
+			     a2 = z[i + 1] - z[i];
+		const double b0 = x[i - 1] - x[i], b1 = y[i - 1] - y[i],
+			     b2 = z[i - 1] - z[i];
+		const double w0 = a1 * b2 - a2 * b1, w1 = a2 * b0 - a0 * b2,
+			     w2 = a0 * b1 - a1 * b0;
+		const double aa = (a0 * a0 + a1 * a1) + a2 * a2;
+		const double bb = (b0 * b0 + b1 * b1) + b2 * b2;
+		const double ww = (w0 * w0 + w1 * w1) + w2 * w2;
+		const double s0 = aa * b0 - bb * a0, s1 = aa * b1 - bb * a1,
+			     s2 = aa * b2 - bb * a2;
+		const double den = 2.0 * ww;
+		const double dx = (s1 * w2 - s2 * w1) / den;
+		const double dy = (s2 * w0 - s0 * w2) / den;
+		const double dz = (s0 * w1 - s1 * w0) / den;
+		const double r = sqrt((dx * dx + dy * dy) + dz * dz);
+		const double kk = 1.0 / r;
+		const double ux = dx / r, uy = dy / r, uz = dz / r;
+		const int ok = (ww > lim * (aa * bb)) & (ww > 0.0) &
+			       (fabs(kk) <= DBL_MAX) & (kk > 0.0) &
+			       (fabs(ux) <= DBL_MAX) & (fabs(uy) <= DBL_MAX) &
+			       (fabs(uz) <= DBL_MAX);
+		k[i] = ok ? kk : 0.0;
+		cx[i] = ok ? ux : 0.0;
+		cy[i] = ok ? uy : 0.0;
+		cz[i] = ok ? uz : 0.0;
+	}
 }
 #else
 /* The original's construction, operation for operation (spec §3, with the
@@ -192,7 +198,45 @@ static void curvature_at(const double *p1, const double *p2, const double *p3,
 	*cy = dy / r;
 	*cz = dz / r;
 }
+
+static void curvature_rows(const double *x, const double *y, const double *z,
+			   size_t i0, size_t i1, double *k, double *cx,
+			   double *cy, double *cz)
+{
+	for (size_t i = i0; i < i1; i++) {
+		double p1[3] = {x[i - 1], y[i - 1], z[i - 1]};
+		double p2[3] = {x[i], y[i], z[i]};
+		double p3[3] = {x[i + 1], y[i + 1], z[i + 1]};
+		curvature_at(p1, p2, p3, &k[i], &cx[i], &cy[i], &cz[i]);
+	}
+}
 #endif
+
+/* Elements i = i0 .. i1-1 of a 3-D chain, element i from bead i to bead
+ * i + (up0 - i0): length, unit tangent and the speed of extension. */
+static void element3(const double *restrict x, const double *restrict y,
+		     const double *restrict z, const double *restrict vx,
+		     const double *restrict vy, const double *restrict vz,
+		     js_geom_ws *w, size_t i0, size_t up0, size_t i1)
+{
+	const size_t off = up0 - i0;
+	double *restrict len = w->len, *restrict txs = w->tx,
+			 *restrict tys = w->ty, *restrict tzs = w->tz,
+			 *restrict dvs = w->dv;
+	for (size_t i = i0; i < i1; i++) {
+		const size_t up = i + off;
+		double dx = x[i] - x[up], dy = y[i] - y[up], dz = z[i] - z[up];
+		double l = sqrt((dx * dx + dy * dy) + dz * dz);
+		double ld = l > 0.0 ? l : 1.0; /* coincident: 0/1 */
+		double tx = dx / ld, ty = dy / ld, tz = dz / ld;
+		len[i] = l;
+		txs[i] = tx;
+		tys[i] = ty;
+		tzs[i] = tz;
+		dvs[i] = proj3(vx[i] - vx[up], vy[i] - vy[up], vz[i] - vz[up],
+			       tx, ty, tz);
+	}
+}
 
 double js_geom_compute(js_geom_ws *w, const js_geom_in *in,
 		       const js_cstate_view *s, js_geometry *g)
@@ -226,21 +270,17 @@ double js_geom_compute(js_geom_ws *w, const js_geom_in *in,
 
 	if (d3) {
 		const double *y = s->y, *z = s->z, *vy = s->vy, *vz = s->vz;
-		for (size_t i = 0; i < ne; i++) {
-			size_t up = i + 1 < ne ? i + 1 : n - 1;
-			double dx = x[i] - x[up], dy = y[i] - y[up],
-			       dz = z[i] - z[up];
-			double l = sqrt((dx * dx + dy * dy) + dz * dz);
-			double ld = l > 0.0 ? l : 1.0; /* coincident: 0/1 */
-			double tx = dx / ld, ty = dy / ld, tz = dz / ld;
-			w->len[i] = l;
-			w->tx[i] = tx;
-			w->ty[i] = ty;
-			w->tz[i] = tz;
-			w->dv[i] = proj3(vx[i] - vx[up], vy[i] - vy[up],
-					 vz[i] - vz[up], tx, ty, tz);
-			lmin = l < lmin ? l : lmin;
-		}
+		/* Elements 0..ne-2 run to bead i+1: a loop without branches
+		 * or a reduction, which the compiler vectorises (division and
+		 * square root are correctly rounded in every lane: the same
+		 * numbers as one element at a time); the last one runs to the
+		 * nozzle; the smallest length after. */
+		if (ne > 1)
+			element3(x, y, z, vx, vy, vz, w, 0, 1, ne - 1);
+		if (ne > 0)
+			element3(x, y, z, vx, vy, vz, w, ne - 1, n - 1, ne);
+		for (size_t i = 0; i < ne; i++)
+			lmin = w->len[i] < lmin ? w->len[i] : lmin;
 		if (needs & JS_NEED_AIR_VELOCITY)
 			for (size_t i = 0; i < ne; i++)
 				w->ut[i] =
@@ -248,14 +288,10 @@ double js_geom_compute(js_geom_ws *w, const js_geom_in *in,
 					  w->tx[i], w->ty[i], w->tz[i]);
 		if (needs & JS_NEED_CURVATURE) {
 			w->k[0] = w->cx[0] = w->cy[0] = w->cz[0] = 0.0;
-			for (size_t i = 1; i + 1 < n; i++) {
-				/* the actual next index, blocked bead or not */
-				double p1[3] = {x[i - 1], y[i - 1], z[i - 1]};
-				double p2[3] = {x[i], y[i], z[i]};
-				double p3[3] = {x[i + 1], y[i + 1], z[i + 1]};
-				curvature_at(p1, p2, p3, &w->k[i], &w->cx[i],
-					     &w->cy[i], &w->cz[i]);
-			}
+			/* the actual next index, blocked bead or not */
+			if (n > 2)
+				curvature_rows(x, y, z, 1, n - 1, w->k, w->cx,
+					       w->cy, w->cz);
 			w->k[n - 1] = w->cx[n - 1] = w->cy[n - 1] =
 			    w->cz[n - 1] = 0.0;
 		}

@@ -35,8 +35,11 @@ FIXED = {"case1": [1e-5, 3e-6, 1e-6, 3e-7, 1e-7], "case2": [4e-7, 2e-7, 1e-7, 5e
          "case3": [4e-8, 2e-8, 1e-8, 5e-9]}
 TOLS = {"case1": [1e-6, 1e-8, 1e-10, 1e-12], "case2": [1e-6, 1e-8, 1e-10, 1e-12],
         "case3": [1e-5, 1e-6, 1e-7, 1e-8, 1e-9]}
-PLAN = [("euler", "fixed"), ("heun", "fixed"), ("rk4", "fixed"), ("bs32", "tol"), ("dp54", "tol"),
-        ("gsl_odeiv2", "tol")]
+# he21 (order 2) at looser tolerances: at the others' it would take 10^6-10^7 steps
+TOLS_OF = {"he21": {"case1": [1e-4, 1e-5, 1e-6, 1e-7], "case2": [1e-4, 1e-5, 1e-6, 1e-7],
+                    "case3": [1e-2, 1e-3, 1e-4, 1e-5]}}
+PLAN = [("euler", "fixed"), ("heun", "fixed"), ("rk4", "fixed"), ("he21", "tol"), ("bs32", "tol"),
+        ("dp54", "tol"), ("gsl_odeiv2", "tol")]
 
 
 def run(case, plugin, setting, kind, tag):
@@ -102,7 +105,7 @@ for case in CASES:
         print("%s: reference = dp54 rtol 1e-12 (%d steps); dp54 rtol 1e-11 differs by %s"
               % (case, r1["steps"], " ".join("%s %.1e" % kv for kv in conv.items())))
     for plugin, kind in PLAN:
-        settings = FIXED[case] if kind == "fixed" else TOLS[case]
+        settings = FIXED[case] if kind == "fixed" else TOLS_OF.get(plugin, TOLS)[case]
         if plugin == "euler" and case != "case1":
             continue  # first order: needs steps far below the others' to be accurate
         for s in settings:
