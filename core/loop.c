@@ -9,6 +9,10 @@
 
 #include "run.h"
 
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
 static int after_change(js_run *r)
 {
 	if ((r->multi ? js_multi_resize(r) : js_system_resize(&r->sys)) !=
@@ -31,16 +35,73 @@ static const char *comp_name(const js_run *r, size_t c)
 	return r->jet.dim == 1 ? n1[c] : n3[c];
 }
 
+/* A bead of jet k (1..K, several jets) went behind its nozzle: where it is
+ * on its own chain, and the angle at which that jet leaves its needle (the
+ * direction nozzle -> the 4th bead upstream of it, from the axis). Above
+ * 60 deg the jet is pressed onto the needle plane: the other jets' charge
+ * ahead of the needles outweighs the applied field there (measured for
+ * three jets 0.5 cm apart, docs/model.md "Several jets"), which a smaller
+ * step does not change. */
+static int behind_nozzle_multi(js_run *r, const js_jet *j, size_t k, size_t i)
+{
+	js_state_view v = js_jet_view(j);
+	size_t n = j->n, m = n - 1 < 4 ? n - 1 : 4, b = n - 1 - m;
+	double L0 = r->units.L0;
+	double ay = v.y[b] - v.y[n - 1], az = v.z[b] - v.z[n - 1];
+	double angle = atan2(hypot(ay, az), v.x[b] - v.x[n - 1]) * 180.0 / M_PI;
+	double dn = sqrt((v.x[i] - v.x[n - 1]) * (v.x[i] - v.x[n - 1]) +
+			 (v.y[i] - v.y[n - 1]) * (v.y[i] - v.y[n - 1]) +
+			 (v.z[i] - v.z[n - 1]) * (v.z[i] - v.z[n - 1]));
+	const char *why =
+	    angle > 60.0
+		? "the jet is pressed flat onto the needle plane: with "
+		  "several jets, the other jets' charge ahead of the needles "
+		  "pushes this jet's first beads back and outward, and here "
+		  "it outweighs the applied field at the needle (the bead "
+		  "model has no needle body or spinneret plate to stop a "
+		  "bead there); a smaller step stops the same way. To change "
+		  "the case: needles further apart (nozzle_array.spacing), a "
+		  "higher applied potential, or less charge "
+		  "(jet.density_charge) (docs/model.md, Several jets)"
+		: "reduce run.timestep or check the applied potential and "
+		  "viscosity; if a smaller step stops the same way, the jet "
+		  "loops back past the nozzle (docs/model.md, Run-away "
+		  "guard)";
+	return js_diag_set(
+	    r->d, JS_ERR_UNSTABLE,
+	    "instability at t = %.10g s (step %llu): jet %zu's bead %zu of "
+	    "the %zu in flight (counted from the collector end) went behind "
+	    "its nozzle (x = %g cm), %g cm from its needle; jet %zu leaves "
+	    "its needle at %.1f deg from the axis (its first %zu elements), "
+	    "%g cm long in all; %s (run.timestep now %g s)",
+	    j->t * r->units.t0, j->nstep, k + 1, i + 1, n - 1, v.x[i] * L0,
+	    dn * L0, k + 1, angle, m, js_obs_path_length(j) * L0, why,
+	    r->dt * r->units.t0);
+}
+
 /* A run that went unstable stops here with where, when and what to do
- * (one chain; bead numbers count that chain's beads). */
-static int check_stable_chain(js_run *r, const js_jet *j)
+ * (one chain, k of K; bead numbers count that chain's beads). */
+static int check_stable_chain(js_run *r, const js_jet *j, size_t k, size_t K)
 {
 	size_t n = j->n, nc = (size_t)j->ncomp;
 	const double *y = j->state;
 	double t_s = j->t * r->units.t0;
 	for (size_t c = 0; c < nc; c++)
 		for (size_t i = 0; i < n; i++)
-			if (!isfinite(y[c * n + i]))
+			if (!isfinite(y[c * n + i])) {
+				if (K > 1)
+					return js_diag_set(
+					    r->d, JS_ERR_UNSTABLE,
+					    "numerical instability at t = "
+					    "%.10g s (step %llu): jet %zu's "
+					    "bead %zu (of the %zu in flight, "
+					    "counted from the collector end) "
+					    "has %s = %g; reduce run.timestep "
+					    "(now %g s) or choose an adaptive "
+					    "integrator",
+					    t_s, j->nstep, k + 1, i + 1, n - 1,
+					    comp_name(r, c), y[c * n + i],
+					    r->dt * r->units.t0);
 				return js_diag_set(
 				    r->d, JS_ERR_UNSTABLE,
 				    "numerical instability at t = %.10g s "
@@ -50,8 +111,11 @@ static int check_stable_chain(js_run *r, const js_jet *j)
 				    t_s, j->nstep, r->obs.removed_total + i,
 				    n - 1, comp_name(r, c), y[c * n + i],
 				    r->dt * r->units.t0);
+			}
 	js_state_view v = js_jet_view(j);
 	for (size_t i = 0; i + 1 < n; i++) {
+		if (v.x[i] < v.x[n - 1] && i != j->blocked && K > 1)
+			return behind_nozzle_multi(r, j, k, i);
 		if (v.x[i] < v.x[n - 1] && i != j->blocked)
 			return js_diag_set(
 			    r->d, JS_ERR_UNSTABLE,
@@ -87,7 +151,8 @@ static int check_stable(js_run *r)
 {
 	int rc = JS_OK;
 	for (size_t k = 0; rc == JS_OK && k < js_run_nchains(r); k++)
-		rc = check_stable_chain(r, js_run_chain(r, k));
+		rc = check_stable_chain(r, js_run_chain(r, k), k,
+					js_run_nchains(r));
 	return rc;
 }
 

@@ -155,15 +155,51 @@ int js_plausible_step(js_run *r)
 		if (r->max_path_ratio <= 0.0 ||
 		    (r->jet.nstep % 16u && r->jet.t < r->t_end))
 			continue;
+		/* the gap: the jet's reach, the largest straight distance
+		 * from its nozzle to one of its beads, and at least the
+		 * nozzle-collector distance h. A jet pushed sideways (by its
+		 * neighbours, or a tilted field) lands far off its needle's
+		 * axis, and its whipping path is longer by as much without
+		 * coiling any more; a jet on the axis reaches sqrt(h^2 +
+		 * r^2), r its cone's radius at the collector (case 3: about
+		 * 16.4 cm against h = 16). A coiling jet piles its path
+		 * within its reach. */
 		double lp = js_obs_path_length(j);
-		if (!(lp > r->max_path_ratio * r->units.H))
+		js_state_view v = js_jet_view(j);
+		size_t e = j->n - 1;
+		double reach2 = 0.0;
+		for (size_t i = 0; i < e; i++) {
+			double dx = v.x[i] - v.x[e], ds = dx * dx;
+			if (j->dim == 3) {
+				double dy = v.y[i] - v.y[e];
+				double dz = v.z[i] - v.z[e];
+				ds += dy * dy + dz * dz;
+			}
+			if (ds > reach2)
+				reach2 = ds;
+		}
+		double gap = sqrt(reach2), H = r->units.H;
+		if (!(gap > H))
+			gap = H;
+		if (!(lp > r->max_path_ratio * gap))
 			continue;
-		snprintf(what, sizeof what,
-			 "%s in flight is %.6g cm long, %.4g times the "
-			 "nozzle-collector distance %g cm, above "
-			 "run.max_path_ratio = %g",
-			 jet, lp * r->units.L0, lp / r->units.H,
-			 r->units.H * r->units.L0, r->max_path_ratio);
+		if (gap > H)
+			snprintf(
+			    what, sizeof what,
+			    "%s in flight is %.6g cm long, %.4g times the "
+			    "reach %g cm of the jet (the largest distance "
+			    "of a bead from its nozzle; the nozzle-collector "
+			    "distance is %g cm), above run.max_path_ratio = "
+			    "%g",
+			    jet, lp * r->units.L0, lp / gap, gap * r->units.L0,
+			    H * r->units.L0, r->max_path_ratio);
+		else
+			snprintf(what, sizeof what,
+				 "%s in flight is %.6g cm long, %.4g times the "
+				 "nozzle-collector distance %g cm, above "
+				 "run.max_path_ratio = %g",
+				 jet, lp * r->units.L0, lp / H, H * r->units.L0,
+				 r->max_path_ratio);
 		return stop_runaway(r, j, what,
 				    "A jet in flight this long is coiling on "
 				    "itself",

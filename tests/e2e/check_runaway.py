@@ -6,7 +6,16 @@ status 4, a message naming the time, the tip bead, the quantity, its value
 against the limit, the physical reason and what to change; the outputs
 written so far are intact (no NaN), and the checkpoint continues the run
 with a raised limit. Case 3 runs to its end under the default limit, which
-leaves the manual's cases (their logs) a wide margin."""
+leaves the manual's cases (their logs) a wide margin.
+
+The gap the path is measured against is the jet's reach, the largest
+distance of a bead from its nozzle, at least the nozzle-collector distance
+h: case 3 in a tilted field (static_field type 3 at 1e-6 Hz: E_y = 20/16
+statV/cm against E_x = 30/16) lands about 13 cm off the axis with a path
+of 19-20 h but 13.7-14.4 reaches (about 22 cm) from 17 ms on (frames every
+1 ms to 30 ms, measured); with max_path_ratio = 18 it runs to its end (the
+limit against h alone stopped it at 17 ms), and with 12 it stops at 12.6
+ms, the message naming the reach."""
 import math
 import os
 import re
@@ -100,5 +109,30 @@ for k in (3, 4):
     worst = max(worst, max(lps) / 16.0)
 if worst:
     t.check(worst < 30.0 / 1.5, "the manual's cases reach %.3g gaps, the default 30 is 1.5x above" % worst)
+# a jet pushed sideways: the path against its reach
+TILT = ["--config", os.path.join(SRC, "configs", "case3.ini"), "--quiet",
+        "--set", "integrator.plugin=dp54", "--set", "run.final_time=0.03",
+        "--set", "run.print_time=5e-4", "--set", "field.type=3",
+        "--set", "field.frequency=1e-6", "--set", "field.potential_y=20",
+        "--set", "output.statdat.keys=t yz lp"]
+d = tmpdir("runaway-tilt")
+code, out, err = run(TILT + ["--set", "run.output_dir=" + d, "--set", "run.max_path_ratio=18"])
+header, rows = read_table(os.path.join(d, "statout.dat"))
+lpt = max(r[header.index("lp")] for r in rows)
+yzt = sum(r[header.index("yz")] for r in rows if r[header.index("t")] > 0.02) / \
+    sum(1 for r in rows if r[header.index("t")] > 0.02)
+t.check(code == 0 and abs(rows[-1][header.index("t")] - 0.03) < 1e-12,
+        "the tilted jet runs to 0.03 s under max_path_ratio 18: exit %d %s" % (code, err.strip()[-300:]))
+# measured: 325 cm (20.3 h), landing 13 cm off the axis
+t.check(lpt > 18.5 * 16.0 and yzt > 10.0,
+        "its path %g cm is above 18 h (%.3g h), its tip %g cm off the axis: "
+        "only its reach keeps it going" % (lpt, lpt / 16.0, yzt))
+d = tmpdir("runaway-tilt12")
+code, out, err = run(TILT + ["--set", "run.output_dir=" + d, "--set", "run.max_path_ratio=12"])
+msg = err.strip().splitlines()[-1] if err.strip() else ""
+m = re.search(r"([0-9.]+) times the reach ([0-9.]+) cm of the jet \(the largest distance of a bead "
+              r"from its nozzle; the nozzle-collector distance is 16 cm\), above run.max_path_ratio = 12", msg)
+t.check(code == 4 and m is not None and float(m.group(1)) > 12.0 and float(m.group(2)) > 16.0,
+        "with 12 it stops against the reach: exit %d %r" % (code, msg))
 print("stopped at %g s with lp %g cm; case 3 reaches %g cm; manual cases reach %.3g gaps" % (ts, lp, lp3, worst))
 t.finish()
