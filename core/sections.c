@@ -44,10 +44,13 @@ const js_param_decl js_run_decl[] = {
      "closing the files"},
     {"max_path_ratio", JS_PT_DOUBLE, "30", JS_DIM_NONE, JS_PF_MIN, 0, 0, NULL,
      "run-away guard: the run stops (checkpoint written, exit status 4) "
-     "when a jet's path length in flight exceeds this many times the "
-     "nozzle-collector distance: the jet is coiling on itself, which the "
-     "bead model (no contact between crossing segments) cannot describe; "
-     "the manual's cases stay below 18; 0: no limit"},
+     "when a jet's path length in flight exceeds this many times its "
+     "reach (the largest distance of one of its beads from its nozzle, "
+     "at least the nozzle-collector distance, so that a jet pushed "
+     "sideways is not taken for a coiling one): the jet is coiling on "
+     "itself, which the bead model (no contact between crossing "
+     "segments) cannot describe; the manual's cases stay below 18; 0: no "
+     "limit"},
     {"max_beads", JS_PT_INT, "0", JS_DIM_NONE, JS_PF_MIN, 0, 0, NULL,
      "run-away guard: the run stops (checkpoint written, exit status 4) "
      "when a jet has more beads than this, nozzle included (0: no "

@@ -88,5 +88,9 @@ js_script_test(multijet_mirror check_multijet_mirror.py)
 # and the run-away stops (14 s, 66 s): heavy. hard_cases still takes the
 # run-away stop under the sanitizers (high-charge-3d).
 set_tests_properties(multijet_mirror runaway PROPERTIES LABELS heavy)
+# needles 0.5 cm apart: the shielded outer jets stop the run, a doubled
+# potential runs on (two runs to 7 ms of three jets: heavy)
+js_script_test(multijet_crowded check_multijet_crowded.py)
+set_tests_properties(multijet_crowded PROPERTIES LABELS heavy)
 js_script_test(format check_format.py)
 set_tests_properties(format PROPERTIES SKIP_RETURN_CODE 77)
