@@ -26,6 +26,11 @@ folder); a run whose statout.dat is complete there is not repeated, so
 the command can be rerun to print the table again (a run that went
 further than T is cut at T); `single` runs the single jet only (the
 time-step check), a list of spacings (1,2) those and the single jet. Runs with nice -n 10.
+RATIO=v in the environment sets run.max_path_ratio, INTEGRATOR=name the
+integrator (dp54: adaptive, DT then only its first step). A run stopped because
+the other jets press a jet onto the needle plane (0.5 cm) is a result: its
+row gives the stop. Last, the landings of each jet in four equal parts of
+the window (steady state: about equal counts).
 """
 import csv
 import math
@@ -65,6 +70,8 @@ def run(name, cfg, K, extra, dt=None):
         last = open(stat).readlines()[-1].split()
         return last[0] != "#" and float(last[1]) >= T - 1e-9
     used = os.path.join(d, "timestep")
+    if os.path.exists(os.path.join(d, "stopped")):
+        return None, None, dt
     if done() and os.path.exists(used):
         dt = float(open(used).read())
     elif not done():
@@ -76,8 +83,17 @@ def run(name, cfg, K, extra, dt=None):
                 "--set", "output.log.keys=t x n",
                 "--set", "output.deposit.file=deposit.csv",
                 "--set", "run.output_dir=" + d] + extra
+        if os.environ.get("INTEGRATOR"):  # e.g. dp54 (adaptive: DT unused)
+            args += ["--set", "integrator.plugin=" + os.environ["INTEGRATOR"]]
+        if os.environ.get("RATIO"):  # run.max_path_ratio (the run-away guard)
+            args += ["--set", "run.max_path_ratio=" + os.environ["RATIO"]]
         p = subprocess.run(args, capture_output=True, text=True)
         if p.returncode != 0:
+            if "pressed flat onto the needle plane" in p.stderr:
+                # the other jets shield the field at the needles: a result,
+                # not a step-size problem (docs/model.md, Several jets)
+                open(os.path.join(d, "stopped"), "w").write(p.stderr.strip().splitlines()[-1])
+                return None, None, dt
             if "instability" in p.stderr and dt > DT / 8 * 1.01:
                 print("# %s: unstable at dt = %g s (%s), again at %g s"
                       % (name, dt, p.stderr.strip().split(": ", 2)[-1][:80], dt / 2))
@@ -142,11 +158,23 @@ def rms_axis(land):
     return math.sqrt(sum(y * y + z * z for y, z in p) / len(p)) if p else float("nan")
 
 
-print("# T = %g s, window %g .. %g s, Heun dt = %g s, runs in %s" % (T, T0, T, DT, out))
+def bins(land, k, nb=4):
+    c = [0] * nb
+    for t, y, z, j in land:
+        if j == k and T0 <= t <= T:
+            c[min(nb - 1, int((t - T0) / (T - T0) * nb))] += 1
+    return c
+
+
+steady = []
+print("# T = %g s, window %g .. %g s, %s, runs in %s"
+      % (T, T0, T, "%s (adaptive)" % os.environ["INTEGRATOR"] if os.environ.get("INTEGRATOR")
+         else "Heun dt = %g s" % DT, out))
 rows, land, dt = run("single", os.path.join(src, "configs", "case3.ini"), 1, [],
                      DT if ONLY is None or ONLY_SINGLE else None)
 a, se = mean_se(angles(rows, 0, 0.0))
 nl, off, rms = spread(land, 0, 0.0)
+land1 = land
 print("# single jet (case 3, dt %g s): tip angle %.3f +- %.3f deg; %d landings, "
       "centroid offset %.4f cm, rms spread %.4f cm, rms radius from the axis %.4f cm"
       % (dt, a, se, nl, off, rms, rms_axis(land)))
@@ -159,6 +187,10 @@ print("# spacing  outer_1_deg      outer_3_deg      middle_deg       "
 for s in SPACINGS:
     rows, land, dt = run("s%g" % s, os.path.join(src, "configs", "multijet-line3.ini"), 3,
                      ["--set", "nozzle_array.spacing=%g" % s])
+    if rows is None:
+        msg = open(os.path.join(out, "s%g" % s, "stopped")).read()
+        print("%8g  stopped: %s" % (s, msg.split("error: ", 1)[-1][:400]))
+        continue
     yn = [-s, 0.0, s]
     a = [mean_se(angles(rows, k, yn[k])) for k in range(3)]
     sp = [spread(land, k, yn[k]) for k in range(3)]
@@ -167,4 +199,12 @@ for s in SPACINGS:
           % (s, -a[0][0], a[0][1], a[2][0], a[2][1], a[1][0], a[1][1],
              -sp[0][1], sp[1][1], sp[2][1], sp[0][2], sp[1][2], sp[2][2],
              rms_axis(land), sum(x[0] for x in sp), dt))
+    steady.append((s, land))
     sys.stdout.flush()
+# steady state: the landings of each jet in four equal parts of the window
+# (a jet that lands at a steady rate lands about as often in each)
+print("# landings per jet in 4 equal parts of %g .. %g s (single jet: %s)"
+      % (T0, T, " ".join(str(c) for c in bins(land1, 1))))
+for s, land in steady:
+    print("%8g  %s" % (s, "   ".join("jet %d: %s" % (k, " ".join(str(c) for c in bins(land, k)))
+                                    for k in (1, 2, 3))))
