@@ -148,6 +148,22 @@ for p in plugins:
     print("CPU %s / %s: %.3f" % (p, ref, best[p] / best[ref]))
 # the spread among the six outer jets of the reference itself (they are
 # images of each other up to the rotating nozzle's phase and rounding)
+# the statistical error of the reference's own means: the standard error
+# of 4 batch means of its window's rows, relative
+cr, rr = table(dirs[ref])
+wr = [row for row in rr if row[cr["t"]] >= t_win - 1e-9]
+def se(k, nb=4):
+    per = len(wr) // nb
+    if per < 1 or not mref[k]:
+        return float("nan")
+    b = [sum(row[cr[k]] for row in wr[i * per:(i + 1) * per]) / per for i in range(nb)]
+    mb = sum(b) / nb
+    return (sum((x - mb) ** 2 for x in b) / (nb * (nb - 1))) ** 0.5 / abs(mref[k])
+print("%-32s %s" % (ref + " standard error, all", " ".join("%9.2e" % se(k) for k in KEYS)))
+print("%-32s %s" % ("  largest of the 7 jets", " ".join(
+    "%9.2e" % max(se("%s.%d" % (k, j)) for j in range(1, JETS + 1)) for k in KEYS)))
+
+
 def spread(k):
     v = [mref["%s.%d" % (k, j)] for j in range(2, JETS + 1)]
     mean = sum(v) / len(v)
