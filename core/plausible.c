@@ -184,15 +184,16 @@ int js_plausible_step(js_run *r)
 		if (!(lp > r->max_path_ratio * gap))
 			continue;
 		if (gap > H)
-			snprintf(
-			    what, sizeof what,
-			    "%s in flight is %.6g cm long, %.4g times the "
-			    "reach %g cm of the jet (the largest distance "
-			    "of a bead from its nozzle; the nozzle-collector "
-			    "distance is %g cm), above run.max_path_ratio = "
-			    "%g",
-			    jet, lp * r->units.L0, lp / gap, gap * r->units.L0,
-			    H * r->units.L0, r->max_path_ratio);
+			snprintf(what, sizeof what,
+				 "%s in flight is %.6g cm long, %.4g times the "
+				 "reach %g cm of the jet (the largest distance "
+				 "of a bead from its nozzle, at least the "
+				 "nozzle-collector distance %g cm), above "
+				 "run.max_path_ratio = "
+				 "%g",
+				 jet, lp * r->units.L0, lp / gap,
+				 gap * r->units.L0, H * r->units.L0,
+				 r->max_path_ratio);
 		else
 			snprintf(what, sizeof what,
 				 "%s in flight is %.6g cm long, %.4g times the "
