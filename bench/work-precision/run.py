@@ -9,6 +9,8 @@ unlike wall time), relative error of each compared quantity) and draws
 work-precision.png (CPU time against error, one curve per integrator).
 The first line names the CPU and the Coulomb kernel's SIMD variant
 (JETSPIN_SIMD in the environment chooses it as for a run). Usage: bench/work-precision/run.py [build]
+or bench/work-precision/run.py --plot results.txt (draws the PNG again from a printed table,
+without running anything).
 """
 import math
 import os
@@ -19,7 +21,8 @@ import resource
 import time
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
-BUILD = os.path.abspath(sys.argv[1]) if len(sys.argv) > 1 else os.path.join(ROOT, "build")
+PLOT_ONLY = sys.argv[2] if len(sys.argv) > 2 and sys.argv[1] == "--plot" else None
+BUILD = os.path.abspath(sys.argv[1]) if len(sys.argv) > 1 and not PLOT_ONLY else os.path.join(ROOT, "build")
 JETSPIN = os.path.join(BUILD, "jetspin")
 OUT = tempfile.mkdtemp(prefix="js-wp-")
 SIMD = None
@@ -91,6 +94,60 @@ def relerr(values, ref, keys):
     return {k: abs(values[k] - ref[k]) / max(abs(ref[k]), 1e-300) for k in keys}
 
 
+# One colour per integrator in every panel, so that one key serves all three.
+COLOUR = {"euler": "#9400d3", "heun": "#009e73", "rk4": "#56b4e9", "he21": "#e69f00",
+          "bs32": "#d4c000", "dp54": "#0072b2", "gsl_odeiv2": "#d55e00"}
+
+
+def draw(rows, out_dir):
+    """CPU time against the largest relative error, one panel per case. A run with error 0
+    is the reference itself (dp54 rtol 1e-12 in cases 2 and 3) and is left out."""
+    gp = os.path.join(out_dir, "wp.gp")
+    with open(gp, "w") as g:
+        g.write("set terminal pngcairo size 1500,500 noenhanced\nset output '%s'\n"
+                % os.path.join(ROOT, "bench", "work-precision", "work-precision.png"))
+        g.write("set multiplot layout 1,3 title 'work-precision: CPU time (user + system) against "
+                "the largest relative error of the compared quantities'\n")
+        g.write("set logscale xy\nset grid\nset format x '%.0e'\nset format y '%g'\n"
+                "set xlabel 'largest relative error'\nset ylabel 'CPU time (s)'\n")
+        for k, case in enumerate(CASES):
+            ref = "exact solution" if case == "case1" else "dp54 rtol 1e-12"
+            g.write("set title '%s to %g s (against the %s)'\n" % (case, CASES[case]["t_end"], ref))
+            g.write("set key top center\n" if k == 0 else "unset key\n")
+            parts = []
+            for plugin, _ in PLAN:
+                data = os.path.join(out_dir, "%s-%s.dat" % (case, plugin))
+                pts = [(max(e.values()), w) for (c, p, s, w, e) in rows
+                       if c == case and p == plugin and max(e.values()) > 0]
+                if not pts:
+                    continue
+                with open(data, "w") as f:
+                    for e, w in sorted(pts):
+                        f.write("%g %g\n" % (e, w))
+                parts.append("'%s' using 1:2 with linespoints lw 2 pt 7 lc rgb '%s' title '%s'"
+                             % (data, COLOUR[plugin], plugin))
+            g.write("plot " + ", ".join(parts) + "\n")
+        g.write("unset multiplot\n")
+    subprocess.run(["gnuplot", gp])
+
+
+def parse(path):
+    """The rows of a printed table: (case, integrator, setting, cpu s, {key: error})."""
+    rows = []
+    for line in open(path):
+        v = line.split()
+        if len(v) < 7 or v[0] not in CASES or v[3] == "failed":
+            continue
+        errs = dict((kv.split("=")[0], float(kv.split("=")[1])) for kv in v[6:])
+        rows.append((v[0], v[1], float(v[2]), float(v[5]), errs))
+    return rows
+
+
+if PLOT_ONLY:
+    draw(parse(PLOT_ONLY), OUT)
+    print("diagram: bench/work-precision/work-precision.png (from %s)" % PLOT_ONLY)
+    sys.exit(0)
+
 rows = []
 for case in CASES:
     keys = CASES[case]["cmp"]
@@ -132,26 +189,5 @@ for row in rows:
     print("%-6s %-11s %9.3g %10d %10d %9.3f  %s" % (case, plugin, s, r["steps"], r["rhs"], r["wall"],
                                                    " ".join("%s=%.2e" % kv for kv in err.items())))
 
-# the diagram: wall time against the largest relative error, per case
-gp = os.path.join(OUT, "wp.gp")
-with open(gp, "w") as g:
-    g.write("set terminal pngcairo size 1500,500 noenhanced\nset output '%s'\n" % os.path.join(ROOT, "bench", "work-precision", "work-precision.png"))
-    g.write("set multiplot layout 1,3 title 'work-precision: CPU time against max relative error'\n")
-    g.write("set logscale xy\nset grid\nset xlabel 'max relative error'\nset ylabel 'CPU time (s)'\nset key left bottom\n")
-    for case in CASES:
-        g.write("set title '%s'\nplot " % case)
-        parts = []
-        for plugin, _ in PLAN:
-            data = os.path.join(OUT, "%s-%s.dat" % (case, plugin))
-            pts = [(max(max(e.values()), 1e-16), r["wall"]) for (c, p, s, r, e) in
-                   [x for x in rows if x[3] is not None] if c == case and p == plugin]
-            if not pts:
-                continue
-            with open(data, "w") as f:
-                for e, w in sorted(pts):
-                    f.write("%g %g\n" % (e, w))
-            parts.append("'%s' using 1:2 with linespoints lw 2 title '%s'" % (data, plugin))
-        g.write(", ".join(parts) + "\n")
-    g.write("unset multiplot\n")
-subprocess.run(["gnuplot", gp])
+draw([(c, p, s, r["wall"], e) for (c, p, s, r, e) in [x for x in rows if x[3] is not None]], OUT)
 print("\ndiagram: bench/work-precision/work-precision.png; runs in %s" % OUT)
