@@ -79,70 +79,82 @@ static int behind_nozzle_multi(js_run *r, const js_jet *j, size_t k, size_t i)
 	    r->dt * r->units.t0);
 }
 
-/* A run that went unstable stops here with where, when and what to do
- * (one chain, k of K; bead numbers count that chain's beads). */
+/* Which bead, in a message: with several jets, jet k's bead i on its own
+ * chain (counted from the collector end); with one, its number since the
+ * start of the run, landed beads included. */
+static void bead_label(const js_run *r, const js_jet *j, size_t k, size_t K,
+		       size_t i, char *buf, size_t size)
+{
+	if (K > 1)
+		snprintf(buf, size,
+			 "jet %zu's bead %zu (of the %zu in flight, counted "
+			 "from the collector end)",
+			 k + 1, i + 1, j->n - 1);
+	else
+		snprintf(buf, size, "bead %llu (of %zu)",
+			 r->obs.removed_total + i, j->n - 1);
+}
+
+static int not_finite(js_run *r, const js_jet *j, size_t k, size_t K, size_t c,
+		      size_t i)
+{
+	char who[128];
+	bead_label(r, j, k, K, i, who, sizeof who);
+	return js_diag_set(r->d, JS_ERR_UNSTABLE,
+			   "numerical instability at t = %.10g s (step %llu): "
+			   "%s has %s = %g; reduce run.timestep (now %g s) or "
+			   "choose an adaptive integrator",
+			   j->t * r->units.t0, j->nstep, who, comp_name(r, c),
+			   j->state[c * j->n + i], r->dt * r->units.t0);
+}
+
+static int behind_nozzle_one(js_run *r, const js_jet *j, size_t i)
+{
+	js_state_view v = js_jet_view(j);
+	return js_diag_set(
+	    r->d, JS_ERR_UNSTABLE,
+	    "instability at t = %.10g s (step %llu): bead %llu went behind "
+	    "the nozzle (x = %g cm); reduce run.timestep (now %g s) or check "
+	    "the applied potential and viscosity (the bead is %g cm off the "
+	    "axis, the jet %g cm long: if a smaller step stops the same way, "
+	    "the jet loops back past the nozzle, docs/model.md, Run-away "
+	    "guard)",
+	    j->t * r->units.t0, j->nstep, r->obs.removed_total + i,
+	    v.x[i] * r->units.L0, r->dt * r->units.t0,
+	    j->dim == 3 ? hypot(v.y[i], v.z[i]) * r->units.L0 : 0.0,
+	    js_obs_path_length(j) * r->units.L0);
+}
+
+static int overtook(js_run *r, const js_jet *j, size_t i)
+{
+	js_state_view v = js_jet_view(j);
+	return js_diag_set(
+	    r->d, JS_ERR_UNSTABLE,
+	    "instability at t = %.10g s (step %llu): bead %llu overtook its "
+	    "upstream neighbour (element length %g cm <= 0); reduce "
+	    "run.timestep (now %g s)",
+	    j->t * r->units.t0, j->nstep, r->obs.removed_total + i,
+	    (v.x[i] - v.x[i + 1]) * r->units.L0, r->dt * r->units.t0);
+}
+
+/* A run that went unstable stops here with where, when and what to do.
+ * Chain k of K: every state entry finite, no bead behind the nozzle (the
+ * last bead, n - 1), and in 1-D the beads in order. */
 static int check_stable_chain(js_run *r, const js_jet *j, size_t k, size_t K)
 {
 	size_t n = j->n, nc = (size_t)j->ncomp;
-	const double *y = j->state;
-	double t_s = j->t * r->units.t0;
 	for (size_t c = 0; c < nc; c++)
 		for (size_t i = 0; i < n; i++)
-			if (!isfinite(y[c * n + i])) {
-				if (K > 1)
-					return js_diag_set(
-					    r->d, JS_ERR_UNSTABLE,
-					    "numerical instability at t = "
-					    "%.10g s (step %llu): jet %zu's "
-					    "bead %zu (of the %zu in flight, "
-					    "counted from the collector end) "
-					    "has %s = %g; reduce run.timestep "
-					    "(now %g s) or choose an adaptive "
-					    "integrator",
-					    t_s, j->nstep, k + 1, i + 1, n - 1,
-					    comp_name(r, c), y[c * n + i],
-					    r->dt * r->units.t0);
-				return js_diag_set(
-				    r->d, JS_ERR_UNSTABLE,
-				    "numerical instability at t = %.10g s "
-				    "(step %llu): bead %llu (of %zu) has "
-				    "%s = %g; reduce run.timestep (now %g "
-				    "s) or choose an adaptive integrator",
-				    t_s, j->nstep, r->obs.removed_total + i,
-				    n - 1, comp_name(r, c), y[c * n + i],
-				    r->dt * r->units.t0);
-			}
+			if (!isfinite(j->state[c * n + i]))
+				return not_finite(r, j, k, K, c, i);
 	js_state_view v = js_jet_view(j);
 	for (size_t i = 0; i + 1 < n; i++) {
-		if (v.x[i] < v.x[n - 1] && i != j->blocked && K > 1)
-			return behind_nozzle_multi(r, j, k, i);
 		if (v.x[i] < v.x[n - 1] && i != j->blocked)
-			return js_diag_set(
-			    r->d, JS_ERR_UNSTABLE,
-			    "instability at t = %.10g s (step %llu): bead "
-			    "%llu went behind the nozzle (x = %g cm); "
-			    "reduce run.timestep (now %g s) or check the "
-			    "applied potential and viscosity (the bead is "
-			    "%g cm off the axis, the jet %g cm long: if a "
-			    "smaller step stops the same way, the jet "
-			    "loops back past the nozzle, docs/model.md, "
-			    "Run-away guard)",
-			    t_s, j->nstep, r->obs.removed_total + i,
-			    v.x[i] * r->units.L0, r->dt * r->units.t0,
-			    j->dim == 3 ? hypot(v.y[i], v.z[i]) * r->units.L0
-					: 0.0,
-			    js_obs_path_length(j) * r->units.L0);
+			return K > 1 ? behind_nozzle_multi(r, j, k, i)
+				     : behind_nozzle_one(r, j, i);
 		if (j->dim == 1 && !j->frozen[i] && i != j->blocked &&
 		    i + 1 != j->blocked && !(v.x[i] > v.x[i + 1]))
-			return js_diag_set(
-			    r->d, JS_ERR_UNSTABLE,
-			    "instability at t = %.10g s (step %llu): bead "
-			    "%llu overtook its upstream neighbour (element "
-			    "length %g cm <= 0); reduce run.timestep (now "
-			    "%g s)",
-			    t_s, j->nstep, r->obs.removed_total + i,
-			    (v.x[i] - v.x[i + 1]) * r->units.L0,
-			    r->dt * r->units.t0);
+			return overtook(r, j, i);
 	}
 	return JS_OK;
 }

@@ -123,88 +123,97 @@ static int stop_runaway(js_run *r, const js_jet *j, const char *what,
 	    name, key, limit_suggest);
 }
 
+/* The gap a jet's path is measured against: its reach, the largest
+ * straight distance from its nozzle to one of its beads, and at least the
+ * nozzle-collector distance h. A jet pushed sideways (by its neighbours,
+ * or a tilted field) lands far off its needle's axis, and its whipping
+ * path is longer by as much without coiling any more; a jet on the axis
+ * reaches sqrt(h^2 + r^2), r its cone's radius at the collector (case 3:
+ * about 16.4 cm against h = 16). A coiling jet piles its path within its
+ * reach. Dimensionless. */
+static double jet_reach(const js_jet *j, double h)
+{
+	js_state_view v = js_jet_view(j);
+	size_t e = j->n - 1;
+	double reach2 = 0.0;
+	for (size_t i = 0; i < e; i++) {
+		double dx = v.x[i] - v.x[e], ds = dx * dx;
+		if (j->dim == 3) {
+			double dy = v.y[i] - v.y[e];
+			double dz = v.z[i] - v.z[e];
+			ds += dy * dy + dz * dz;
+		}
+		if (ds > reach2)
+			reach2 = ds;
+	}
+	double reach = sqrt(reach2);
+	return reach > h ? reach : h;
+}
+
+static int check_beads(js_run *r, const js_jet *j, const char *jet)
+{
+	if (r->max_beads <= 0 || (long long)j->n <= r->max_beads)
+		return JS_OK;
+	char what[512];
+	snprintf(what, sizeof what,
+		 "%s has %zu beads (nozzle included), above run.max_beads = "
+		 "%lld",
+		 jet, j->n, r->max_beads);
+	return stop_runaway(r, j, what,
+			    "A jet that needs this many beads is stretched "
+			    "and coiled far beyond its gap (the remesher "
+			    "splits every stretched element)",
+			    "max_beads", 2.0 * (double)r->max_beads);
+}
+
+static int check_path(js_run *r, const js_jet *j, const char *jet)
+{
+	double lp = js_obs_path_length(j), H = r->units.H;
+	double gap = jet_reach(j, H), L0 = r->units.L0;
+	if (!(lp > r->max_path_ratio * gap))
+		return JS_OK;
+	char what[512];
+	if (gap > H)
+		snprintf(what, sizeof what,
+			 "%s in flight is %.6g cm long, %.4g times the reach "
+			 "%g cm of the jet (the largest distance of a bead "
+			 "from its nozzle, at least the nozzle-collector "
+			 "distance %g cm), above run.max_path_ratio = %g",
+			 jet, lp * L0, lp / gap, gap * L0, H * L0,
+			 r->max_path_ratio);
+	else
+		snprintf(what, sizeof what,
+			 "%s in flight is %.6g cm long, %.4g times the "
+			 "nozzle-collector distance %g cm, above "
+			 "run.max_path_ratio = %g",
+			 jet, lp * L0, lp / H, H * L0, r->max_path_ratio);
+	return stop_runaway(r, j, what,
+			    "A jet in flight this long is coiling on itself",
+			    "max_path_ratio", 2.0 * r->max_path_ratio);
+}
+
 int js_plausible_step(js_run *r)
 {
 	if (r->max_path_ratio <= 0.0 && r->max_beads <= 0)
 		return JS_OK;
+	/* the path length every 16 steps (a pass over the beads with a
+	 * square root each; a coiling jet grows by a few per cent a thousand
+	 * steps), and on the last */
+	int path_due = r->max_path_ratio > 0.0 &&
+		       (r->jet.nstep % 16u == 0 || r->jet.t >= r->t_end);
 	size_t K = js_run_nchains(r);
 	for (size_t k = 0; k < K; k++) {
 		const js_jet *j = js_run_chain(r, k);
-		char what[512], jet[32] = "the jet";
+		char jet[32] = "the jet";
 		if (j->n < 2)
 			continue;
-		if (K > 1)
-			snprintf(jet, sizeof jet, "jet %zu",
-				 k + 1); /* 1..K, as the print keys */
-		if (r->max_beads > 0 && (long long)j->n > r->max_beads) {
-			snprintf(what, sizeof what,
-				 "%s has %zu beads (nozzle included), above "
-				 "run.max_beads = %lld",
-				 jet, j->n, r->max_beads);
-			return stop_runaway(
-			    r, j, what,
-			    "A jet that needs this many beads is "
-			    "stretched and coiled far beyond "
-			    "its gap (the remesher splits "
-			    "every stretched element)",
-			    "max_beads", 2.0 * (double)r->max_beads);
-		}
-		/* the path length every 16 steps (a pass over the beads with
-		 * a square root each; a coiling jet grows by a few per cent a
-		 * thousand steps), and on the last */
-		if (r->max_path_ratio <= 0.0 ||
-		    (r->jet.nstep % 16u && r->jet.t < r->t_end))
-			continue;
-		/* the gap: the jet's reach, the largest straight distance
-		 * from its nozzle to one of its beads, and at least the
-		 * nozzle-collector distance h. A jet pushed sideways (by its
-		 * neighbours, or a tilted field) lands far off its needle's
-		 * axis, and its whipping path is longer by as much without
-		 * coiling any more; a jet on the axis reaches sqrt(h^2 +
-		 * r^2), r its cone's radius at the collector (case 3: about
-		 * 16.4 cm against h = 16). A coiling jet piles its path
-		 * within its reach. */
-		double lp = js_obs_path_length(j);
-		js_state_view v = js_jet_view(j);
-		size_t e = j->n - 1;
-		double reach2 = 0.0;
-		for (size_t i = 0; i < e; i++) {
-			double dx = v.x[i] - v.x[e], ds = dx * dx;
-			if (j->dim == 3) {
-				double dy = v.y[i] - v.y[e];
-				double dz = v.z[i] - v.z[e];
-				ds += dy * dy + dz * dz;
-			}
-			if (ds > reach2)
-				reach2 = ds;
-		}
-		double gap = sqrt(reach2), H = r->units.H;
-		if (!(gap > H))
-			gap = H;
-		if (!(lp > r->max_path_ratio * gap))
-			continue;
-		if (gap > H)
-			snprintf(what, sizeof what,
-				 "%s in flight is %.6g cm long, %.4g times the "
-				 "reach %g cm of the jet (the largest distance "
-				 "of a bead from its nozzle, at least the "
-				 "nozzle-collector distance %g cm), above "
-				 "run.max_path_ratio = "
-				 "%g",
-				 jet, lp * r->units.L0, lp / gap,
-				 gap * r->units.L0, H * r->units.L0,
-				 r->max_path_ratio);
-		else
-			snprintf(what, sizeof what,
-				 "%s in flight is %.6g cm long, %.4g times the "
-				 "nozzle-collector distance %g cm, above "
-				 "run.max_path_ratio = %g",
-				 jet, lp * r->units.L0, lp / H, H * r->units.L0,
-				 r->max_path_ratio);
-		return stop_runaway(r, j, what,
-				    "A jet in flight this long is coiling on "
-				    "itself",
-				    "max_path_ratio", 2.0 * r->max_path_ratio);
+		if (K > 1) /* 1..K, as the print keys */
+			snprintf(jet, sizeof jet, "jet %zu", k + 1);
+		int rc = check_beads(r, j, jet);
+		if (rc == JS_OK && path_due)
+			rc = check_path(r, j, jet);
+		if (rc != JS_OK)
+			return rc;
 	}
 	return JS_OK;
 }
