@@ -1752,45 +1752,65 @@ static void warn_version(reader *r)
 		      slot_name[first], r->file);
 }
 
-static void warn_dropped(reader *r)
+#define N_OF(a) (sizeof(a) / sizeof *(a))
+
+/* A switch and the sub-directives it gives a meaning to. */
+typedef struct switch_subs {
+	int sw;
+	const int *sub;
+	size_t nsub;
+	const char *why;
+} switch_subs;
+
+static const int air_subs[] = {S_AIRDRAG_AMPL, S_AIRDRAG_DENSITY,
+			       S_AIRDRAG_VISCOSITY, S_AIRDRAG_VELOCITY};
+static const int hb_subs[] = {S_HB_CONSISTENCY, S_HB_INDEX};
+static const int ms_subs[] = {S_MULTISTEP_EVERY, S_PRIMARY_CUTOFF, S_MAX_DISPL};
+static const int ref_subs[] = {S_REFINE_THRESHOLD, S_REFINE_EVERY,
+			       S_REFINE_START, S_REFINE_ANCHOR};
+static const int evap_subs[] = {S_EVAP_POLYMER,	 S_EVAP_AIRVISC, S_EVAP_TEMP,
+				S_EVAP_HUMIDITY, S_EVAP_B,	 S_EVAP_M,
+				S_EVAP_TEV,	 S_EVAP_DIFF,	 S_EVAP_CEQ};
+static const int vm_subs[] = {S_VM_DIST, S_VM_RADIUS, S_VM_DENSITY};
+
+static const switch_subs switched[] = {
+    {S_AIRDRAG, air_subs, N_OF(air_subs), "without 'airdrag yes'"},
+    {S_HB, hb_subs, N_OF(hb_subs), "without 'hbfluid yes'"},
+    {S_MULTISTEP, ms_subs, N_OF(ms_subs), "without 'multiple step yes'"},
+    {S_REFINE, ref_subs, N_OF(ref_subs), "without 'dynamic refinement yes'"},
+    {S_EVAP, evap_subs, N_OF(evap_subs), "without 'evaporation yes'"},
+    {S_VM, vm_subs, N_OF(vm_subs), "without 'variable mass yes'"},
+};
+
+static void warn_dropped_perturbation(reader *r)
 {
 	static const int perturb[] = {S_PERTURB_FREQ, S_PERTURB_AMPL};
-	static const int air[] = {S_AIRDRAG_AMPL, S_AIRDRAG_DENSITY,
-				  S_AIRDRAG_VISCOSITY, S_AIRDRAG_VELOCITY};
-	static const int hb[] = {S_HB_CONSISTENCY, S_HB_INDEX};
-	static const int ms[] = {S_MULTISTEP_EVERY, S_PRIMARY_CUTOFF,
-				 S_MAX_DISPL};
-	static const int ref[] = {S_REFINE_THRESHOLD, S_REFINE_EVERY,
-				  S_REFINE_START, S_REFINE_ANCHOR};
-	int three_d = r->v[S_SYSTEM].i != 1;
-
-	if (three_d) {
-		warn_unused(r, S_PERTURB, perturb, 2,
+	if (r->v[S_SYSTEM].i != 1) {
+		warn_unused(r, S_PERTURB, perturb, N_OF(perturb),
 			    "without 'perturbation yes'");
-	} else {
-		/* The 1-D nozzle has no transverse direction to rotate in. */
-		if (on(r, S_PERTURB))
-			warnf(r, r->v[S_PERTURB].line,
-			      "'perturbation yes' has no effect in the 1-D "
-			      "model (system 1); ignored");
-		for (int i = 0; i < 2; i++)
-			if (given(r, perturb[i]))
-				warnf(r, r->v[perturb[i]].line,
-				      "'%s' has no effect in the 1-D model "
-				      "(system 1); ignored",
-				      slot_name[perturb[i]]);
+		return;
 	}
-	warn_unused(r, S_AIRDRAG, air, 4, "without 'airdrag yes'");
-	warn_unused(r, S_HB, hb, 2, "without 'hbfluid yes'");
-	warn_unused(r, S_MULTISTEP, ms, 3, "without 'multiple step yes'");
-	warn_unused(r, S_REFINE, ref, 4, "without 'dynamic refinement yes'");
+	/* The 1-D nozzle has no transverse direction to rotate in. */
+	if (on(r, S_PERTURB))
+		warnf(r, r->v[S_PERTURB].line,
+		      "'perturbation yes' has no effect in the 1-D model "
+		      "(system 1); ignored");
+	for (size_t i = 0; i < N_OF(perturb); i++)
+		if (given(r, perturb[i]))
+			warnf(r, r->v[perturb[i]].line,
+			      "'%s' has no effect in the 1-D model (system 1); "
+			      "ignored",
+			      slot_name[perturb[i]]);
+}
+
+static void warn_dropped(reader *r)
+{
+	int three_d = r->v[S_SYSTEM].i != 1;
+	warn_dropped_perturbation(r);
+	for (size_t k = 0; k < N_OF(switched); k++)
+		warn_unused(r, switched[k].sw, switched[k].sub,
+			    switched[k].nsub, switched[k].why);
 	warn_dropped_devline(r);
-	static const int evap[] = {S_EVAP_POLYMER,  S_EVAP_AIRVISC, S_EVAP_TEMP,
-				   S_EVAP_HUMIDITY, S_EVAP_B,	    S_EVAP_M,
-				   S_EVAP_TEV,	    S_EVAP_DIFF,    S_EVAP_CEQ};
-	warn_unused(r, S_EVAP, evap, 9, "without 'evaporation yes'");
-	static const int vm[] = {S_VM_DIST, S_VM_RADIUS, S_VM_DENSITY};
-	warn_unused(r, S_VM, vm, 3, "without 'variable mass yes'");
 	if (!three_d && given(r, S_SURFACE) && r->v[S_SURFACE].x != 0)
 		warnf(r, r->v[S_SURFACE].line,
 		      "'surface tension' has no effect in the 1-D model "
