@@ -239,6 +239,18 @@ int js_checkpoint_write(js_run *r, const char *name)
 		put_u64(&b, s->hash);
 	}
 	put_u64(&b, r->sys.chain);
+	/* format 4: the event prediction's history */
+	put_u64(&b, r->nevs);
+	for (size_t k = 0; k < r->nevs; k++) {
+		put_f64(&b, r->evs[k].t);
+		put_f64(&b, r->evs[k].g);
+		put_u64(&b, (uint64_t)r->evs[k].ok);
+		put_f64(&b, r->evs[k].first[0]);
+		put_f64(&b, r->evs[k].first[1]);
+	}
+	put_u64(&b, (uint64_t)(r->ev_fired + 1));
+	put_u64(&b, r->ev_stops);
+	put_u64(&b, r->ev_aimed);
 	put(&b, recs.p, recs.n);
 	free(recs.p);
 	uint64_t sum = fnv1a(b.p, b.n);
@@ -328,7 +340,8 @@ int js_checkpoint_load(js_run *r, const char *path, js_diag *d)
 		    d, JS_ERR_CONFIG,
 		    "%s: checkpoint format %llu was written by an "
 		    "older jetspin; this one reads format %u only "
-		    "(format 2 added the plugins' own state): "
+		    "(format 2 added the plugins' own state, 4 the "
+		    "event prediction's): "
 		    "continue it with the jetspin that wrote it, "
 		    "or start the run again",
 		    path, (unsigned long long)version, JS_CKPT_VERSION);
@@ -502,6 +515,26 @@ int js_checkpoint_apply(js_run *r)
 	}
 	unsigned long long chain = get_u64(b);
 	int rc = JS_OK;
+	uint64_t nevs = get_u64(b);
+	if (!b->bad && nevs && nevs <= (1u << 20)) {
+		js_ev_source *e = calloc((size_t)nevs, sizeof *e);
+		if (!e)
+			return js_diag_set(r->d, JS_ERR_NOMEM, "out of memory");
+		free(r->evs);
+		r->evs = e;
+		r->nevs = (size_t)nevs;
+		for (size_t k = 0; k < r->nevs; k++) {
+			e[k].t = get_f64(b);
+			e[k].g = get_f64(b);
+			e[k].ok = get_u64(b) != 0;
+			e[k].first[0] = get_f64(b);
+			e[k].first[1] = get_f64(b);
+		}
+	} else if (nevs)
+		b->bad = 1;
+	r->ev_fired = (long)get_u64(b) - 1;
+	r->ev_stops = get_u64(b);
+	r->ev_aimed = get_u64(b);
 	if (b->bad || !chains_ok ||
 	    (j->blocked != JS_NONE && j->blocked + 2 != n))
 		rc = js_diag_set(r->d, JS_ERR_CONFIG,

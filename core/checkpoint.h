@@ -23,7 +23,7 @@
 
 typedef struct js_run js_run;
 
-#define JS_CKPT_VERSION 3u
+#define JS_CKPT_VERSION 4u
 
 typedef struct js_stream {
 	char *name; /* inside output_dir */

@@ -248,6 +248,10 @@ static void summary(js_run *r, double wall)
 	if (r->h_max > 0)
 		fprintf(out, "  step size            %.6g .. %.6g s\n",
 			r->h_min * r->units.t0, r->h_max * r->units.t0);
+	if (r->ev_stops)
+		fprintf(out,
+			"  event stops          %llu, %llu of them aimed at\n",
+			r->ev_stops, r->ev_aimed);
 	if (r->multi)
 		fprintf(out,
 			"  beads at the end     %zu in %zu jets (nozzles "
@@ -417,6 +421,7 @@ static int loop_start(js_run *r, loop_state *ls)
 		ls->next_print_step = r->print_every;
 		ls->nprint = 1;
 		r->h_next = r->dt;
+		r->ev_fired = -1;
 	}
 	return rc;
 }
@@ -436,6 +441,8 @@ static int remesh_before_step(js_run *r)
 		rc = ((const js_remesher_ops *)r->remesher->plugin->ops)
 			 ->before_step(r->remesher->self, js_run_chain(r, k),
 				       &changed);
+	if (rc == JS_OK && changed)
+		r->remeshes++; /* the event prediction's history is void */
 	return rc == JS_OK && changed ? after_change(r) : rc;
 }
 
@@ -460,14 +467,15 @@ static int advance(js_run *r, loop_state *ls, double *h_done, int *at_print)
 	double t_target = ls->adaptive
 			      ? next_write_time(r, t_print)
 			      : fmin((double)(j->nstep + 1) * r->dt, r->t_end);
-	double h =
-	    ls->adaptive ? fmin(r->h_next, t_target - j->t) : t_target - j->t;
+	const double room = t_target - j->t;
+	double h = ls->adaptive ? fmin(r->h_next, room) : room;
 	*h_done = h;
 	if (r->multi)
 		js_multi_pack(r);
-	int rc = ls->adaptive ? js_step_located(r, j->t, h, h_done, &r->h_next)
-			      : io->step(r->integrator->self, &r->sys, j->t, h,
-					 h_done, &r->h_next);
+	int rc = ls->adaptive
+		     ? js_step_located(r, j->t, h, room, h_done, &r->h_next)
+		     : io->step(r->integrator->self, &r->sys, j->t, h, h_done,
+				&r->h_next);
 	if (rc != JS_OK) {
 		if (r->d->status == JS_OK)
 			js_diag_set(r->d, rc,
@@ -478,8 +486,8 @@ static int advance(js_run *r, loop_state *ls, double *h_done, int *at_print)
 	}
 	j->nstep++;
 	if (ls->adaptive) {
-		/* a full clipped step lands on the print time */
-		int landed = *h_done >= h && t_target - j->t == h;
+		/* a step of all the room left lands on the print time */
+		int landed = *h_done >= room;
 		j->t = landed ? t_target : j->t + *h_done;
 		*at_print = landed && t_target == t_print;
 	} else {

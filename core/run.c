@@ -664,6 +664,7 @@ void js_run_free(js_run *r)
 	js_streams_close_all(r);
 	free(r->y0);
 	free(r->y1);
+	free(r->evs);
 	js_beads_free(r);
 	js_system_free(&r->sys);
 	js_jet_free(&r->jet);

@@ -83,6 +83,18 @@ typedef struct js_progress {
 	double last;
 } js_progress;
 
+/* One event source (a chain's nozzle or its collector) for the event
+ * prediction of adaptive steps (events.c): its distance g at the last
+ * step's start t, usable when ok (no event of it and no remeshing since);
+ * g0, g1 are scratch (the distance now and its rate). */
+typedef struct js_ev_source {
+	double t, g, g0, g1;
+	int ok;
+	/* the first step after an event of this source, in proposals, by
+	 * whether the chain then holds a bead (0: not learnt yet) */
+	double first[2];
+} js_ev_source;
+
 struct js_run {
 	js_config cfg;
 	js_registry reg;
@@ -146,9 +158,16 @@ struct js_run {
 	size_t y0_cap;
 	double *y1; /* and at its end, when it crossed an event */
 	size_t y1_cap;
-	double wall_start;     /* wall clock at the program's start (main.c) */
-	double job_limit;      /* run.job_time - run.close_time, s; 0: none */
-	int time_up;	       /* the loop stopped for job_limit */
+	/* event prediction (events.c): per event source (chain k's nozzle
+	 * 2k, its collector 2k + 1) the distance at the last step's start */
+	js_ev_source *evs;
+	size_t nevs;
+	unsigned long long remeshes, remeshes_seen; /* remeshings */
+	unsigned long long ev_stops, ev_aimed;	    /* event stops, predicted */
+	long ev_fired;	   /* the source whose event the last step stopped at */
+	double wall_start; /* wall clock at the program's start (main.c) */
+	double job_limit;  /* run.job_time - run.close_time, s; 0: none */
+	int time_up;	   /* the loop stopped for job_limit */
 	double max_path_ratio; /* run-away guard, lp / h; 0: none */
 	long long max_beads;   /* run-away guard, beads of a chain; 0: none */
 	unsigned long long steps_rejected;
@@ -183,7 +202,7 @@ int js_run_load_modules(js_registry *reg, const js_config *cfg, js_diag *d);
 int js_run_loop(js_run *r);
 /* One adaptive step of at most h from t that stops at the next event of
  * the nozzle or the collector instead of jumping over it (events.c). */
-int js_step_located(js_run *r, double t, double h, double *h_done,
+int js_step_located(js_run *r, double t, double h, double room, double *h_done,
 		    double *h_next);
 /* Wall time of a plugin instance, the sampled calls extrapolated. */
 double js_ctx_seconds(const js_ctx *c);

@@ -285,6 +285,9 @@ enum {
 	JS_INT_STOCHASTIC = 2u /* integrates the noise of noise() forces */
 };
 
+/* The most, in proposals, the host asks step_to() to try (ABI 2.4). */
+#define JS_INT_STRETCH_MAX 1.2
+
 /* step() advances the state of sys (host->sys_state) from t by at most h
  * (the loop never asks to step past the next print or event time) and
  * reports the step taken and the one it proposes next. reset() is called
@@ -316,6 +319,15 @@ typedef struct js_integrator_ops {
 	 * end, and calls reset() before the next step. Without it, the loop
 	 * retakes such a step from its start, shorter. */
 	int (*dense)(void *self, double theta, double *y);
+	/* ABI 2.4, optional (adaptive integrators): step() that tries h
+	 * itself, also above the proposal it last reported in *h_next, up to
+	 * JS_INT_STRETCH_MAX times that proposal (more is cut to that). The
+	 * host asks for one only to end a step just past an event it
+	 * predicts (core/events.c), where one step slightly longer than the
+	 * proposal saves a short one after the event. A trial the error norm
+	 * rejects retries smaller, as in step(). */
+	int (*step_to)(void *self, js_system *sys, double t, double h,
+		       double *h_done, double *h_next);
 } js_integrator_ops;
 
 /* ---- nozzle, collector, remesher: events between steps ------------------ */

@@ -38,23 +38,9 @@ static const erk_tableau tableau = {.stages = 4,
 				    .fsal = 1,
 				    .dense = dense};
 
-static int create(const js_host *host, js_ctx *ctx, const js_params *p,
-		  void **self)
-{
-	return erk_create(host, ctx, p, &tableau, self);
-}
+erk_create_with(tableau)
 
-static const js_integrator_ops ops = {
-    .order = 3,
-    .flags = JS_INT_ADAPTIVE,
-    .create = create,
-    .step = erk_step,
-    .reset = erk_reset,
-    .destroy = erk_destroy,
-    .save = erk_save,
-    .load = erk_load,
-    .dense = erk_dense,
-};
+    static const js_integrator_ops ops = ERK_OPS(3);
 
 static const js_plugin plugin = {
     .abi_major = JS_ABI_MAJOR,

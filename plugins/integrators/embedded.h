@@ -237,8 +237,11 @@ static inline double erk_error(const erk *w, const unsigned char *kinds,
 	return counted ? sqrt(sum / (double)counted) : 0.0;
 }
 
-static inline int erk_step(void *self, js_system *sys, double t, double h_lim,
-			   double *h_done, double *h_next)
+/* One accepted step from t: of the proposal, at most h_lim; with stretch
+ * (step_to), h_lim itself, up to JS_INT_STRETCH_MAX proposals. */
+static inline int erk_advance(void *self, js_system *sys, double t,
+			      double h_lim, int stretch, double *h_done,
+			      double *h_next)
 {
 	erk *w = self;
 	const js_host *H = w->host;
@@ -273,10 +276,15 @@ static inline int erk_step(void *self, js_system *sys, double t, double h_lim,
 		w->have_fsal = 1;
 		w->t_fsal = t;
 	}
-	double h = w->h_prop > 0.0 ? fmin(w->h_prop, h_lim) : h_lim;
+	double h =
+	    w->h_prop > 0.0
+		? fmin(stretch ? JS_INT_STRETCH_MAX * w->h_prop : w->h_prop,
+		       h_lim)
+		: h_lim;
 	if (w->h_max > 0.0)
 		h = fmin(h, w->h_max);
-	const int clipped = w->h_prop > 0.0 && h < w->h_prop;
+	/* cut short by the host (step_to's h is the host's own choice) */
+	const int clipped = !stretch && w->h_prop > 0.0 && h < w->h_prop;
 	int rejected = 0;
 	for (;;) {
 		/* stages 1..s-1; the last (FSAL) one is evaluated at ynew */
@@ -335,7 +343,10 @@ static inline int erk_step(void *self, js_system *sys, double t, double h_lim,
 				 * dense output */
 				w->have_fsal = 0;
 			}
-			w->err_prev = fmax(en, 1e-4);
+			/* a step the host cut short says little of the
+			 * error at the proposal: the memory stays */
+			if (!(clipped && !rejected))
+				w->err_prev = fmax(en, 1e-4);
 			w->h_prop = hn;
 			w->naccept++;
 			if (w->h_smallest == 0.0 || h < w->h_smallest)
@@ -369,6 +380,21 @@ static inline int erk_step(void *self, js_system *sys, double t, double h_lim,
 					"of the model there",
 					h * w->t0, t * w->t0, en);
 	}
+}
+
+/* js_integrator_ops.step: the proposal, at most h_lim */
+static inline int erk_step(void *self, js_system *sys, double t, double h_lim,
+			   double *h_done, double *h_next)
+{
+	return erk_advance(self, sys, t, h_lim, 0, h_done, h_next);
+}
+
+/* js_integrator_ops.step_to (ABI 2.4): h itself, up to
+ * JS_INT_STRETCH_MAX proposals */
+static inline int erk_step_to(void *self, js_system *sys, double t, double h,
+			      double *h_done, double *h_next)
+{
+	return erk_advance(self, sys, t, h, 1, h_done, h_next);
 }
 
 static inline void erk_reset(void *self)
@@ -447,5 +473,24 @@ static inline int erk_load(void *self, js_ckpt *ck)
 	w->nreject = u[1];
 	return JS_OK;
 }
+
+/* The create op of a plugin over its tableau: erk_create_with(tableau);
+ * at file scope defines `create`, which ERK_OPS uses. */
+#define erk_create_with(tab)                                                   \
+	static int create(const js_host *host, js_ctx *ctx,                    \
+			  const js_params *p, void **self)                     \
+	{                                                                      \
+		return erk_create(host, ctx, p, &(tab), self);                 \
+	}
+
+/* The ops table of an embedded pair of order ord (after erk_create_with);
+ * the plugin's descriptor stays in its file. */
+#define ERK_OPS(ord)                                                           \
+	{                                                                      \
+		.order = (ord), .flags = JS_INT_ADAPTIVE, .create = create,    \
+		.step = erk_step, .reset = erk_reset, .destroy = erk_destroy,  \
+		.save = erk_save, .load = erk_load, .dense = erk_dense,        \
+		.step_to = erk_step_to,                                        \
+	}
 
 #endif
