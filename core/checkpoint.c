@@ -249,6 +249,7 @@ int js_checkpoint_write(js_run *r, const char *name)
 		put_f64(&b, r->evs[k].first[1]);
 	}
 	put_u64(&b, (uint64_t)(r->ev_fired + 1));
+	put_f64(&b, r->ev_worst);
 	put_u64(&b, r->ev_stops);
 	put_u64(&b, r->ev_aimed);
 	put(&b, recs.p, recs.n);
@@ -533,6 +534,7 @@ int js_checkpoint_apply(js_run *r)
 	} else if (nevs)
 		b->bad = 1;
 	r->ev_fired = (long)get_u64(b) - 1;
+	r->ev_worst = get_f64(b);
 	r->ev_stops = get_u64(b);
 	r->ev_aimed = get_u64(b);
 	if (b->bad || !chains_ok ||

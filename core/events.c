@@ -473,6 +473,9 @@ int js_step_located(js_run *r, double t, double h, double room, double *h_done,
 			r->ev_stops++;
 			r->ev_aimed += (unsigned long long)aimed;
 		}
+	for (size_t i = 0; i < r->nevs; i++)
+		if (r->evs[i].g0 > r->ev_worst)
+			r->ev_worst = r->evs[i].g0;
 	return JS_OK;
 }
 

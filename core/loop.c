@@ -250,8 +250,9 @@ static void summary(js_run *r, double wall)
 			r->h_min * r->units.t0, r->h_max * r->units.t0);
 	if (r->ev_stops)
 		fprintf(out,
-			"  event stops          %llu, %llu of them aimed at\n",
-			r->ev_stops, r->ev_aimed);
+			"  event stops          %llu, %llu of them aimed at; "
+			"met within %.2g l_step\n",
+			r->ev_stops, r->ev_aimed, r->ev_worst / r->units.Lstep);
 	if (r->multi)
 		fprintf(out,
 			"  beads at the end     %zu in %zu jets (nozzles "

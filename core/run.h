@@ -165,6 +165,7 @@ struct js_run {
 	unsigned long long remeshes, remeshes_seen; /* remeshings */
 	unsigned long long ev_stops, ev_aimed;	    /* event stops, predicted */
 	long ev_fired;	   /* the source whose event the last step stopped at */
+	double ev_worst;   /* the largest event distance at a stop, internal */
 	double wall_start; /* wall clock at the program's start (main.c) */
 	double job_limit;  /* run.job_time - run.close_time, s; 0: none */
 	int time_up;	   /* the loop stopped for job_limit */

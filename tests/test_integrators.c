@@ -1431,6 +1431,92 @@ static void test_adaptive_events(const plug *p, const char *method)
 	      p->pl->name, method ? method : "", rcs[1], err[1], err[0], ferr);
 }
 
+/* step_to (ABI 2.4), as the core's event stops use it: two instances run
+ * the same adaptive path on Kepler; then the same trial of h = H/2 through
+ * step() (cut short by the host: the proposal H stays) and through
+ * step_to() (the host's own choice: the next proposal follows from that
+ * step's error) gives the same state and different proposals; step_to()
+ * takes a step above the proposal when the error norm accepts it and
+ * never more than JS_INT_STRETCH_MAX proposals; step() never more than
+ * the proposal. */
+static void test_step_to(const plug *p)
+{
+	if (!p->pl || !p->ops->step_to) {
+		CHECK(!p->pl, "%s: no step_to", p->pl->name);
+		return;
+	}
+	js_system a, b;
+	kepler_init(&a, 2);
+	kepler_init(&b, 2);
+	inst ga, gb;
+	inst_init(&ga, p);
+	inst_init(&gb, p);
+	inst_set(&ga, "rtol", 1e-6);
+	inst_set(&ga, "atol", 1e-6);
+	inst_set(&gb, "rtol", 1e-6);
+	inst_set(&gb, "atol", 1e-6);
+	if (inst_create(&ga) != 0 || inst_create(&gb) != 0) {
+		inst_free(&ga);
+		inst_free(&gb);
+		sys_free(&a);
+		sys_free(&b);
+		return;
+	}
+	unsigned long na = 0, nb = 0;
+	double ta = 0.0, tb = 0.0, hna, hnb, hda, hdb;
+	int rc = run_adaptive(&ga, &a, 0.0, 1.0, 1e-3, &na, &ta);
+	if (rc == JS_OK)
+		rc = run_adaptive(&gb, &b, 0.0, 1.0, 1e-3, &nb, &tb);
+	/* the proposal after the last (clipped) step */
+	double H = 0.0, hd0;
+	if (rc == JS_OK)
+		rc = do_step(&ga, &a, ta, 1e3, &hd0, &H);
+	if (rc == JS_OK)
+		rc = do_step(&gb, &b, tb, 1e3, &hd0, &H);
+	ta += hd0;
+	tb += hd0;
+	CHECK(rc == JS_OK && H > 0.0, "%s: runs rc %d, proposal %g",
+	      p->pl->name, rc, H);
+	rc = do_step(&ga, &a, ta, 0.5 * H, &hda, &hna);
+	if (rc == JS_OK)
+		rc = p->ops->step_to(gb.self, &b, tb, 0.5 * H, &hdb, &hnb);
+	size_t bytes = a.size * sizeof *a.y;
+	printf("%s step_to: h = H/2 (H = %.4g): next proposal %.4g "
+	       "(step: %.4g)\n",
+	       p->pl->name, H, hnb, hna);
+	CHECK(rc == JS_OK && hda == 0.5 * H && hdb == 0.5 * H &&
+		  !memcmp(a.y, b.y, bytes) && hna == fmax(hnb, H) && hnb < H,
+	      "%s: step vs step_to at H/2: done %g %g, proposals %g %g "
+	      "(H %g), states %s",
+	      p->pl->name, hda, hdb, hna, hnb, H,
+	      memcmp(a.y, b.y, bytes) ? "differ" : "equal");
+	ta += hda;
+	/* above the proposal: 1.1 H is tried as it is; 3 H is cut to the
+	 * cap; through step() 3 H is cut to the proposal */
+	double H1 = hna, hd, hn;
+	unsigned long long r0 = a.nrhs;
+	rc = p->ops->step_to(ga.self, &a, ta, 1.1 * H1, &hd, &hn);
+	int stages = p->ops->order == 2 ? 2 : p->ops->order == 3 ? 3 : 6;
+	int rejected = a.nrhs - r0 > (unsigned long long)stages;
+	CHECK(rc == JS_OK && (hd == 1.1 * H1 || rejected),
+	      "%s: step_to 1.1 H: done %g of %g", p->pl->name, hd, 1.1 * H1);
+	ta += hd;
+	H1 = hn;
+	rc = p->ops->step_to(ga.self, &a, ta, 3.0 * H1, &hd, &hn);
+	CHECK(rc == JS_OK && hd <= JS_INT_STRETCH_MAX * H1 * (1 + 1e-15),
+	      "%s: step_to 3 H: done %g, cap %g", p->pl->name, hd,
+	      JS_INT_STRETCH_MAX * H1);
+	ta += hd;
+	H1 = hn;
+	rc = do_step(&ga, &a, ta, 3.0 * H1, &hd, &hn);
+	CHECK(rc == JS_OK && hd <= H1, "%s: step 3 H: done %g, proposal %g",
+	      p->pl->name, hd, H1);
+	inst_free(&ga);
+	inst_free(&gb);
+	sys_free(&a);
+	sys_free(&b);
+}
+
 /* ---- gsl_odeiv2 ---------------------------------------------------------- */
 
 static void test_gsl(const plug *p)
@@ -1626,6 +1712,9 @@ int main(int argc, char **argv)
 	test_dense(&plugs[3], 4);
 	test_adaptive_events(&plugs[2], NULL);
 	test_adaptive_events(&plugs[3], NULL);
+	test_step_to(&plugs[6]);
+	test_step_to(&plugs[2]);
+	test_step_to(&plugs[3]);
 	test_adaptive_events(&plugs[4], "rkf45");
 	test_adaptive_events(&plugs[4], "msbdf");
 	test_adaptive_events(&plugs[4], "bsimp");
