@@ -11,7 +11,7 @@ aimed, 5.2 % (he21) and 5.9 % (dp54, on case 3 to 0.05 s) of the steps
 rejected, mostly the first after an insertion. Limits: the aimed share at
 least 0.9, rejections at most 4 % (he21, 2x the achieved) and 1 % (dp54,
 3.6x), the distance at a stop at most 1e-6 l_step (the location's
-tolerance; the stops aim at half of it).""""""
+tolerance; the stops aim at half of it)."""
 import os
 import re
 
