@@ -10,7 +10,9 @@ work-precision.png (CPU time against error, one curve per integrator).
 The first line names the CPU and the Coulomb kernel's SIMD variant
 (JETSPIN_SIMD in the environment chooses it as for a run). Usage: bench/work-precision/run.py [build]
 or bench/work-precision/run.py --plot results.txt (draws the PNG again from a printed table,
-without running anything).
+without running anything). REUSE=results.txt in the environment copies the fixed-step rows
+(euler, heun, rk4: their steps do not depend on the adaptive controller or the event stops)
+from that earlier table instead of running them again (they take most of the ~33 minutes).
 """
 import math
 import os
@@ -148,6 +150,15 @@ if PLOT_ONLY:
     print("diagram: bench/work-precision/work-precision.png (from %s)" % PLOT_ONLY)
     sys.exit(0)
 
+REUSED = {}
+if os.environ.get("REUSE"):
+    for line in open(os.environ["REUSE"]):
+        v = line.split()
+        if len(v) < 7 or v[0] not in CASES or v[3] == "failed":
+            continue
+        errs = dict((kv.split("=")[0], float(kv.split("=")[1])) for kv in v[6:])
+        REUSED[(v[0], v[1], float(v[2]))] = (dict(steps=int(v[3]), rhs=int(v[4]), wall=float(v[5])), errs)
+
 rows = []
 for case in CASES:
     keys = CASES[case]["cmp"]
@@ -166,6 +177,10 @@ for case in CASES:
         if plugin == "euler" and case != "case1":
             continue  # first order: needs steps far below the others' to be accurate
         for s in settings:
+            key = (case, plugin, float("%.3g" % s))
+            if kind == "fixed" and key in REUSED:
+                rows.append((case, plugin, s) + REUSED[key])
+                continue
             r = run(case, plugin, s, kind, "%g" % s)
             if r is None:
                 rows.append((case, plugin, s, None))
