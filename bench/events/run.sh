@@ -34,7 +34,7 @@ run() { # plugin rtol
 	fi
 }
 echo "# $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(date -u '+%Y-%m-%d %H:%M'), load $(cut -d' ' -f1-3 /proc/loadavg)"
-CASES="he21 3e-2 he21 2.5e-2 he21 2e-2 he21 1.5e-2 he21 1e-2 he21 3e-3 he21 1e-3 bs32 1e-2 bs32 2e-3 bs32 1.5e-3 bs32 1e-3 bs32 3e-4 bs32 1e-4 dp54 1e-3 dp54 1e-4 dp54 1e-5 dp54 1e-6"
+CASES="he21 3e-2 he21 2.5e-2 he21 2e-2 he21 1.5e-2 he21 1e-2 he21 3e-3 he21 1e-3 bs32 1e-2 bs32 2e-3 bs32 1.5e-3 bs32 1e-3 bs32 7e-4 bs32 5e-4 bs32 3e-4 bs32 1e-4 dp54 1e-3 dp54 1e-4 dp54 1e-5 dp54 1e-6"
 export CASES
 round=1
 run dp54 1e-9
