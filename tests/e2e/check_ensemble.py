@@ -72,9 +72,12 @@ for p, row in enumerate(ens):
         bse = math.sqrt(sum(float(c[k + "_se"]) ** 2 for c in cases)) / 3.0
         got = [float(row[k + s]) for s in ("_mean", "_se", "_batch_se")]
         # means printed with 10 digits, errors with 6; the realizations'
-        # means differ from the 5th digit (n: not at all), so se from the
-        # 10-digit means is good to ~1e-5 of itself
-        t.check(abs(got[0] - m) <= 1e-9 * abs(m) and abs(got[1] - se) <= 1e-4 * se + 1e-300
+        # means differ from the 7th digit (n: not at all; dp54 at rtol
+        # 1e-6 with predicted event stops is accurate to ~1e-7 here), so
+        # se from the 10-digit means is good to their rounding: each off
+        # by at most 5e-10 |m|, se by at most sqrt(1/2) of that
+        rnd = math.sqrt(0.5) * 5e-10 * abs(m)
+        t.check(abs(got[0] - m) <= 1e-9 * abs(m) and abs(got[1] - se) <= 1e-4 * se + rnd + 1e-300
                 and abs(got[2] - bse) <= 1e-5 * bse,
                 "point %d %s: %s, by hand %.10g %.6g %.6g" % (p, k, got, m, se, bse))
 t.check(any(float(ens[0][k + "_se"]) > 0 for k in KEYS), "the phases give different realizations")

@@ -14,7 +14,7 @@ h: case 3 in a tilted field (static_field type 3 at 1e-6 Hz: E_y = 20/16
 statV/cm against E_x = 30/16) lands about 13 cm off the axis with a path
 of 19-20 h but 13.7-14.4 reaches (about 22 cm) from 17 ms on (frames every
 1 ms to 30 ms, measured); with max_path_ratio = 18 it runs to its end (the
-limit against h alone stopped it at 17 ms), and with 12 it stops at 12.6
+limit against h alone stopped it at 17 ms), and with 12 it stops at 12.4-12.6
 ms, the message naming the reach."""
 import math
 import os
@@ -132,7 +132,8 @@ code, out, err = run(TILT + ["--set", "run.output_dir=" + d, "--set", "run.max_p
 msg = err.strip().splitlines()[-1] if err.strip() else ""
 m = re.search(r"([0-9.]+) times the reach ([0-9.]+) cm of the jet \(the largest distance of a bead "
               r"from its nozzle, at least the nozzle-collector distance 16 cm\), above run.max_path_ratio = 12", msg)
-t.check(code == 4 and m is not None and float(m.group(1)) > 12.0 and float(m.group(2)) > 16.0,
+# the ratio is printed with %g: one just above 12 can read "12"
+t.check(code == 4 and m is not None and float(m.group(1)) >= 12.0 and float(m.group(2)) > 16.0,
         "with 12 it stops against the reach: exit %d %r" % (code, msg))
 print("stopped at %g s with lp %g cm; case 3 reaches %g cm; manual cases reach %.3g gaps" % (ts, lp, lp3, worst))
 t.finish()
