@@ -249,6 +249,18 @@ static void param_set(js_params *p, const char *key, double d)
 	CHECK(0, "param_set: no key %s", key);
 }
 
+static void param_str(js_params *p, const char *key, const char *str)
+{
+	for (size_t i = 0; i < p->n; i++)
+		if (strcmp(p->decl[i].key, key) == 0) {
+			p->v[i].set = 1;
+			p->v[i].str = str;
+			p->v[i].file = "test";
+			return;
+		}
+	CHECK(0, "param_str: no key %s", key);
+}
+
 static void rm_init(remesher *r, int dim)
 {
 	memset(r, 0, sizeof *r);
@@ -1750,6 +1762,172 @@ static void test_params(void)
 	}
 }
 
+/* A fresh straight jet along x: n beads, elements of length len_cm (cm)
+ * from the nozzle at x = 0, bead 0 furthest. */
+static void straight_jet(js_jet *j, size_t n, double len_cm)
+{
+	CHECK(js_jet_resize_state(j, n) == JS_OK, "resize");
+	memset(j->state, 0, (size_t)j->ncomp * n * sizeof(double));
+	js_state_view v = js_jet_view(j);
+	const double V0s = case5_units().V0s, L0 = case5_units().L0;
+	for (size_t i = 0; i < n; i++) {
+		v.x[i] = (double)(n - 1 - i) * len_cm / L0;
+		j->vol[i] = V0s;
+		j->m[i] = j->q[i] = 1.0;
+		j->frozen[i] = 0;
+	}
+	j->blocked = JS_NONE;
+}
+
+/* The schedule with steps that do not divide `every` (an adaptive run):
+ * a jet due for a remesh at every test, stepped at h = 0.37 every from
+ * t = 0. The remeshes must stay on the grid t_1 + k every, each at most
+ * one step after its due time; counting `every` from the remesh itself
+ * (before this fix) put each one off by the overshoot of the step that
+ * ran past the due time, 0.26 every on average here, so that after 40
+ * remeshes they were 10.7 every late. Then a test that finds nothing
+ * to do makes the wait count from the remesh that follows. */
+static void test_schedule(void)
+{
+	remesher r;
+	rm_init(&r, 3);
+	param_set(&r.par, "threshold", 0.4);
+	param_set(&r.par, "spacing", 0.4);
+	param_set(&r.par, "every", 1e-3);
+	CHECK(rm_create(&r) == JS_OK, "create");
+	const double t0 = case5_units().t0, every = 1e-3, h = 0.37e-3;
+	js_jet j;
+	jet_new(&j, 3, 2);
+	double t_first = -1.0, lag_max = 0.0, lag_min = 0.0;
+	int count = 0, k = 0;
+	for (; k < 110; k++) {
+		const double t = k * h;
+		straight_jet(&j, 2, 1.0); /* one element of 1 cm: due */
+		j.t = t / t0;
+		if (!step(&r, &j))
+			continue;
+		if (t_first < 0.0)
+			t_first = t;
+		/* lag behind the grid t_first + count every */
+		double lag = t - (t_first + count * every);
+		lag_max = fmax(lag_max, lag);
+		lag_min = fmin(lag_min, lag);
+		count++;
+	}
+	/* measured: 41 remeshes (0 to 40 ms), lags 0 .. 0.36 ms (< h = 0.37
+	 * ms); counting from the remesh (before the fix) gave 37, the last
+	 * 3.96 ms behind the grid */
+	CHECK(count == 41 && lag_max < h && lag_min > -1e-15,
+	      "schedule: %d remeshes, lag %g .. %g s behind the grid (step %g "
+	      "s)",
+	      count, lag_min, lag_max, h);
+	/* a due test that finds the jet fine (elements of 0.3 cm, below the
+	 * threshold, for 5 steps from the due time): the wait then counts
+	 * from the remesh that follows */
+	const double due = t_first + count * every;
+	int quiet = 0;
+	double t_late = -1.0;
+	for (; k < 200 && t_late < 0.0; k++) {
+		const double t = k * h;
+		int fine = t >= due && quiet < 5;
+		quiet += fine;
+		straight_jet(&j, 2, fine ? 0.3 : 1.0);
+		j.t = t / t0;
+		if (step(&r, &j))
+			t_late = t;
+	}
+	CHECK(quiet == 5 && t_late > due + 4.0 * h,
+	      "schedule: late remesh at %g s (due %g s)", t_late, due);
+	double t_next = -1.0;
+	for (; k < 300 && t_next < 0.0; k++) {
+		straight_jet(&j, 2, 1.0);
+		j.t = k * h / t0;
+		if (step(&r, &j))
+			t_next = k * h;
+	}
+	/* the first step at or after t_late + every */
+	CHECK(t_next >= t_late + every - 1e-15 && t_next < t_late + every + h,
+	      "schedule: after the late remesh at %g s the next at %g s",
+	      t_late, t_next);
+	js_jet_free(&j);
+	rm_free(&r);
+}
+
+/* guard = original (spec section 8.1): the whole jet's estimate decides.
+ * (a) A long element at the collector end of a jet of short ones: its
+ * stretch gains (guard = stretch remeshes it) but the jet resampled at
+ * the spacing would have far fewer beads (original: no remesh, no nref).
+ * (b) A straight jet of 0.5 cm elements, 10 beads: nint(8 * 0.5 / 0.4) +
+ * 2 = 12 > N + 1 = 11, remeshed under both; with 0.45 cm elements nint(9)
+ * + 2 = 11, not > 11: only guard = stretch remeshes. (c) Decided but no
+ * gain: beads 0..5 frozen 1 cm apart on the plane, then 20 free elements
+ * of 0.03 cm and one of 0.45 cm next to the nozzle: the jet's estimate
+ * (10.6 cm) passes, the stretch (1.02 cm, 21 elements -> 3) does not: the
+ * jet is left alone but nref counts and the wait restarts, as the
+ * original's abort after its decision. */
+static void test_guard(void)
+{
+	for (int g = 0; g < 2; g++) {
+		remesher r;
+		rm_init(&r, 3);
+		param_set(&r.par, "threshold", 0.4);
+		param_set(&r.par, "spacing", 0.4);
+		param_set(&r.par, "every", 1e-3);
+		if (g)
+			param_str(&r.par, "guard", "original");
+		CHECK(rm_create(&r) == JS_OK, "create");
+		const double L0 = case5_units().L0, t0 = case5_units().t0;
+		js_jet j;
+		jet_new(&j, 3, 2);
+		/* (a) */
+		straight_jet(&j, 23, 0.03);
+		js_state_view v = js_jet_view(&j);
+		v.x[0] = v.x[1] + 0.5 / L0;
+		int ch = step(&r, &j);
+		CHECK(ch == !g && r.ctx.nref == !g,
+		      "guard %d (a): changed %d, nref %d", g, ch, r.ctx.nref);
+		/* (b) */
+		for (int e = 0; e < 2; e++) {
+			rm_free(&r);
+			r.ctx.nref = 0;
+			CHECK(rm_create(&r) == JS_OK, "create");
+			straight_jet(&j, 10, e ? 0.45 : 0.5);
+			ch = step(&r, &j);
+			int want = !g || !e;
+			CHECK(ch == want && r.ctx.nref == want,
+			      "guard %d (b%d): changed %d, nref %d", g, e, ch,
+			      r.ctx.nref);
+		}
+		/* (c) */
+		rm_free(&r);
+		r.ctx.nref = 0;
+		CHECK(rm_create(&r) == JS_OK, "create");
+		const size_t nf = 6, ns = 20, n = nf + ns + 2;
+		straight_jet(&j, n, 0.03);
+		v = js_jet_view(&j);
+		/* nozzle at 0, bead n-2 0.45 cm from it, then 0.03 cm apart
+		 * down to bead nf, then the frozen beads 2.1 cm apart */
+		for (size_t i = n - 1; i-- > 0;) {
+			double d = i == n - 2 ? 0.45 : i < nf ? 2.1 : 0.03;
+			v.x[i] = v.x[i + 1] + d / L0;
+			j.frozen[i] = i < nf;
+		}
+		/* L - d_n = 6 * 2.1 + 20 * 0.03 = 13.2 cm: nint(33) + 2 = 35 >
+		 * N + 1 = 29; the stretch, elements 6..26, 1.05 cm: 3 < 21 */
+		j.t = 0.0;
+		ch = step(&r, &j);
+		CHECK(ch == 0 && j.n == n && r.ctx.nref == g,
+		      "guard %d (c): changed %d, n %zu, nref %d", g, ch, j.n,
+		      r.ctx.nref);
+		/* the wait restarted only where it counted */
+		j.t = 0.5e-3 / t0;
+		CHECK(step(&r, &j) == 0 && r.ctx.nref == g,
+		      "guard %d (c): a test inside the wait", g);
+		js_jet_free(&j);
+		rm_free(&r);
+	}
+}
+
 int main(int argc, char **argv)
 {
 	bindir = argc > 1 ? argv[1] : getenv("JS_BINARY_DIR");
@@ -1768,6 +1946,8 @@ int main(int argc, char **argv)
 		test_kinks();
 		test_1d();
 		test_params();
+		test_schedule();
+		test_guard();
 	}
 	if (plugin_dl)
 		dlclose(plugin_dl);

@@ -103,7 +103,9 @@ typedef struct ak_self {
 	double corner_cos;  /* cosine of the corner angle */
 	double min_frac;    /* shortest new element, in units of spacing */
 	int lose_volume;    /* volume_loss = original */
+	int guard_jet;	    /* guard = original: the whole jet's estimate */
 	double next_due;    /* earliest time of the next test */
+	int late;	    /* a test since next_due found nothing to do */
 	double t0;	    /* time unit, s, for messages */
 	unsigned long long retry; /* no test before this step (after a skip) */
 	int warned;
@@ -114,10 +116,13 @@ static const js_param_decl ak_params[] = {
      0.0, 0.0, NULL,
      "remesh when an element of the free jet is longer than this"},
     {"every", JS_PT_DOUBLE, "0", JS_DIM_TIME, JS_PF_MIN, 0.0, 0.0, NULL,
-     "shortest time between two remeshes; 0 tests at every step (an O(n) "
-     "scan). After a remesh the test waits this long, then runs at every "
-     "step until the next remesh, as the original's counter did (1.20 "
-     "defaulted to 100 time steps, 1.21 made it mandatory)"},
+     "time between two remeshes; 0 tests at every step (an O(n) scan). "
+     "After a remesh the test waits this long, then runs at every step "
+     "until the next remesh, as the original's counter did (1.20 "
+     "defaulted to 100 time steps, 1.21 made it mandatory). The wait "
+     "counts from the remesh's due time when the first test at or after "
+     "it remeshed (so adaptive steps do not put later remeshes off), else "
+     "from the remesh"},
     {"start", JS_PT_DOUBLE, "0", JS_DIM_TIME, JS_PF_MIN, 0.0, 0.0, NULL,
      "no remeshing before this time"},
     {"spacing", JS_PT_DOUBLE, "", JS_DIM_LENGTH, JS_PF_MIN | JS_PF_MIN_OPEN,
@@ -147,6 +152,15 @@ static const js_param_decl ak_params[] = {
      "nozzle-side volumes move one bead towards the nozzle (two while no "
      "bead is frozen) and the last ones are dropped, so each remesh loses "
      "about one inserted bead of volume, mass and charge"},
+    {"guard", JS_PT_CHOICE, "stretch", JS_DIM_NONE, 0, 0.0, 0.0,
+     "stretch|original",
+     "when a due remesh is done. stretch: when resampling the stretch "
+     "would give it more elements; original: as the original code (spec "
+     "section 8.1), when the whole jet resampled at the spacing would have "
+     "more beads, nint((L - d_n) / spacing) + 2 (+ 1 with a bead blocked) "
+     "> N + 1 (L the path length, d_n its element into the nozzle, N the "
+     "beads with the nozzle); such a remesh counts toward nref and restarts "
+     "`every` even when the stretch then gains nothing and is left alone"},
 };
 
 static const js_bead_decl ak_beads[] = {
@@ -167,9 +181,10 @@ static int ak_create(const js_host *host, js_ctx *ctx, const js_params *p,
 		       *anchor = host->param(p, "anchor"),
 		       *corner = host->param(p, "corner"),
 		       *minf = host->param(p, "min_fraction"),
-		       *loss = host->param(p, "volume_loss");
+		       *loss = host->param(p, "volume_loss"),
+		       *guard = host->param(p, "guard");
 	if (!thr || !every || !start || !spacing || !anchor || !corner ||
-	    !minf || !loss)
+	    !minf || !loss || !guard)
 		return JS_ERR_PLUGIN; /* host->param said why */
 	double sp = spacing->set ? spacing->s : u->Lstep;
 	if (!(sp > 0.0) || sp > thr->s)
@@ -206,6 +221,7 @@ static int ak_create(const js_host *host, js_ctx *ctx, const js_params *p,
 	s->corner_cos = cos(corner->d * (M_PI / 180.0));
 	s->min_frac = minf->d;
 	s->lose_volume = loss->str[0] == 'o';
+	s->guard_jet = guard->str[0] == 'o';
 	s->next_due = s->start;
 	s->t0 = u->t0;
 	*out = s;
@@ -715,8 +731,10 @@ static int remesh_components(const ak_self *s, const js_jet *jet, ak_work *w,
 
 /* Outcomes of the steps of a remesh besides JS_OK and the errors. */
 enum {
-	AK_SKIP = 1,   /* nothing to remesh */
-	AK_ABANDON = 2 /* the new mesh would be bad: keep the old one */
+	AK_SKIP = 1,	/* nothing to remesh */
+	AK_ABANDON = 2, /* the new mesh would be bad: keep the old one */
+	AK_NOGAIN = 3	/* guard = original: decided, but the stretch would
+			   gain nothing (the original's abort) */
 };
 
 /* The stretch to remesh: elements a..b-1, from the first bead after the
@@ -767,6 +785,39 @@ static int find_stretch(const ak_self *s, const js_jet *jet, ak_work *w)
 	w->a = a;
 	w->b = last + 1; /* chain position of the upstream end */
 	return JS_OK;
+}
+
+/* Distance between jet rows r and u. */
+static double row_dist(const ak_work *w, size_t r, size_t u)
+{
+	double l2 = 0.0;
+	for (int c = 0; c < w->npos; c++) {
+		double d = w->src[c][r] - w->src[c][u];
+		l2 += d * d;
+	}
+	return sqrt(l2);
+}
+
+/* guard = original (spec section 8.1): whether the whole jet resampled at
+ * the spacing would have more beads than it has, nint((L - d_n) / spacing)
+ * + 2 (+ 1 with a bead blocked) > N + 1, N the rows with the nozzle. L -
+ * d_n, the path length less the nozzle-side distance, is the path from
+ * bead 0 to the last chain bead, and with a bead blocked also the detour
+ * from that bead through the blocked one to the nozzle less their straight
+ * distance. The original's extra rules (no test before `every` after the
+ * start, none with fewer than 10 beads while inserting) are not these. */
+static int jet_gains(const ak_self *s, const ak_work *w)
+{
+	double len = 0.0;
+	for (size_t k = 0; k + 1 < w->ne; k++)
+		len += row_dist(w, k, k + 1);
+	if (w->blocked) {
+		const size_t last = w->ne - 1, bl = w->ne, noz = w->n - 1;
+		len += row_dist(w, last, bl) + row_dist(w, bl, noz) -
+		       row_dist(w, last, noz);
+	}
+	double est = round(len / s->spacing) + (w->blocked ? 3.0 : 2.0);
+	return est > (double)w->n + 1.0;
 }
 
 /* The knots of the fit window a..w1 and their arc lengths S from bead a;
@@ -1048,17 +1099,23 @@ static int write_chain(ak_self *s, js_jet *jet, ak_work *w)
 	return rc;
 }
 
-static int ak_remesh(ak_self *s, js_jet *jet, int *changed)
+/* One due remesh: *changed = 1 if the jet was remeshed, *decided = 1 if
+ * it was or the guard = original decided one (a remesh in the schedule). */
+static int ak_remesh(ak_self *s, js_jet *jet, int *changed, int *decided)
 {
 	ak_work w;
 	memset(&w, 0, sizeof w);
 	int rc = find_stretch(s, jet, &w);
+	if (rc == JS_OK && s->guard_jet && !jet_gains(s, &w))
+		rc = AK_SKIP;
 	if (rc == JS_OK)
 		rc = load_knots(&w);
 	w.eps = 1e-10 * s->spacing;
 	if (rc == JS_OK) {
 		mark_fixed(s, jet, &w);
-		rc = gains_elements(s, &w) ? JS_OK : AK_SKIP;
+		rc = gains_elements(s, &w) ? JS_OK
+		     : s->guard_jet	   ? AK_NOGAIN
+					   : AK_SKIP;
 	}
 	if (rc == JS_OK)
 		rc = place_points(s, &w);
@@ -1071,10 +1128,14 @@ static int ak_remesh(ak_self *s, js_jet *jet, int *changed)
 	if (rc == JS_OK) {
 		rc = write_chain(s, jet, &w); /* reports its own errors */
 		work_free(&w);
-		*changed = rc == JS_OK;
+		*changed = *decided = rc == JS_OK;
 		return rc;
 	}
 	work_free(&w);
+	if (rc == AK_NOGAIN) {
+		*decided = 1;
+		return JS_OK;
+	}
 	if (rc == AK_ABANDON) {
 		if (!s->warned)
 			s->host->warn(
@@ -1158,25 +1219,38 @@ static int ak_before_step(void *self, js_jet *jet, int *changed)
 	if (t < s->next_due - 1e-12 * fmax(fabs(t), fabs(s->next_due)) ||
 	    jet->nstep < s->retry)
 		return JS_OK;
-	int done = 0;
-	int rc = ak_remesh(s, jet, &done);
+	int done = 0, decided = 0;
+	int rc = ak_remesh(s, jet, &done, &decided);
 	if (rc != JS_OK)
 		return rc;
-	if (done) {
-		*changed = 1;
-		s->next_due = t + s->every;
-		s->host->note_refinement(s->ctx);
+	if (!decided) {
+		s->late = 1; /* the tests go on at every step */
+		return JS_OK;
 	}
+	if (done)
+		*changed = 1;
+	/* The next test `every` after this remesh's due time when the first
+	 * test at or after it remeshed, else after this time: the original
+	 * (fixed steps) tests exactly `every` after a remesh, and counting
+	 * from here after an adaptive step that ran past the due time would
+	 * put off every later remesh by that step's overshoot, drifting the
+	 * remeshes against the print times until one falls on a print time
+	 * and stays there (bench/case5/results.txt, 2026-12-21 c5b8). */
+	double base = s->late || t >= s->next_due + s->every ? t : s->next_due;
+	s->next_due = base + s->every;
+	s->late = 0;
+	s->host->note_refinement(s->ctx);
 	return JS_OK;
 }
 
 /* The schedule, so that a restart remeshes when the run that was not
  * stopped does: the earliest time of the next test, the step before which
- * a skipped remesh is not retried, and whether the warning was given. */
+ * a skipped remesh is not retried, and whether the warning was given (bit
+ * 0) and a test since the due time found nothing to do (bit 1). */
 static int ak_save(void *self, js_ckpt *ck)
 {
 	const ak_self *s = self;
-	int32_t warned = s->warned;
+	int32_t warned = s->warned | s->late << 1; /* bit 1: late */
 	int rc = s->host->ckpt_write(ck, &s->next_due, sizeof s->next_due);
 	if (rc == JS_OK)
 		rc = s->host->ckpt_write(ck, &s->retry, sizeof s->retry);
@@ -1199,7 +1273,8 @@ static int ak_load(void *self, js_ckpt *ck)
 		rc = s->host->ckpt_read(ck, &s->retry, sizeof s->retry);
 	if (rc == JS_OK)
 		rc = s->host->ckpt_read(ck, &warned, sizeof warned);
-	s->warned = warned != 0;
+	s->warned = (warned & 1) != 0;
+	s->late = (warned & 2) != 0;
 	if (rc == JS_OK && s->anchor > 0.0) {
 		double a[2];
 		rc = s->host->ckpt_read(ck, a, sizeof a);
