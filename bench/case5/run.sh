@@ -16,7 +16,8 @@
 #   -p  v121 (default): as the version that wrote the log - Coulomb
 #       softening by the radius, both Coulomb forces of a pair divided by
 #       the collector-side bead's mass, no dragging velocity, new elements
-#       spaced at the threshold (0.4 cm), one bead's volume lost per remesh;
+#       spaced at the threshold (0.4 cm), one bead's volume lost per remesh,
+#       remeshes decided by the whole jet's bead estimate (remesh.guard);
 #       v120: the file as it is (the manual's model; spacing l_step: ten
 #       times the beads, far slower)
 #   -s  [remesh] spacing in cm (overrides the profile's)
@@ -39,7 +40,7 @@ while getopts "b:t:p:s:c:o:" opt; do
 	s) spacing=$OPTARG ;;
 	c) coulomb=$OPTARG ;;
 	o) out=$OPTARG ;;
-	*) sed -n '2,26p' "$0"; exit 2 ;;
+	*) sed -n '2,27p' "$0"; exit 2 ;;
 	esac
 done
 shift $((OPTIND - 1))
@@ -60,6 +61,7 @@ case $profile in
 v121) args+=(--set force.coulomb.softening=radius
              --set force.coulomb.pair_mass=downstream
              --set remesh.volume_loss=original
+             --set remesh.guard=original
              --set nozzle.drag_velocity=no)
       [ -n "$spacing" ] || spacing=0.4 ;;
 v120) ;;
