@@ -68,7 +68,12 @@
  * any fitting, so the test costs O(n)). That matters with spacing = threshold,
  * the original's choice, where resampling would otherwise merge short elements
  * into long ones or just shuffle beads; with the default spacing it only
- * leaves alone a long element among many much shorter than l_step.
+ * leaves alone a long element among many much shorter than l_step. With
+ * guard = original the decision is the original's own, the whole jet's
+ * estimate (jet_gains); a remesh so decided that would not gain is left
+ * undone but counted, as the original's abort. The schedule (`every`)
+ * counts from the due time when the first test after it remeshed, as the
+ * original's step counter with fixed steps (ak_before_step).
  *
  * GSL reports misuse (x not increasing, x out of range) through its error
  * handler, which aborts by default; this file never calls it that way:
