@@ -11,8 +11,11 @@
  * computed at once (the MPI split) and no row outside [lo, hi) is written;
  * coincident beads stay finite and exert nothing. These run once for each
  * instruction-set variant of coulomb_direct this CPU supports (forced with
- * JETSPIN_SIMD), and every variant gives bitwise the results of the
- * portable one but avx2 (no division or sqrt: within 1e-14 of them);
+ * JETSPIN_SIMD; avx2 twice, with JETSPIN_AVX2_FACTOR=estimate and
+ * divide), and every variant gives bitwise the results of the portable
+ * one but avx2 (fused, four lanes, and no division or sqrt with the
+ * estimate: within 2e-15 of them); two beads at R = 1e-6 .. 1e3 against
+ * the closed form to 2e-15;
  * JETSPIN_SIMD=auto takes the fastest, and names it in its
  * info line. coulomb_tree: RMS
  * relative error below the requested tolerance on a straight jet, a helix
@@ -39,6 +42,8 @@ static const char *bindir;
 /* the variant under test (coulomb_direct and coulomb_tree): JETSPIN_SIMD,
  * as create reads it */
 static const char *variant = "auto";
+/* the AVX2 factor under test: JETSPIN_AVX2_FACTOR, as create reads it */
+static const char *factor = "auto";
 
 static js_units units;
 
@@ -61,11 +66,18 @@ static int make_direct(ch_force *f, int dim, long w, int soften)
 	if (soften)
 		ch_set(f, "softening", "radius");
 	setenv("JETSPIN_SIMD", variant, 1);
+	setenv("JETSPIN_AVX2_FACTOR", factor, 1);
 	int rc = ch_create(f);
 	CHECK(rc == JS_OK, "coulomb_direct (%s) create rc %d", variant, rc);
 	CHECK(rc != JS_OK || strcmp(variant, "auto") == 0 ||
 		  strstr(f->ctx.info, variant),
 	      "coulomb_direct forced to %s says '%s'", variant, f->ctx.info);
+	CHECK(rc != JS_OK || strcmp(variant, "avx2") != 0 ||
+		  strcmp(factor, "auto") == 0 ||
+		  strstr(f->ctx.info, factor[0] == 'e' ? "refined estimate"
+						       : "sqrt and division"),
+	      "coulomb_direct avx2 forced to %s says '%s'", factor,
+	      f->ctx.info);
 	return rc == JS_OK ? 0 : -1;
 }
 
@@ -437,6 +449,60 @@ static void test_two_beads(void)
 	}
 }
 
+/* two beads at R = 1e-6 .. 1e3 (internal lengths, 8 per decade, in
+ * several directions) against the closed form in long double: the worst
+ * relative error of a_0's components over every R, printed; held to 2e-15
+ * (achieved 2026-12-21, Zen 3: avx2 estimate 3.97e-16, avx2 sqrt and
+ * division 4.07e-16, sse2 3.85e-16) */
+static void test_two_beads_range(void)
+{
+	double worst = 0.0;
+	ch_force f;
+	if (make_direct(&f, 3, -1, 0) != 0)
+		return;
+	for (int k = -48; k <= 24; k++) {
+		double r = pow(10.0, k / 8.0);
+		for (int d = 0; d < 7; d++) {
+			/* unit directions off the axes */
+			double u[3] = {1.0 + 0.37 * d, 0.61 - 0.23 * d,
+				       -0.44 + 0.19 * d * d};
+			double nu =
+			    sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+			ch_jet j;
+			if (ch_jet_init(&j, 3, 2) != 0)
+				break;
+			double *p[3] = {j.s.x, j.s.y, j.s.z};
+			for (int c = 0; c < 3; c++) {
+				p[c][0] = 0.25 + r * u[c] / nu;
+				p[c][1] = 0.25;
+			}
+			j.q[0] = 1.5;
+			j.qc[1] = 0.5;
+			j.m[0] = 2.0;
+			ch_jet_eval(&j, &units, -1, 0);
+			ch_accel(&f, &j, 0, 2);
+			long double dd[3], r2 = 0.0L;
+			for (int c = 0; c < 3; c++) {
+				dd[c] = (long double)p[c][0] - p[c][1];
+				r2 += dd[c] * dd[c];
+			}
+			long double a = (long double)ch_groups_of(&units).Q *
+					1.5L * 0.5L / (2.0L * r2 * sqrtl(r2));
+			double got[3] = {j.d.vx[0], j.d.vy[0], j.d.vz[0]};
+			for (int c = 0; c < 3; c++) {
+				long double want = a * dd[c];
+				double e = (double)fabsl((got[c] - want) /
+							 (a * sqrtl(r2)));
+				worst = e > worst ? e : worst;
+			}
+			ch_jet_free(&j);
+		}
+	}
+	ch_free(&f);
+	printf("two beads, R = 1e-6 .. 1e3: worst %.3g of |a|\n", worst);
+	CHECK(worst <= 2e-15, "two beads, R = 1e-6 .. 1e3: worst %.3g", worst);
+}
+
 /* equal masses, qc = q, all pairs: sum_i m_i a_i = 0 to rounding */
 static void test_newton(void)
 {
@@ -670,9 +736,11 @@ static double rel_diff(const accs *a, const accs *b, int dim, size_t n)
 	return den > 0.0 ? sqrt(num / den) : sqrt(num);
 }
 
-/* avx512 gives bitwise the portable variant's rows; avx2 computes 1/R^3
- * without division or sqrt (estimates refined in double, simd.h), so it
- * is held to them within 3e-15 (achieved: 3.8e-16, 2026-12-16) instead */
+/* avx512 gives bitwise the portable variant's rows; avx2 fuses its
+ * products, sums four lanes and (JETSPIN_AVX2_FACTOR=estimate) computes
+ * 1/R^3 without division or sqrt (estimates refined in double, simd.h),
+ * so it is held to them within 2e-15 (achieved: 2.26e-16 over both
+ * factors, 2026-12-21) instead */
 static double variant_worst;
 static void check_variant(const accs *got, const accs *ref, int dim, size_t n,
 			  long w, int soft)
@@ -685,7 +753,7 @@ static void check_variant(const accs *got, const accs *ref, int dim, size_t n,
 	}
 	double e = got->x ? rel_diff(got, ref, dim, n) : INFINITY;
 	variant_worst = e > variant_worst ? e : variant_worst;
-	CHECK(e <= 3e-15, "avx2 %dD n %zu window %ld soft %d: %.3g from sse2",
+	CHECK(e <= 2e-15, "avx2 %dD n %zu window %ld soft %d: %.3g from sse2",
 	      dim, n, w, soft, e);
 }
 
@@ -718,6 +786,19 @@ static void check_simd_refused(const char *plugin)
 		ch_free(&f);
 	}
 	setenv("JETSPIN_SIMD", "auto", 1);
+	if (strcmp(plugin, "coulomb_direct") == 0 &&
+	    ch_load(&f, bindir, plugin, units, 3) == 0) {
+		/* an AVX2 factor that is none of auto, estimate, divide */
+		setenv("JETSPIN_AVX2_FACTOR", "fast", 1);
+		f.ctx.quiet = 1;
+		int rc = ch_create(&f);
+		CHECK(rc == JS_ERR_CONFIG &&
+			  strstr(f.ctx.msg, "JETSPIN_AVX2_FACTOR=fast") &&
+			  strstr(f.ctx.msg, "estimate or divide"),
+		      "JETSPIN_AVX2_FACTOR=fast: rc %d (%s)", rc, f.ctx.msg);
+		ch_free(&f);
+		setenv("JETSPIN_AVX2_FACTOR", "auto", 1);
+	}
 }
 
 /* every supported variant gives the portable variant's rows (check_variant);
@@ -734,10 +815,16 @@ static void test_variants(void)
 					variant = "sse2";
 					accs ref = direct_result(
 					    dim, n, windows[wi], soft);
-					for (size_t v = 0; v < 2; v++) {
-						if (!cpu_has(variants[v]))
+					for (size_t v = 0; v < 3; v++) {
+						/* avx512; avx2 with each
+						 * factor */
+						size_t vi = v ? 1 : 0;
+						if (!cpu_has(variants[vi]))
 							continue;
-						variant = variants[v];
+						variant = variants[vi];
+						factor = v == 1	  ? "estimate"
+							 : v == 2 ? "divide"
+								  : "auto";
 						accs got = direct_result(
 						    dim, n, windows[wi], soft);
 						check_variant(&got, &ref, dim,
@@ -745,6 +832,7 @@ static void test_variants(void)
 							      soft);
 						accs_free(&got);
 					}
+					factor = "auto";
 					accs_free(&ref);
 				}
 	printf("coulomb_direct avx2 vs sse2: worst %.3g\n", variant_worst);
@@ -1040,13 +1128,22 @@ int main(int argc, char **argv)
 			: !cpu_has(variants[v]))
 			continue;
 		variant = variants[v];
-		printf("-- coulomb_direct, variant %s\n", variant);
-		test_two_beads();
-		test_direct_oracle();
-		test_direct_jets();
-		test_newton();
-		test_direct_rows();
-		test_coincident();
+		/* AVX2 twice: 1/R^3 by the refined estimate and by sqrt and
+		 * division (JETSPIN_AVX2_FACTOR) */
+		int avx2 = strcmp(variant, "avx2") == 0;
+		for (int k = 0; k < (avx2 ? 2 : 1); k++) {
+			factor = !avx2 ? "auto" : k ? "divide" : "estimate";
+			printf("-- coulomb_direct, variant %s%s%s\n", variant,
+			       avx2 ? ", " : "", avx2 ? factor : "");
+			test_two_beads();
+			test_two_beads_range();
+			test_direct_oracle();
+			test_direct_jets();
+			test_newton();
+			test_direct_rows();
+			test_coincident();
+		}
+		factor = "auto";
 	}
 	variant = "auto";
 	test_variants();

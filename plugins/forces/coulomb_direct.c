@@ -47,11 +47,13 @@
  * compiled for SSE2 (the x86-64 baseline), AVX2 and AVX-512, and create
  * picks the fastest the CPU supports, so the portable build runs at the
  * machine's speed; JETSPIN_SIMD=sse2|avx2|avx512 forces one (the tests run
- * each). Every variant keeps eight lanes, so SSE2 and AVX-512 give the
- * same bits; AVX2 computes 1/R^3 from a float estimate refined in double
- * instead (simd.h), without division or sqrt, which are slow on the CPUs
- * whose best is AVX2 (the softened factor keeps them: its two chained
- * estimates were slower still, coulomb_direct_kernel.h): within a few ulp of
+ * each). SSE2 and AVX-512 keep eight lanes and give the same bits; AVX2
+ * fuses its products, keeps four lanes (coulomb_direct_kernel.h) and, but
+ * on AMD family 25 and later (avx2_factor below), computes 1/R^3 from a
+ * float estimate refined in double (simd.h), without division or sqrt,
+ * which are slow on the AMD family-23 CPUs whose best is AVX2 (the
+ * softened factor keeps them: its two chained estimates were slower
+ * still, coulomb_direct_kernel.h): within a few ulp of
  * the others (1e-14 of the oracle, tests/test_coulomb.c), bitwise independent
  * of the rank count all the same. The run log names the variant. sqrt
  * goes through intrinsics because the compiler will not vectorise libm's
@@ -178,8 +180,10 @@ static int grow(double **buf, size_t *cap, size_t count)
 	return 0;
 }
 
-/* the kernel once per instruction set */
-#define JS_SIMD_KERNEL "coulomb_direct_kernel.h"
+/* the kernel once per instruction set, and for AVX2 twice: x_avx2 with
+ * the refined estimate of 1/R^3, x_avx2d with sqrt and division */
+#define JS_SIMD_KERNEL	 "coulomb_direct_kernel.h"
+#define JS_SIMD_AVX2_DIV 1
 #include "simd_variants.h"
 
 typedef void (*tiles_fn)(const coulomb *c, const js_tile *t, size_t nt,
@@ -206,6 +210,34 @@ static const tiles_fn tiles_of[JS_SIMD_NVARIANTS] = {
     [JS_SIMD_SSE2] = tiles_sse2,
 };
 
+/* The AVX2 factor 1/R^3: by sqrt and division on AMD family 25 and later
+ * (Zen 3, 4, 5), where they are the faster (1.39 against 1.73 ns per
+ * distinct pair at N = 1000 on Zen 3, bench/coulomb/results.txt), else by
+ * the refined estimate (the divider of family 23 is 2-4 times slower);
+ * JETSPIN_AVX2_FACTOR=estimate|divide forces one (auto or unset: by the
+ * family). A choice by the CPU model, never by timing, so one machine
+ * always gives the same bits. Sets *div; the name goes in the info line. */
+static int avx2_factor(const js_host *host, js_ctx *ctx, int *div)
+{
+	const char *want = getenv("JETSPIN_AVX2_FACTOR");
+	if (!want || !want[0] || strcmp(want, "auto") == 0) {
+#if JS_SIMD_DISPATCH
+		*div = js_cpu_amd_family() >= 25;
+#else
+		*div = 0;
+#endif
+		return JS_OK;
+	}
+	if (strcmp(want, "estimate") == 0 || strcmp(want, "divide") == 0) {
+		*div = want[0] == 'd';
+		return JS_OK;
+	}
+	return host->error(ctx, JS_ERR_CONFIG,
+			   "JETSPIN_AVX2_FACTOR=%s: expected auto, estimate or "
+			   "divide",
+			   want);
+}
+
 static int create(const js_host *host, js_ctx *ctx, const js_params *p,
 		  void **self)
 {
@@ -221,14 +253,27 @@ static int create(const js_host *host, js_ctx *ctx, const js_params *p,
 	c->soften = o.soften;
 	c->downstream_mass = o.downstream_mass;
 	c->opt = o;
-	int v = JS_SIMD_SSE2;
-	int rc = js_simd_choose(host, ctx, "pair kernel", ", 8 lanes", &v);
+	int v = JS_SIMD_SSE2, div = 0, forced = 0;
+	int rc = avx2_factor(host, ctx, &div);
+	if (rc == JS_OK)
+		rc = js_simd_pick(host, ctx, &v, &forced);
 	if (rc != JS_OK) {
 		free(c);
 		return rc;
 	}
+	host->info(ctx, "pair kernel: %s, %s%s", js_simd_names[v],
+		   v != JS_SIMD_AVX2 ? "8 lanes"
+		   : div	     ? "4 lanes, 1/R^3 by sqrt and division"
+				     : "4 lanes, 1/R^3 by a refined estimate",
+		   forced ? " (JETSPIN_SIMD)" : "");
 	c->tiles = tiles_of[v];
 	c->cross = cross_of[v];
+#if JS_SIMD_DISPATCH
+	if (v == JS_SIMD_AVX2 && div) {
+		c->tiles = tiles_avx2d;
+		c->cross = cross_avx2d;
+	}
+#endif
 	c->merged = host->param(p, "jet_sum")->str[0] == 'm';
 	*self = c;
 	return JS_OK;

@@ -8,7 +8,12 @@
  *
  * Whatever KW, a row keeps W = 8 lanes: logical lane l is element l % KW
  * of register l / KW of a group of G = 8 / KW registers. The variants thus
- * add the same terms in the same order and give the same bits. (Eight-lane
+ * add the same terms in the same order and give the same bits, but AVX2
+ * (KFMA): its rows keep four lanes, lane j mod 4 of one register taking
+ * the terms of both registers of a block in ascending j (ACC below), and
+ * its products are fused. Either way the order is set by the bead
+ * indices and the tile alone (blocks start at multiples of W), never by
+ * the rank that computes the tile. (Eight-lane
  * generic vectors would say the same more briefly, but GCC lowers their
  * masks and selects to scalar code on targets narrower than AVX-512.)
  * No include guard: being included several times is the point.
@@ -36,17 +41,20 @@ typedef int64_t KNAME(vm) __attribute__((vector_size(8 * KW)));
 
 /* f = 1/R^3, or 1/((R + a)^2 R) with a = rad[max(i, j)] = rad[j]
  * when softened, by sqrt and division (the same f from the same R^2 in
- * every variant); where the variant has it (AVX2), 1/R^3 by the float
- * estimate refined in double instead, which avoids both. The softened
- * factor keeps sqrt and division on AVX2 too: the two refined estimates
- * it would need (1/R, then 1/(R + a)) make a dependent chain that the
- * pair loop waits on, and on AMD Zen 3 it ran 2.7 times slower than the
- * divider (case 5's profile at N = 690, 5.0 -> 1.85 ns per distinct pair;
- * bench/coulomb --v121) */
-#ifdef KRINV3
-#define FACTOR_HARD(d2) KRINV3(d2)
-#else
-#define FACTOR_HARD(d2) (VSPLAT(1.0) / ((d2)*KSQRT(d2)))
+ * every variant but AVX2), and the pair's two weights: w = qj f for row
+ * i, v = qi f for the hand-over to row j. The AVX2 copy x_avx2 takes
+ * 1/R^3 from the float estimate refined in double instead (KRINV3Q,
+ * simd.h), with the charges in its last fused step, which avoids both;
+ * x_avx2d keeps sqrt and division, which are the faster on AMD Zen 3
+ * (coulomb_direct.c chooses by the CPU family). The softened factor keeps
+ * sqrt and division in both: the two refined estimates it would need
+ * (1/R, then 1/(R + a)) make a dependent chain that the pair loop waits
+ * on, and on AMD Zen 3 it ran 2.7 times slower than the divider (case 5's
+ * profile at N = 690, 5.0 -> 1.85 ns per distinct pair; bench/coulomb
+ * --v121) */
+#ifndef KFLOOR
+#define KFLOOR R2_FLOOR
+#define KFLOOR_LOCAL
 #endif
 #define PAIR_FACTOR(f, d2, j)                                                  \
 	do {                                                                   \
@@ -55,19 +63,56 @@ typedef int64_t KNAME(vm) __attribute__((vector_size(8 * KW)));
 			vn s_ = d_ + VLOAD(rad + (j));                         \
 			(f) = VSPLAT(1.0) / (s_ * s_ * d_);                    \
 		} else {                                                       \
-			(f) = FACTOR_HARD(d2);                                 \
+			(f) = VSPLAT(1.0) / ((d2)*KSQRT(d2));                  \
 		}                                                              \
 	} while (0)
+#ifdef KRINV3Q
+#define PAIR_WEIGHTS(w, v, d2, j, qj, qi)                                      \
+	do {                                                                   \
+		if (soften) {                                                  \
+			vn f_;                                                 \
+			PAIR_FACTOR(f_, d2, j);                                \
+			(w) = (qj)*f_;                                         \
+			(v) = (qi)*f_;                                         \
+		} else {                                                       \
+			KRINV3Q(d2, qj, qi, w, v);                             \
+		}                                                              \
+	} while (0)
+#else
+#define PAIR_WEIGHTS(w, v, d2, j, qj, qi)                                      \
+	do {                                                                   \
+		vn f_;                                                         \
+		PAIR_FACTOR(f_, d2, j);                                        \
+		(w) = (qj)*f_;                                                 \
+		(v) = (qi)*f_;                                                 \
+	} while (0)
+#endif
 
-/* a b + c and c - a b: fused where the variant has FMA (AVX2, whose
- * bits differ from the others' anyway), else the product rounded and
- * then the sum, which is what the plain expressions give */
+/* R^2 + floor of the differences (dy = dz = 0 in 1-D); a b + c and
+ * c - a b; the register of a row's sums that takes the terms of register
+ * g of a block. Where the variant has FMA (AVX2, whose bits differ from
+ * the others' anyway): R^2 fused from the floor up, the floor FLT_MIN or
+ * more (KFLOOR: the float estimate never sees 0; for R^2 > 1e-20 the
+ * floor is below half an ulp, so it changes nothing), fused row sums and
+ * hand-overs, and one register of sums per component (ACC: four lanes,
+ * lane j mod 4, each taking its terms in ascending j), which halves the
+ * loop-carried registers so that two rows' sums (pass2) stay in
+ * registers. Elsewhere the product rounded and then the sum, which is
+ * what the plain expressions give, and the G registers of eight lanes. */
 #ifdef KFMA
+#define D2(dx, dy, dz)                                                         \
+	(dim3 ? KFMA(dz, dz, KFMA(dy, dy, KFMA(dx, dx, floor2)))               \
+	      : KFMA(dx, dx, floor2))
 #define MADD(a, b, c)  KFMA(a, b, c)
 #define NMADD(a, b, c) KFNMA(a, b, c)
+#define ACC(g)	       0
 #else
+#define D2(dx, dy, dz)                                                         \
+	((dim3 ? (dz) * (dz) + ((dy) * (dy) + (dx) * (dx)) : (dx) * (dx)) +    \
+	 floor2)
 #define MADD(a, b, c)  ((a) * (b) + (c))
 #define NMADD(a, b, c) ((c) - (a) * (b))
+#define ACC(g)	       (g)
 #endif
 
 /* Row i against the beads j in [ja, jb), all j > i. The lanes of row i
@@ -91,7 +136,7 @@ KNAME(pass)(const coulomb *c, size_t i, size_t ja, size_t jb, int dim3,
 	const vn qi = VSPLAT(mscale ? qc[i] * c->im[i] : qc[i]);
 	const vn imi = VSPLAT(mscale ? c->im[i] : 1.0);
 	const vn yi = VSPLAT(dim3 ? y[i] : 0.0), zi = VSPLAT(dim3 ? z[i] : 0.0);
-	const vn floor2 = VSPLAT(R2_FLOOR);
+	const vn floor2 = VSPLAT(KFLOOR);
 	const vn nzero = VSPLAT(-0.0), pzero = VSPLAT(0.0);
 	vn sx[G], sy[G], sz[G];
 	for (int g = 0; g < G; g++) {
@@ -118,29 +163,25 @@ KNAME(pass)(const coulomb *c, size_t i, size_t ja, size_t jb, int dim3,
 #define PAIR(j, g, MASKED, m)                                                  \
 	do {                                                                   \
 		vn dx = xi - VLOAD(x + (j));                                   \
-		vn d2 = dx * dx;                                               \
 		vn dy = pzero, dz = pzero;                                     \
 		if (dim3) {                                                    \
 			dy = yi - VLOAD(y + (j));                              \
 			dz = zi - VLOAD(z + (j));                              \
-			d2 = MADD(dz, dz, MADD(dy, dy, d2));                   \
 		}                                                              \
-		d2 = d2 + floor2;                                              \
-		vn f;                                                          \
-		PAIR_FACTOR(f, d2, j);                                         \
-		vn w = VLOAD(qc + (j)) * f;                                    \
+		vn d2 = D2(dx, dy, dz);                                        \
+		vn w, v;                                                       \
+		PAIR_WEIGHTS(w, v, d2, j, VLOAD(qc + (j)), qi);                \
 		if (mscale)                                                    \
 			w = w * imi;                                           \
-		vn v = qi * f;                                                 \
 		size_t h_ = (j)-h0;                                            \
 		if (MASKED) {                                                  \
 			vn tx = VSEL(m, w * dx, nzero);                        \
 			vn ty = VSEL(m, w * dy, nzero);                        \
 			vn tz = VSEL(m, w * dz, nzero);                        \
-			sx[g] += tx;                                           \
+			sx[ACC(g)] += tx;                                      \
 			if (dim3) {                                            \
-				sy[g] += ty;                                   \
-				sz[g] += tz;                                   \
+				sy[ACC(g)] += ty;                              \
+				sz[ACC(g)] += tz;                              \
 			}                                                      \
 			vn ux = VSEL(m, v * dx, pzero);                        \
 			vn uy = VSEL(m, v * dy, pzero);                        \
@@ -151,11 +192,11 @@ KNAME(pass)(const coulomb *c, size_t i, size_t ja, size_t jb, int dim3,
 				VSTORE(hz + h_, VLOAD(hz + h_) - uz);          \
 			}                                                      \
 		} else {                                                       \
-			sx[g] = MADD(w, dx, sx[g]);                            \
+			sx[ACC(g)] = MADD(w, dx, sx[ACC(g)]);                  \
 			VSTORE(hx + h_, NMADD(v, dx, VLOAD(hx + h_)));         \
 			if (dim3) {                                            \
-				sy[g] = MADD(w, dy, sy[g]);                    \
-				sz[g] = MADD(w, dz, sz[g]);                    \
+				sy[ACC(g)] = MADD(w, dy, sy[ACC(g)]);          \
+				sz[ACC(g)] = MADD(w, dz, sz[ACC(g)]);          \
 				VSTORE(hy + h_, NMADD(v, dy, VLOAD(hy + h_))); \
 				VSTORE(hz + h_, NMADD(v, dz, VLOAD(hz + h_))); \
 			}                                                      \
@@ -220,29 +261,25 @@ KNAME(pass2)(const coulomb *c, size_t i, size_t jc, size_t je, int dim3,
 	const vn qb = VSPLAT(mscale ? qc[k] * c->im[k] : qc[k]);
 	const vn ima = VSPLAT(mscale ? c->im[i] : 1.0);
 	const vn imb = VSPLAT(mscale ? c->im[k] : 1.0);
-	const vn floor2 = VSPLAT(R2_FLOOR), pzero = VSPLAT(0.0);
+	const vn floor2 = VSPLAT(KFLOOR), pzero = VSPLAT(0.0);
 	vn sa[3][G], sb[3][G];
 	for (int g = 0; g < G; g++) {
 		sa[0][g] = ax[g], sa[1][g] = ay[g], sa[2][g] = az[g];
 		sb[0][g] = bx[g], sb[1][g] = by[g], sb[2][g] = bz[g];
 	}
 	/* row r's factor and its two weights at the register of j */
-#define ROW_TERMS(r, j, d, f, wj, vr)                                          \
+#define ROW_TERMS(r, j, d, wj, vr)                                             \
 	do {                                                                   \
 		d[0] = x##r - xj;                                              \
-		vn d2_ = d[0] * d[0];                                          \
 		d[1] = d[2] = pzero;                                           \
 		if (dim3) {                                                    \
 			d[1] = y##r - yj;                                      \
 			d[2] = z##r - zj;                                      \
-			d2_ = MADD(d[2], d[2], MADD(d[1], d[1], d2_));         \
 		}                                                              \
-		d2_ = d2_ + floor2;                                            \
-		PAIR_FACTOR(f, d2_, j);                                        \
-		wj = qj * f;                                                   \
+		vn d2_ = D2(d[0], d[1], d[2]);                                 \
+		PAIR_WEIGHTS(wj, vr, d2_, j, qj, q##r);                        \
 		if (mscale)                                                    \
 			wj = wj * im##r;                                       \
-		vr = q##r * f;                                                 \
 	} while (0)
 	for (size_t j0 = jc; j0 < je; j0 += W)
 		for (int g = 0; g < G; g++) {
@@ -253,13 +290,13 @@ KNAME(pass2)(const coulomb *c, size_t i, size_t jc, size_t je, int dim3,
 				yj = VLOAD(y + j);
 				zj = VLOAD(z + j);
 			}
-			vn da[3], db[3], fa, fb, wa, wb, va, vb;
-			ROW_TERMS(a, j, da, fa, wa, va);
-			ROW_TERMS(b, j, db, fb, wb, vb);
+			vn da[3], db[3], wa, wb, va, vb;
+			ROW_TERMS(a, j, da, wa, va);
+			ROW_TERMS(b, j, db, wb, vb);
 			double *hk[3] = {hx, hy, hz};
 			for (int m = 0; m < (dim3 ? 3 : 1); m++) {
-				sa[m][g] = MADD(wa, da[m], sa[m][g]);
-				sb[m][g] = MADD(wb, db[m], sb[m][g]);
+				sa[m][ACC(g)] = MADD(wa, da[m], sa[m][ACC(g)]);
+				sb[m][ACC(g)] = MADD(wb, db[m], sb[m][ACC(g)]);
 				VSTORE(
 				    hk[m] + h_,
 				    NMADD(vb, db[m],
@@ -434,8 +471,14 @@ static void KNAME(cross)(const coulomb *c, size_t i0, size_t i1, size_t ja,
 
 #undef LANESUM
 #undef PAIR_FACTOR
-#undef FACTOR_HARD
+#undef D2
+#ifdef KFLOOR_LOCAL
+#undef KFLOOR
+#undef KFLOOR_LOCAL
+#endif
+#undef PAIR_WEIGHTS
 #undef MADD
+#undef ACC
 #undef NMADD
 #undef VSEL
 #undef VSPLAT

@@ -5,7 +5,7 @@
  * lanes in every variant (a register of 2, 4 or 8 doubles, 4, 2 or 1 of
  * them), so all variants add the same terms in the same order; SSE2 and
  * AVX-512 give the same bits (the build has -ffp-contract=off). The AVX2
- * variant is built with FMA and replaces division and sqrt by refined
+ * variant is built with FMA and may replace division and sqrt by refined
  * estimates (below), so its bits differ by a few ulp per term: it is
  * checked against the oracle like the others (test_coulomb). sqrt goes through
  * intrinsics because the compiler will not vectorise libm's sqrt while
@@ -60,44 +60,64 @@
 #define vsqrt_avx512(v) ((__typeof__(v))_mm512_sqrt_pd((__m512d)(v)))
 
 /* AVX2 (with FMA: every AVX2 CPU of these families has it, and the
- * variant is only chosen where the CPU reports both) without division or
- * square root, which are slow on the AVX2-only
- * CPUs (AMD family 23: a 4-wide vsqrtpd or vdivpd issues every 8-16
- * cycles): the float estimate y0 of 1/sqrt(x) (rsqrtps: relative error
- * below 1.5 2^-12), then in double the residual e of y0
- * (y0^2 and y0 x are exact or rounded once) and the Taylor series of the
- * exact correction in e, to e^4: the first term left out, about e^5, is
- * below 1e-17, so the result is within a few ulp (not the correctly
- * rounded value). The estimate's argument is held at FLT_MIN or above (the
- * floor R^2 = 1e-100 of coincident beads would give inf, then NaN); below
- * that the result is wrong but finite, and only coincident beads, whose
- * term is f * 0 = 0, get there. Above FLT_MAX the estimate is 0 and so is
- * the result (R > 1e19 internal lengths: no jet).
- *   vrinv3_avx2(x): x^(-3/2) = y0^3 (1 - e)^(-3/2), e = 1 - x y0^2 (one
- *                   fused rounding), the cubic in e by Estrin's scheme
- *                   (two independent FMAs, then one), which shortens the
- *                   dependent chain the pair loop waits on.
- * (The softened factor of version 1.21 keeps sqrt and division, which
- * were faster than refined estimates of 1/R and then 1/(R + a) on AMD
- * Zen 3: coulomb_direct_kernel.h.) */
-#define VEST_AVX2(x, op)                                                       \
-	_mm256_cvtps_pd(                                                       \
-	    op(_mm_max_ps(_mm256_cvtpd_ps(x), _mm_set1_ps(FLT_MIN))))
-#define vrinv3_avx2(v)                                                         \
-	({                                                                     \
-		__m256d rx_ = (__m256d)(v);                                    \
-		__m256d ry_ = VEST_AVX2(rx_, _mm_rsqrt_ps), ry2_ = ry_ * ry_;  \
-		__m256d ry3_ = ry_ * ry2_;                                     \
+ * variant is only chosen where the CPU reports both AVX2 and FMA) without
+ * division or square root, which are slow on some AVX2-only CPUs (AMD
+ * family 23: a 4-wide vsqrtpd or vdivpd issues every 8-16 cycles; on
+ * family 25, Zen 3, the two together take about 14 cycles per 4 pairs and
+ * are the faster, coulomb_direct.c): the float estimate y0 of 1/sqrt(x)
+ * (rsqrtps: relative error below 1.5 2^-12), then in double the residual
+ * e = 1 - x y0^2 (y0^2 is exact in double, the rest one fused rounding)
+ * and the Taylor series of the exact correction (1 - e)^(-3/2) to e^4:
+ * the first term left out, 2.71 e^5 with |e| <= 7.4e-4, is below 6e-16,
+ * so the result is within a few ulp (not the correctly rounded value).
+ * The estimate's argument must be FLT_MIN or more (the kernel's floor
+ * KFLOOR): smaller, it would round to 0 in float and give inf, then NaN.
+ * Above FLT_MAX the estimate is 0 and so is the result (R > 1e19 internal
+ * lengths: no jet).
+ *   vrinv3q_avx2(x, qj, qi, w, v): w = qj x^(-3/2) and v = qi x^(-3/2),
+ *     x^(-3/2) = y0^3 (1 - e)^(-3/2), the series as
+ *     1 + e P(e) with the cubic P by Estrin's scheme (two independent
+ *     FMAs, then one), and each charge taken into the last fused step
+ *     (w = qj y0^3 + (qj y0^3 e) P(e)): the dependent chain the pair loop
+ *     waits on is one multiplication shorter than with f first. */
+#define vrinv3q_avx2(v_, qj_, qi_, w_, u_)                                     \
+	do {                                                                   \
+		__m256d rx_ = (__m256d)(v_);                                   \
+		__m256d ry_ =                                                  \
+		    _mm256_cvtps_pd(_mm_rsqrt_ps(_mm256_cvtpd_ps(rx_)));       \
+		__m256d ry2_ = ry_ * ry_, ry3_ = ry_ * ry2_;                   \
 		__m256d re_ = _mm256_fnmadd_pd(rx_, ry2_, _mm256_set1_pd(1));  \
-		__m256d re2_ = re_ * re_, rye_ = ry3_ * re_;                   \
+		__m256d re2_ = re_ * re_;                                      \
 		__m256d rh_ =                                                  \
 		    _mm256_fmadd_pd(_mm256_set1_pd(315.0 / 128.0), re_,        \
 				    _mm256_set1_pd(35.0 / 16.0));              \
 		__m256d rl_ = _mm256_fmadd_pd(_mm256_set1_pd(15.0 / 8.0), re_, \
 					      _mm256_set1_pd(1.5));            \
 		__m256d rp_ = _mm256_fmadd_pd(re2_, rh_, rl_);                 \
-		(__typeof__(v))_mm256_fmadd_pd(rye_, rp_, ry3_);               \
-	})
+		__m256d rj_ = ry3_ * (__m256d)(qj_);                           \
+		__m256d ri_ = ry3_ * (__m256d)(qi_);                           \
+		(w_) = (__typeof__(w_))_mm256_fmadd_pd(rj_ * re_, rp_, rj_);   \
+		(u_) = (__typeof__(u_))_mm256_fmadd_pd(ri_ * re_, rp_, ri_);   \
+	} while (0)
+#endif
+
+#if JS_SIMD_DISPATCH
+#include <cpuid.h>
+/* The AMD family of this CPU (25 for Zen 3 and Zen 4, 23 for Zen 1 and
+ * Zen 2), or 0 on another vendor's */
+static inline unsigned js_cpu_amd_family(void)
+{
+	unsigned a, b, c, d;
+	if (!__get_cpuid(0, &a, &b, &c, &d))
+		return 0;
+	/* "AuthenticAMD" in ebx, edx, ecx */
+	if (b != 0x68747541u || d != 0x69746e65u || c != 0x444d4163u)
+		return 0;
+	if (!__get_cpuid(1, &a, &b, &c, &d))
+		return 0;
+	unsigned fam = (a >> 8) & 0xfu;
+	return fam == 0xfu ? fam + ((a >> 20) & 0xffu) : fam;
+}
 #endif
 
 /* The variants, fastest first: the index of each plugin's table of
@@ -125,14 +145,14 @@ static inline int js_simd_supported(int v)
 }
 
 /* The variant to run, in *v: JETSPIN_SIMD = avx512, avx2 or sse2 forces one
- * (the tests run each the CPU supports), unset or "auto" takes the fastest.
- * One info line "<what>: <variant><extra>" names it, so every plugin with
- * such kernels reads the variable and reports alike. */
-static inline int js_simd_choose(const js_host *host, js_ctx *ctx,
-				 const char *what, const char *extra, int *v)
+ * (the tests run each the CPU supports, *forced = 1), unset or "auto"
+ * takes the fastest. */
+static inline int js_simd_pick(const js_host *host, js_ctx *ctx, int *v,
+			       int *forced)
 {
 	const char *want = getenv("JETSPIN_SIMD");
 	int any = !want || !want[0] || strcmp(want, "auto") == 0;
+	*forced = !any;
 	for (int k = JS_SIMD_DISPATCH ? 0 : JS_SIMD_SSE2; k < JS_SIMD_NVARIANTS;
 	     k++) {
 		const char *name = js_simd_names[k];
@@ -147,8 +167,6 @@ static inline int js_simd_choose(const js_host *host, js_ctx *ctx,
 					   want, name);
 		}
 		*v = k;
-		host->info(ctx, "%s: %s%s%s", what, name, extra,
-			   any ? "" : " (JETSPIN_SIMD)");
 		return JS_OK;
 	}
 	return host->error(ctx, JS_ERR_CONFIG,
@@ -158,6 +176,20 @@ static inline int js_simd_choose(const js_host *host, js_ctx *ctx,
 #endif
 			   "sse2",
 			   want);
+}
+
+/* js_simd_pick, and one info line "<what>: <variant><extra>" that names
+ * it, so every plugin with such kernels reads the variable and reports
+ * alike. */
+static inline int js_simd_choose(const js_host *host, js_ctx *ctx,
+				 const char *what, const char *extra, int *v)
+{
+	int forced;
+	int rc = js_simd_pick(host, ctx, v, &forced);
+	if (rc == JS_OK)
+		host->info(ctx, "%s: %s%s%s", what, js_simd_names[*v], extra,
+			   forced ? " (JETSPIN_SIMD)" : "");
+	return rc;
 }
 
 #endif

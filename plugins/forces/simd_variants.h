@@ -4,12 +4,17 @@
  *   KNAME(x)  the name of x in this variant (x_sse2, x_avx2, x_avx512)
  *   KW        the doubles of one register of the variant (2, 4 or 8)
  *   KSQRT(v)  the packed sqrt of one such register,
- *   KRINV3(v)  (AVX2 only) x^(-3/2) without a division or a square root
- *             (simd.h), to a few ulp: a kernel that uses it gives other
- *             bits in that variant than in the others.
  *   KFMA(a, b, c), KFNMA(a, b, c)  (AVX2 only, built with FMA) a b + c and
  *             c - a b with one rounding; kernels fall back to the product
- *             and the sum where they are not defined.
+ *             and the sum where they are not defined (and may add their
+ *             terms in another order where they are: other bits).
+ *   KFLOOR    (AVX2 only) an R^2 floor of FLT_MIN or more, for the float
+ *             estimate of 1/sqrt.
+ *   KRINV3Q(x, qj, qi, w, v)  (AVX2 only) w = qj x^(-3/2), v = qi
+ *             x^(-3/2) without a division or a square root (simd.h), to
+ *             a few ulp.
+ * With JS_SIMD_AVX2_DIV defined, the AVX2 copy comes twice: x_avx2 with
+ * KRINV3Q, x_avx2d without it (the kernel's sqrt and division).
  * The portable variant is the x86-64 baseline (SSE2), or plain C elsewhere;
  * the others exist only where JS_SIMD_DISPATCH (simd.h) is set. The caller
  * defines JS_SIMD_KERNEL (a quoted header name) and includes this file
@@ -30,23 +35,31 @@
 #if JS_SIMD_DISPATCH
 #pragma GCC push_options
 #pragma GCC target("avx2,fma")
-#define KNAME(x) x##_avx2
-#define KW	 4
-#define KSQRT	 vsqrt_avx2
-#define KRINV3	 vrinv3_avx2
+#define KW    4
+#define KSQRT vsqrt_avx2
 #define KFMA(a, b, c)                                                          \
 	((__typeof__(a))_mm256_fmadd_pd((__m256d)(a), (__m256d)(b),            \
 					(__m256d)(c)))
 #define KFNMA(a, b, c)                                                         \
 	((__typeof__(a))_mm256_fnmadd_pd((__m256d)(a), (__m256d)(b),           \
 					 (__m256d)(c)))
+#define KFLOOR	 0x1p-120
+#define KNAME(x) x##_avx2
+#define KRINV3Q	 vrinv3q_avx2
 #include JS_SIMD_KERNEL
 #undef KNAME
+#undef KRINV3Q
+#ifdef JS_SIMD_AVX2_DIV
+/* the kernel once more for AVX2, 1/R^3 by sqrt and division */
+#define KNAME(x) x##_avx2d
+#include JS_SIMD_KERNEL
+#undef KNAME
+#endif
 #undef KW
 #undef KSQRT
-#undef KRINV3
 #undef KFMA
 #undef KFNMA
+#undef KFLOOR
 #pragma GCC pop_options
 
 #pragma GCC push_options
@@ -62,3 +75,4 @@
 #endif
 
 #undef JS_SIMD_KERNEL
+#undef JS_SIMD_AVX2_DIV
