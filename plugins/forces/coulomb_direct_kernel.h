@@ -205,11 +205,16 @@ KNAME(pass)(const coulomb *c, size_t i, size_t ja, size_t jb, int dim3,
 
 	/* the blocks of W beads in ascending j: a masked head if ja is not
 	 * aligned, the whole blocks, a masked tail if jb is not; a range
-	 * inside one block is one masked block */
+	 * inside one block is one masked block. A register of an edge block
+	 * whose lanes are all masked is skipped: it would add -0.0 to the
+	 * row and subtract +0.0 from the hand-over, which leave every sum
+	 * bitwise as it is. */
 #define EDGE_BLOCK(j)                                                          \
 	do {                                                                   \
 		for (int g = 0; g < G; g++) {                                  \
 			size_t jg_ = (j) + (size_t)g * KW;                     \
+			if (jg_ + KW <= ja || jg_ >= jb)                       \
+				continue; /* all lanes masked */               \
 			vn jv_ = lane + (double)jg_;                           \
 			vm m_ = (jv_ >= jav) & (jv_ < jbv);                    \
 			PAIR(jg_, g, 1, m_);                                   \
