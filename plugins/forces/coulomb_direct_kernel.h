@@ -318,6 +318,15 @@ KNAME(pass2)(const coulomb *c, size_t i, size_t jc, size_t je, int dim3,
 /* s plus the lanes of a row, added as a tree (lanes l and l + 4, then
  * l and l + 2, then the two): three dependent additions rather than
  * eight, the same in every variant */
+#ifdef KFMA
+/* AVX2's four lanes (ACC): lanes 0 and 2, 1 and 3, then the two */
+#define LANESUM(s, a)                                                          \
+	({                                                                     \
+		double t_[4];                                                  \
+		memcpy(t_, (a), sizeof t_);                                    \
+		(s) + ((t_[0] + t_[2]) + (t_[1] + t_[3]));                     \
+	})
+#else
 #define LANESUM(s, a)                                                          \
 	({                                                                     \
 		double t_[W];                                                  \
@@ -326,6 +335,7 @@ KNAME(pass2)(const coulomb *c, size_t i, size_t jc, size_t je, int dim3,
 		double u2_ = t_[2] + t_[6], u3_ = t_[3] + t_[7];               \
 		(s) + ((u0_ + u2_) + (u1_ + u3_));                             \
 	})
+#endif
 
 /* Tile (I, J): rows [i0, i1) of block I against [j0, j1) of block J, the
  * pairs with j - i <= w. p[k] is the partial of component k (x, y, z) of
