@@ -211,7 +211,7 @@ static const tiles_fn tiles_of[JS_SIMD_NVARIANTS] = {
 };
 
 /* The AVX2 factor 1/R^3: by sqrt and division on AMD family 25 and later
- * (Zen 3, 4, 5), where they are the faster (1.51 against 1.78 ns per
+ * (Zen 3, 4, 5), where they are the faster (1.34 against 1.69 ns per
  * distinct pair at N = 1000 on Zen 3, bench/coulomb/results.txt), else by
  * the refined estimate (the divider of family 23 is 2-4 times slower);
  * JETSPIN_AVX2_FACTOR=estimate|divide forces one (auto or unset: by the
