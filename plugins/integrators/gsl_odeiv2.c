@@ -9,9 +9,15 @@
  * doubles (size = 7 beads in 3-D): fine for a jet of tens of beads, not for
  * thousands. The explicit steppers never ask for it.
  *
- * GSL cannot apply the nozzle's constraint to its stages, so the constraint
- * is applied to each accepted state; a multistep stepper (msadams, msbdf)
- * restarts when that moved the state. GSL objects follow the jet: they are
+ * GSL cannot apply the nozzle's constraint to its stages, so the
+ * right-hand side is evaluated on a constrained copy of each stage state
+ * (as bs32 and dp54 constrain theirs: the held bead, placed l_step from the
+ * nozzle towards the bead ahead, moves with that bead within the step), and
+ * each accepted state is constrained too; a multistep stepper (msadams,
+ * msbdf) restarts when that moved the state. Evaluated on GSL's
+ * unconstrained stages instead, the other beads felt a held bead that drifted
+ * through the step, and the error stopped falling with the tolerance (case
+ * 3, rk8pd: yz 6e-3 at rtol 1e-9). GSL objects follow the jet: they are
  * re-allocated when the state size changes and reset by reset(). GSL's error
  * handler (which aborts by default) is switched off around each GSL call
  * and restored afterwards.
@@ -54,6 +60,7 @@ typedef struct gsl_int {
 	int fresh;	 /* drv reset since its last step */
 	double *yw;	 /* GSL's copy of the state: the jet's stays untouched
 			    until a step succeeds */
+	double *yc;	 /* the constrained copy of a stage state */
 	double *f0, *yj; /* Jacobian work */
 	double h_prop;
 	unsigned long long naccept, nreject, njac;
@@ -78,7 +85,9 @@ static const js_param_decl params[] = {
 static int func(double t, const double y[], double dydt[], void *params_)
 {
 	gsl_int *g = params_;
-	int rc = g->host->sys_rhs(g->sys, t, y, dydt);
+	memcpy(g->yc, y, g->size * sizeof *y);
+	g->host->sys_constrain(g->sys, g->yc);
+	int rc = g->host->sys_rhs(g->sys, t, g->yc, dydt);
 	if (rc != JS_OK) {
 		if (g->rc == JS_OK)
 			g->rc = rc;
@@ -126,7 +135,8 @@ static void free_gsl(gsl_int *g)
 	free(g->yw);
 	free(g->f0);
 	free(g->yj);
-	g->yw = g->f0 = g->yj = NULL;
+	free(g->yc);
+	g->yw = g->f0 = g->yj = g->yc = NULL;
 	g->size = 0;
 }
 
@@ -183,7 +193,8 @@ static int alloc_gsl(gsl_int *g, size_t size, double h)
 	g->yw = malloc(size * sizeof *g->yw);
 	g->f0 = malloc(size * sizeof *g->f0);
 	g->yj = malloc(size * sizeof *g->yj);
-	if (!g->yw || !g->f0 || !g->yj) {
+	g->yc = malloc(size * sizeof *g->yc);
+	if (!g->yw || !g->f0 || !g->yj || !g->yc) {
 		free_gsl(g);
 		return g->host->error(g->ctx, JS_ERR_NOMEM, "out of memory");
 	}
