@@ -212,8 +212,10 @@ if want("adaptive"):
           "--set", "output.vtk.every=5e-4", "--set", "output.pdb.every=5e-4"]
     exact_case("demo-dp54", demo, SA, 25000)
     # gsl_odeiv2 (rkf45): GSL's driver is reset at the restart (the step it
-    # proposed comes back through the core's saved proposal as well)
-    SG = ["--set", "integrator.plugin=gsl_odeiv2"] + SA[6:]
+    # proposed comes back through the core's saved proposal as well); at
+    # dp54's tolerances, which keep it running ~2 s (at its default 1e-6 it
+    # ended in 0.4 s, before the signal)
+    SG = ["--set", "integrator.plugin=gsl_odeiv2"] + SA[2:]
     exact_case("demo-gsl", demo, SG, 25000)
 if not want("mpi"):
     pass
