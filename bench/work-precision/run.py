@@ -115,7 +115,9 @@ def draw(rows, out_dir):
         for k, case in enumerate(CASES):
             ref = "exact solution" if case == "case1" else "dp54 rtol 1e-12"
             g.write("set title '%s to %g s (against the %s)'\n" % (case, CASES[case]["t_end"], ref))
-            g.write("set key top center\n" if k == 0 else "unset key\n")
+            # the key in the first panel, above its highest point (room made by its y range)
+            g.write("set key top right\nset yrange [*:100]\n" if k == 0
+                    else "unset key\nset autoscale y\n")
             parts = []
             for plugin, _ in PLAN:
                 data = os.path.join(out_dir, "%s-%s.dat" % (case, plugin))
