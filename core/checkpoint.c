@@ -36,6 +36,7 @@ typedef struct buf {
 	unsigned char *p;
 	size_t n, cap, pos; /* pos: read cursor */
 	int bad;
+	unsigned version; /* of a checkpoint being read */
 } buf;
 
 static void put(buf *b, const void *data, size_t n)
@@ -334,20 +335,20 @@ int js_checkpoint_load(js_run *r, const char *path, js_diag *d)
 	}
 	b->n -= 8;
 	uint64_t version = get_u64(b), abi = get_u64(b);
-	if (version < JS_CKPT_VERSION) {
+	if (version < JS_CKPT_OLDEST) {
 		free(b->p);
 		free(b);
 		return js_diag_set(
 		    d, JS_ERR_CONFIG,
 		    "%s: checkpoint format %llu was written by an "
-		    "older jetspin; this one reads format %u only "
-		    "(format 2 added the plugins' own state, 4 the "
-		    "event prediction's): "
+		    "older jetspin; this one reads formats %u to %u "
+		    "(format 2 added the plugins' own state): "
 		    "continue it with the jetspin that wrote it, "
 		    "or start the run again",
-		    path, (unsigned long long)version, JS_CKPT_VERSION);
+		    path, (unsigned long long)version, JS_CKPT_OLDEST,
+		    JS_CKPT_VERSION);
 	}
-	if (version != JS_CKPT_VERSION ||
+	if (version > JS_CKPT_VERSION ||
 	    abi != (((uint64_t)JS_ABI_MAJOR << 32) | JS_ABI_FLAGS)) {
 		free(b->p);
 		free(b);
@@ -358,6 +359,7 @@ int js_checkpoint_load(js_run *r, const char *path, js_diag *d)
 				   (unsigned long long)(abi >> 32),
 				   JS_CKPT_VERSION, JS_ABI_MAJOR);
 	}
+	b->version = (unsigned)version;
 	char *text = get_str(b);
 	if (!text) {
 		free(b->p);
@@ -453,6 +455,35 @@ static int read_chains(js_run *r, buf *b)
 	return !b->bad;
 }
 
+/* Format 4: the event prediction's history. A format-3 checkpoint has
+ * none: the prediction starts afresh at the restart, as at t = 0 (the run
+ * goes on correctly, not bitwise as the run that was not stopped). */
+static int read_event_history(js_run *r, buf *b)
+{
+	uint64_t nevs = get_u64(b);
+	if (!b->bad && nevs && nevs <= (1u << 20)) {
+		js_ev_source *e = calloc((size_t)nevs, sizeof *e);
+		if (!e)
+			return js_diag_set(r->d, JS_ERR_NOMEM, "out of memory");
+		free(r->evs);
+		r->evs = e;
+		r->nevs = (size_t)nevs;
+		for (size_t k = 0; k < r->nevs; k++) {
+			e[k].t = get_f64(b);
+			e[k].g = get_f64(b);
+			e[k].ok = get_u64(b) != 0;
+			e[k].first[0] = get_f64(b);
+			e[k].first[1] = get_f64(b);
+		}
+	} else if (nevs)
+		b->bad = 1;
+	r->ev_fired = (long)get_u64(b) - 1;
+	r->ev_worst = get_f64(b);
+	r->ev_stops = get_u64(b);
+	r->ev_aimed = get_u64(b);
+	return JS_OK;
+}
+
 int js_checkpoint_apply(js_run *r)
 {
 	buf *b = r->restart;
@@ -516,27 +547,10 @@ int js_checkpoint_apply(js_run *r)
 	}
 	unsigned long long chain = get_u64(b);
 	int rc = JS_OK;
-	uint64_t nevs = get_u64(b);
-	if (!b->bad && nevs && nevs <= (1u << 20)) {
-		js_ev_source *e = calloc((size_t)nevs, sizeof *e);
-		if (!e)
-			return js_diag_set(r->d, JS_ERR_NOMEM, "out of memory");
-		free(r->evs);
-		r->evs = e;
-		r->nevs = (size_t)nevs;
-		for (size_t k = 0; k < r->nevs; k++) {
-			e[k].t = get_f64(b);
-			e[k].g = get_f64(b);
-			e[k].ok = get_u64(b) != 0;
-			e[k].first[0] = get_f64(b);
-			e[k].first[1] = get_f64(b);
-		}
-	} else if (nevs)
-		b->bad = 1;
-	r->ev_fired = (long)get_u64(b) - 1;
-	r->ev_worst = get_f64(b);
-	r->ev_stops = get_u64(b);
-	r->ev_aimed = get_u64(b);
+	if (b->version < 4)
+		r->ev_fired = -1;
+	else if (read_event_history(r, b) != JS_OK)
+		return r->d->status;
 	if (b->bad || !chains_ok ||
 	    (j->blocked != JS_NONE && j->blocked + 2 != n))
 		rc = js_diag_set(r->d, JS_ERR_CONFIG,
@@ -759,8 +773,10 @@ static int records_apply(js_run *r, buf *b, const int *known)
 					 "checkpoint: truncated plugin record");
 		} else {
 			js_ctx *c = ctx_of_section(list, n, sec, done);
-			buf rec = {b->p + b->pos, (size_t)len, (size_t)len, 0,
-				   0};
+			buf rec = {.p = b->p + b->pos,
+				   .n = (size_t)len,
+				   .cap = (size_t)len,
+				   .version = b->version};
 			b->pos += (size_t)len;
 			if (!c)
 				rc = js_diag_set(

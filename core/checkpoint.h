@@ -24,6 +24,8 @@
 typedef struct js_run js_run;
 
 #define JS_CKPT_VERSION 4u
+/* the oldest format read: 3 (4 added the event prediction's history) */
+#define JS_CKPT_OLDEST 3u
 
 typedef struct js_stream {
 	char *name; /* inside output_dir */

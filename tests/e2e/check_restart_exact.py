@@ -14,7 +14,8 @@ Restart rules: overrides that redefine the model (jet.viscosity,
 jet.nozzle_radius, run.timestep, a force key) exit 2 with a message naming
 the key; a new output section is accepted. A restart after
 `truncate -s 4000 statout.dat`, or after a byte of it changed, exits 2 and
-leaves the file as it was. Checkpoints refused with their message: format 1,
+leaves the file as it was. A format-3 checkpoint (tests/data) is continued.
+Checkpoints refused with their message: format 1,
 a plugin record of a section the run does not have, a record shorter than
 its plugin reads.
 
@@ -292,6 +293,33 @@ open(old_ck, "wb").write(body + fnv1a(body).to_bytes(8, "little"))
 code, out, err = run(["--restart", old_ck])
 t.check(code == 2 and "format 1" in err and "older jetspin" in err,
         "a format-1 checkpoint refused: %d %r" % (code, err[-300:]))
+
+# a checkpoint of format 3 (written by jetspin 775f3e6, before format 4 added
+# the event prediction's history) is continued: the prediction starts
+# afresh, so the rows after it are close to a run of this build, not equal
+f3 = os.path.join(root, "format3")
+shutil.copytree(os.path.join(SRC, "tests", "data", "checkpoint-format3"), f3)
+before = open(os.path.join(f3, "statout.dat"), "rb").read()
+code, out, err = run(["--restart", os.path.join(f3, "checkpoint.jsck"), "--quiet",
+                      "--set", "run.output_dir=" + f3, "--set", "run.final_time=3e-3"])
+after = open(os.path.join(f3, "statout.dat"), "rb").read()
+t.check(code == 0 and after.startswith(before) and len(after) > len(before),
+        "a format-3 checkpoint continued: exit %d, statout.dat %d -> %d bytes %r" %
+        (code, len(before), len(after), err[-300:]))
+fresh3 = os.path.join(root, "format3-fresh")
+cfg3 = os.path.join(root, "format3.ini")
+demo_text = open(os.path.join(SRC, "configs", "demo.ini")).read()
+open(cfg3, "w").write(demo_text[:demo_text.index("[output.log]")] +
+                      "[output.statdat]\nkeys = t x yz n vn angl lp\n")
+run(["--config", cfg3, "--quiet", "--set", "run.output_dir=" + fresh3,
+     "--set", "run.final_time=3e-3"], check=True)
+last = [float(v) for v in after.decode().strip().splitlines()[-1].split()]
+ref3 = [float(v) for v in open(os.path.join(fresh3, "statout.dat")).read().strip().splitlines()[-1].split()]
+worst3 = max(abs(a - b) / abs(b) for a, b in zip(last[1:], ref3[1:]) if b)
+print("format 3: at t = %.10g s the worst relative difference from this build's run is %.2e" % (last[1], worst3))
+# measured 2026-12-21: 9.1e-6 (dp54 rtol 1e-6; the two runs' steps differ)
+t.check(abs(last[1] - 3e-3) < 1e-12 and worst3 < 3e-5,
+        "format 3: t = %.10g s, worst relative difference from this build's run %.2e" % (last[1], worst3))
 
 # plugin records that do not fit: a section the run does not have, a record
 # shorter than its plugin reads (the vtk output's: frame count, then times)
