@@ -12,6 +12,7 @@
  * from, its outputs closed and exit status 4. */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "checkpoint.h"
@@ -166,27 +167,38 @@ static int check_beads(js_run *r, const js_jet *j, const char *jet)
 			    "max_beads", 2.0 * (double)r->max_beads);
 }
 
+/* The ratio with as many digits as it takes to show it above the limit
+ * (a ratio of 12.0003 against a limit of 12 must not read "12"). */
+static void ratio_text(double ratio, double limit, char *buf, size_t size)
+{
+	int digits = 4;
+	snprintf(buf, size, "%.*g", digits, ratio);
+	while (digits < 17 && !(strtod(buf, NULL) > limit))
+		snprintf(buf, size, "%.*g", ++digits, ratio);
+}
+
 static int check_path(js_run *r, const js_jet *j, const char *jet)
 {
 	double lp = js_obs_path_length(j), H = r->units.H;
 	double gap = jet_reach(j, H), L0 = r->units.L0;
 	if (!(lp > r->max_path_ratio * gap))
 		return JS_OK;
-	char what[512];
+	char what[512], ratio[32];
+	ratio_text(lp / gap, r->max_path_ratio, ratio, sizeof ratio);
 	if (gap > H)
 		snprintf(what, sizeof what,
-			 "%s in flight is %.6g cm long, %.4g times the reach "
+			 "%s in flight is %.6g cm long, %s times the reach "
 			 "%g cm of the jet (the largest distance of a bead "
 			 "from its nozzle, at least the nozzle-collector "
 			 "distance %g cm), above run.max_path_ratio = %g",
-			 jet, lp * L0, lp / gap, gap * L0, H * L0,
+			 jet, lp * L0, ratio, gap * L0, H * L0,
 			 r->max_path_ratio);
 	else
 		snprintf(what, sizeof what,
-			 "%s in flight is %.6g cm long, %.4g times the "
+			 "%s in flight is %.6g cm long, %s times the "
 			 "nozzle-collector distance %g cm, above "
 			 "run.max_path_ratio = %g",
-			 jet, lp * L0, lp / H, H * L0, r->max_path_ratio);
+			 jet, lp * L0, ratio, H * L0, r->max_path_ratio);
 	return stop_runaway(r, j, what,
 			    "A jet in flight this long is coiling on itself",
 			    "max_path_ratio", 2.0 * r->max_path_ratio);

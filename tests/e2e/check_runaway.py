@@ -132,8 +132,8 @@ code, out, err = run(TILT + ["--set", "run.output_dir=" + d, "--set", "run.max_p
 msg = err.strip().splitlines()[-1] if err.strip() else ""
 m = re.search(r"([0-9.]+) times the reach ([0-9.]+) cm of the jet \(the largest distance of a bead "
               r"from its nozzle, at least the nozzle-collector distance 16 cm\), above run.max_path_ratio = 12", msg)
-# the ratio is printed with %g: one just above 12 can read "12"
-t.check(code == 4 and m is not None and float(m.group(1)) >= 12.0 and float(m.group(2)) > 16.0,
+# the ratio is printed with the digits that show it above the limit
+t.check(code == 4 and m is not None and float(m.group(1)) > 12.0 and float(m.group(2)) > 16.0,
         "with 12 it stops against the reach: exit %d %r" % (code, msg))
 print("stopped at %g s with lp %g cm; case 3 reaches %g cm; manual cases reach %.3g gaps" % (ts, lp, lp3, worst))
 t.finish()
