@@ -40,6 +40,8 @@ static const profile_choice choices[] = {
     /* 1.21's Kelvin-Voigt law without -eps^2 (1.20 has none) */
     {"viscoelastic", "kv_form", NULL, "original", 0},
     {"lift", "form", "v120", "v121", 0},
+    /* both: a remesh decided by the whole jet's bead estimate (spec 8.1) */
+    {"akima", "guard", "original", "original", 0},
     /* both: |u|^1.19 along -t whatever the sign of u */
     {"airdrag", "direction", "original", "original", 0},
 };
