@@ -222,8 +222,10 @@ if not want("mpi"):
     pass
 elif with_mpi and MPIRUN:
     # shorter runs: ranks that wait for each other at every evaluation are
-    # slow on a shared machine; each against a serial run of its own
-    exact_case("demo-2ranks", demo, SD + ["--set", "run.final_time=8e-4"], 6000, ranks=2,
+    # slow on a shared machine; each against a serial run of its own.
+    # 1.6e-3 s: with the faster AVX2 kernel the run to 8e-4 s wrote its last
+    # 3 kB in less than the random delay, and ended before the signal
+    exact_case("demo-2ranks", demo, SD + ["--set", "run.final_time=1.6e-3"], 6000, ranks=2,
                to="ranks", serial_ref=True)
     # 2e-3 s: the run must outlast the wait for 5000 bytes of statistics
     # plus the random delay on an idle machine too (at 3e-4 s it ended
