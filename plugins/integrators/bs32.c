@@ -38,9 +38,7 @@ static const erk_tableau tableau = {.stages = 4,
 				    .fsal = 1,
 				    .dense = dense};
 
-erk_create_with(tableau)
-
-    static const js_integrator_ops ops = ERK_OPS(3);
+ERK_INTEGRATOR_OPS(tableau, 3);
 
 static const js_plugin plugin = {
     .abi_major = JS_ABI_MAJOR,

@@ -107,9 +107,7 @@ static const erk_tableau tableau = {.stages = 7,
 				    .fsal = 1,
 				    .dense = dense};
 
-erk_create_with(tableau)
-
-    static const js_integrator_ops ops = ERK_OPS(5);
+ERK_INTEGRATOR_OPS(tableau, 5);
 
 static const js_plugin plugin = {
     .abi_major = JS_ABI_MAJOR,

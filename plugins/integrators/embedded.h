@@ -474,23 +474,26 @@ static inline int erk_load(void *self, js_ckpt *ck)
 	return JS_OK;
 }
 
-/* The create op of a plugin over its tableau: erk_create_with(tableau);
- * at file scope defines `create`, which ERK_OPS uses. */
-#define erk_create_with(tab)                                                   \
+/* The create op and ops table of an embedded pair over its tableau, of
+ * order ord: `ERK_INTEGRATOR_OPS(tableau, 3);` at file scope defines
+ * `create` and `ops`; the plugin's descriptor stays in its file. */
+#define ERK_INTEGRATOR_OPS(tab, ord)                                           \
 	static int create(const js_host *host, js_ctx *ctx,                    \
 			  const js_params *p, void **self)                     \
 	{                                                                      \
 		return erk_create(host, ctx, p, &(tab), self);                 \
-	}
-
-/* The ops table of an embedded pair of order ord (after erk_create_with);
- * the plugin's descriptor stays in its file. */
-#define ERK_OPS(ord)                                                           \
-	{                                                                      \
-		.order = (ord), .flags = JS_INT_ADAPTIVE, .create = create,    \
-		.step = erk_step, .reset = erk_reset, .destroy = erk_destroy,  \
-		.save = erk_save, .load = erk_load, .dense = erk_dense,        \
-		.step_to = erk_step_to,                                        \
+	}                                                                      \
+	static const js_integrator_ops ops = {                                 \
+	    .order = (ord),                                                    \
+	    .flags = JS_INT_ADAPTIVE,                                          \
+	    .create = create,                                                  \
+	    .step = erk_step,                                                  \
+	    .reset = erk_reset,                                                \
+	    .destroy = erk_destroy,                                            \
+	    .save = erk_save,                                                  \
+	    .load = erk_load,                                                  \
+	    .dense = erk_dense,                                                \
+	    .step_to = erk_step_to,                                            \
 	}
 
 #endif

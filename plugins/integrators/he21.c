@@ -44,9 +44,7 @@ static const erk_tableau tableau = {.stages = 2,
 				    .fsal = 0,
 				    .dense = dense};
 
-erk_create_with(tableau)
-
-    static const js_integrator_ops ops = ERK_OPS(2);
+ERK_INTEGRATOR_OPS(tableau, 2);
 
 static const js_plugin plugin = {
     .abi_major = JS_ABI_MAJOR,
